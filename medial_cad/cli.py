@@ -1,0 +1,80 @@
+"""The ``medial-cad`` command line.
+
+Exit codes: 0 done, 2 bad input or options (a one-line message on stderr),
+1 internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from .errors import MedialCadError
+
+__all__ = ["main"]
+
+
+class _UsageError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, no usage dump
+        raise _UsageError(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="medial-cad", description="Medial-axis block decompositions of planar CAD faces.")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    demo = sub.add_parser("demo", help="run the pipeline on a built-in two-element aerofoil in a box",
+                          description="Run the pipeline on a built-in two-element aerofoil in a box "
+                                      "and write its pictures.")
+    demo.add_argument("-o", "--output", default="medial_cad_demo", metavar="DIR",
+                      help="folder for the outputs (created if missing; default: ./medial_cad_demo)")
+    return p
+
+
+def _demo(args) -> int:
+    from .core import shapes
+    from .core.medial import medial_axis
+    from .viz.plot import plot_medial_axis
+
+    out = args.output
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise MedialCadError(f"cannot create output folder {out}: {exc.strerror or exc}") from exc
+    shape = shapes.two_element_aerofoil()
+    axis = medial_axis(shape.boundary())
+    path = os.path.join(out, "medial_axis.png")
+    plot_medial_axis(axis, path, title="two-element aerofoil in a box: medial axis")
+    print(f"medial axis of the two-element aerofoil: {len(axis.vertices)} vertices, "
+          f"{len(axis.edges)} edges, {len(axis.boundary)} boundary samples")
+    print(f"wrote {path}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = _parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return {"demo": _demo}[args.command](args)
+    except _UsageError as exc:
+        print(f"medial-cad: error: {exc}", file=sys.stderr)
+        return 2
+    except MedialCadError as exc:
+        print(f"medial-cad: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # pragma: no cover
+        return 130
+    except Exception as exc:  # noqa: BLE001 - the CLI's last line of defence
+        print(f"medial-cad: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

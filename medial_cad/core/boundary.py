@@ -1,0 +1,546 @@
+"""Stage 1: the boundary of a planar face as loops of samples.
+
+A :class:`Boundary` holds the face's loops of curves (in a local 2-D frame)
+and ordered samples on them. The outer loop runs counter-clockwise and holes
+clockwise, so the face is always on the left of the direction of travel.
+
+Sampling rule
+-------------
+Samples always sit on every curve's end points, then on each curve so that
+
+1. no two consecutive samples are more than ``h`` apart along the curve
+   (``h`` = the ``spacing`` argument, or ``Options.spacing`` × bounding-box
+   diagonal),
+2. the tangent turns by at most ``Options.max_turn`` between samples
+   (``spacing <= radius of curvature × max_turn``), and
+3. samples are at most ``Options.feature_fraction`` × the local feature size
+   apart, where the local feature size at a sample is half the distance to
+   the nearest sample that is *not* its neighbour along the boundary: on
+   another loop, or on the same loop but more than twice as far away along
+   the boundary as across. Pairs whose boundary path only rounds one convex
+   corner are ignored (that is the corner's flare, which needs no
+   resolution). Rule 3 is iterated until it holds everywhere, never below
+   ``Options.min_spacing`` × diagonal. A 3 mm slot between two aerofoil
+   elements thus gets samples every 0.75 mm or closer, whatever ``h`` is.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import Sequence
+
+import numpy as np
+
+from ..errors import InvalidFaceError, UnsupportedInputError
+from ..options import DEFAULT_OPTIONS, Options
+from .geometry import Curve, Line
+
+__all__ = ["Boundary", "Corners", "Frame"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Frame:
+    """The plane of a face: ``origin + x * x_axis + y * y_axis`` in 3-D."""
+
+    origin: tuple = (0.0, 0.0, 0.0)
+    x_axis: tuple = (1.0, 0.0, 0.0)
+    y_axis: tuple = (0.0, 1.0, 0.0)
+
+    @property
+    def normal(self) -> np.ndarray:
+        return np.cross(self.x_axis, self.y_axis)
+
+    def to_3d(self, points) -> np.ndarray:
+        """Local (k, 2) points to global (k, 3) points."""
+        p = np.atleast_2d(np.asarray(points, dtype=float))
+        return (np.asarray(self.origin) + p[:, :1] * np.asarray(self.x_axis)
+                + p[:, 1:2] * np.asarray(self.y_axis))
+
+    def to_2d(self, points) -> np.ndarray:
+        """Global (k, 3) points to local (k, 2) points (projected on the plane)."""
+        p = np.atleast_2d(np.asarray(points, dtype=float)) - np.asarray(self.origin)
+        return np.column_stack([p @ np.asarray(self.x_axis), p @ np.asarray(self.y_axis)])
+
+
+@dataclasses.dataclass(frozen=True)
+class Corners:
+    """Boundary corners: samples where the tangent turns.
+
+    Attributes
+    ----------
+    sample : (c,) int64
+        Index of the corner's sample in the boundary arrays.
+    position : (c, 2) float64
+    angle : (c,) float64
+        Interior angle θ_c in (0, 2π): below π convex, above π concave.
+    convex : (c,) bool
+    """
+
+    sample: np.ndarray
+    position: np.ndarray
+    angle: np.ndarray
+    convex: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.sample)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Boundary:
+    """Loops of samples on a face's boundary curves.
+
+    Attributes
+    ----------
+    curves : tuple of Curve
+        Every boundary curve, oriented along its loop (face on the left).
+    curve_loop : (E,) int64
+        Loop of each curve; loop 0 is the outer loop.
+    curve_ids : tuple
+        For each curve, the id of its source entity (CAD edge index, or the
+        polygon edge index).
+    points, tangents : (n, 2) float64
+        Sample positions and unit tangents (the outgoing one at corners).
+    curve : (n,) int64
+        Curve of each sample; ``param`` (n,) its parameter on that curve.
+    loop : (n,) int64
+    arclength : (n,) float64
+        Exact arc length from the loop's first sample.
+    loop_offsets : (L + 1,) int64
+        Samples of loop ``i`` are ``loop_offsets[i]:loop_offsets[i+1]``.
+    loop_lengths : (L,) float64
+    corners : Corners
+    frame : Frame
+    spacing : float
+        The largest spacing ``h`` (absolute) used.
+    options : Options
+    """
+
+    curves: tuple
+    curve_loop: np.ndarray
+    curve_ids: tuple
+    points: np.ndarray
+    tangents: np.ndarray
+    curve: np.ndarray
+    param: np.ndarray
+    loop: np.ndarray
+    arclength: np.ndarray
+    loop_offsets: np.ndarray
+    loop_lengths: np.ndarray
+    corners: Corners
+    frame: Frame
+    spacing: float
+    options: Options
+
+    # -- construction --------------------------------------------------------
+    @classmethod
+    def from_polygon(cls, polygon, spacing: float | None = None,
+                     options: Options = DEFAULT_OPTIONS) -> "Boundary":
+        """Sample a shapely ``Polygon`` (holes allowed); each ring segment is a line."""
+        import shapely
+
+        if not isinstance(polygon, shapely.Polygon):
+            raise UnsupportedInputError(
+                f"expected a shapely Polygon, got {type(polygon).__name__}")
+        if polygon.is_empty:
+            raise InvalidFaceError("the polygon is empty")
+        rings = [polygon.exterior, *polygon.interiors]
+        loops = []
+        for ring in rings:
+            xy = np.asarray(ring.coords, dtype=float)[:, :2]
+            if not np.all(np.isfinite(xy)):
+                raise InvalidFaceError("the polygon has NaN or infinite coordinates")
+            if len(xy) > 1 and np.allclose(xy[0], xy[-1]):
+                xy = xy[:-1]
+            keep = np.ones(len(xy), dtype=bool)
+            keep[1:] = np.any(np.diff(xy, axis=0) != 0, axis=1)
+            xy = xy[keep]
+            if len(xy) < 3:
+                raise InvalidFaceError("a polygon ring has fewer than three distinct points")
+            loops.append([Line(a, b) for a, b in zip(xy, np.roll(xy, -1, axis=0))])
+        return cls.from_loops(loops[0], loops[1:], spacing=spacing, options=options)
+
+    @classmethod
+    def from_face(cls, face, spacing: float | None = None,
+                  options: Options = DEFAULT_OPTIONS) -> "Boundary":
+        """Sample an OCC face: ``TopoDS_Face``, build123d ``Face`` or cadquery ``Face``.
+
+        Needs OCP (the ``cad`` extra); the face may lie in any plane.
+        """
+        from ..cad import face_loops  # lazy: OCP is optional
+
+        outer, holes, frame, ids = face_loops(face, options=options)
+        return cls.from_loops(outer, holes, spacing=spacing, options=options,
+                              frame=frame, curve_ids=ids)
+
+    @classmethod
+    def from_loops(cls, outer: Sequence[Curve], holes: Sequence[Sequence[Curve]] = (),
+                   spacing: float | None = None, options: Options = DEFAULT_OPTIONS,
+                   frame: Frame = Frame(), curve_ids: Sequence | None = None) -> "Boundary":
+        """Sample loops of curves: ``outer`` and each of ``holes`` a closed chain.
+
+        Loops are reoriented as needed (outer counter-clockwise, holes
+        clockwise). ``curve_ids`` names the source entity of every curve, in
+        the order given (outer first); by default their running index.
+        """
+        import shapely
+
+        loops = [list(outer), *[list(h) for h in holes]]
+        flat = [c for lp in loops for c in lp]
+        if not flat or any(len(lp) == 0 for lp in loops):
+            raise InvalidFaceError("a loop has no curves")
+        if not all(isinstance(c, Curve) for c in flat):
+            raise UnsupportedInputError("loops must hold medial_cad.core.geometry curves")
+        ids = list(range(len(flat))) if curve_ids is None else list(curve_ids)
+        if len(ids) != len(flat):
+            raise InvalidFaceError("curve_ids must name every curve")
+        ends = np.array([[c.start, c.end] for c in flat])
+        if not np.all(np.isfinite(ends)):
+            raise InvalidFaceError("a boundary curve has NaN or infinite coordinates")
+        lo, hi = ends.reshape(-1, 2).min(axis=0), ends.reshape(-1, 2).max(axis=0)
+        preview = [np.concatenate([c.evaluate(np.linspace(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
+        allp = np.concatenate(preview)
+        diag = float(np.hypot(*(allp.max(axis=0) - allp.min(axis=0))))
+        if not diag > 0:
+            raise InvalidFaceError("the face has zero size")
+        if not np.all(np.abs(np.concatenate([lo, hi])) < 1e12 * max(diag, 1e-300)):
+            raise InvalidFaceError("the face's coordinates are too large for its size")
+        # closure, then orientation
+        pos = 0
+        oriented_loops, oriented_ids = [], []
+        for li, lp in enumerate(loops):
+            lp_ids = ids[pos:pos + len(lp)]
+            pos += len(lp)
+            for k, c in enumerate(lp):
+                gap = np.hypot(*(c.end - lp[(k + 1) % len(lp)].start))
+                if gap > options.closure_tolerance * diag * 10 + 1e-12 * diag:
+                    raise InvalidFaceError(
+                        f"loop {li} is open: curve {lp_ids[k]} ends {gap:.3g} away from "
+                        f"the start of the next curve; close the wire")
+            ring = np.concatenate([c.evaluate(np.linspace(c.t0, c.t1, 33))[:-1] for c in lp])
+            if len(ring) >= 3 and not shapely.LinearRing(ring).is_simple:
+                raise InvalidFaceError(f"the face's boundary is not simple: loop {li} crosses itself")
+            area = _signed_area(ring)
+            if abs(area) < 1e-12 * diag * diag:
+                raise InvalidFaceError(f"loop {li} encloses zero area")
+            if (area > 0) != (li == 0):
+                lp = [c.reversed() for c in reversed(lp)]
+                lp_ids = lp_ids[::-1]
+            oriented_loops.append(lp)
+            oriented_ids.append(lp_ids)
+        h = options.spacing * diag if spacing is None else float(spacing)
+        if not (math.isfinite(h) and h > 0):
+            raise InvalidFaceError(f"spacing must be a positive length, got {spacing!r}")
+        h_min = min(options.min_spacing * diag, h)
+        curves = tuple(c for lp in oriented_loops for c in lp)
+        curve_loop = np.concatenate([np.full(len(lp), i) for i, lp in enumerate(oriented_loops)])
+        params = [_initial_params(c, h, options.max_turn) for c in curves]
+        boundary = cls._assemble(curves, curve_loop, tuple(i for lp in oriented_ids for i in lp),
+                                 params, frame, h, options)
+        boundary._check_simple()
+        return boundary._refined_to_features(h_min)
+
+    # -- derived -------------------------------------------------------------
+    @property
+    def n_loops(self) -> int:
+        return len(self.loop_offsets) - 1
+
+    @property
+    def n_holes(self) -> int:
+        return self.n_loops - 1
+
+    @property
+    def euler_characteristic(self) -> int:
+        """χ = 1 − number of holes."""
+        return 1 - self.n_holes
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @functools.cached_property
+    def next_sample(self) -> np.ndarray:
+        """(n,) index of the next sample along each sample's loop."""
+        idx = np.arange(len(self.points)) + 1
+        ends = self.loop_offsets[1:] - 1
+        idx[ends] = self.loop_offsets[:-1]
+        return idx
+
+    @functools.cached_property
+    def diagonal(self) -> float:
+        return float(np.hypot(*(self.points.max(axis=0) - self.points.min(axis=0))))
+
+    @functools.cached_property
+    def polygon(self):
+        """The sampled face as a shapely ``Polygon``."""
+        import shapely
+
+        rings = [self.points[a:b] for a, b in zip(self.loop_offsets[:-1], self.loop_offsets[1:])]
+        return shapely.Polygon(rings[0], rings[1:])
+
+    @functools.cached_property
+    def area(self) -> float:
+        """Area of the face (exact curves, Green's theorem by Gauss quadrature)."""
+        total = 0.0
+        for c in self.curves:
+            grid = np.linspace(c.t0, c.t1, 65)
+            a, b = grid[:-1], grid[1:]
+            half, mid = 0.5 * (b - a), 0.5 * (a + b)
+            t = (mid[:, None] + half[:, None] * np.polynomial.legendre.leggauss(8)[0]).ravel()
+            p, d = c.evaluate(t), c.derivative(t)
+            integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), 8)
+            total += 0.5 * float(np.sum(half * (integrand @ np.polynomial.legendre.leggauss(8)[1])))
+        return total
+
+    @functools.cached_property
+    def is_corner(self) -> np.ndarray:
+        mask = np.zeros(len(self.points), dtype=bool)
+        mask[self.corners.sample] = True
+        return mask
+
+    def corner_counts(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cumulative counts (n + 1 per loop, flat (n + L,)) of all / convex corners.
+
+        ``counts[loop_offsets[l] + l + i]`` is the number of corners among the
+        first ``i`` samples of loop ``l``; used for "corners between two
+        samples" in O(1).
+        """
+        all_c = np.zeros(len(self.points))
+        convex = np.zeros(len(self.points))
+        all_c[self.corners.sample] = 1
+        convex[self.corners.sample[self.corners.convex]] = 1
+        out_all, out_cvx = [], []
+        for a, b in zip(self.loop_offsets[:-1], self.loop_offsets[1:]):
+            out_all.append(np.concatenate([[0], np.cumsum(all_c[a:b])]))
+            out_cvx.append(np.concatenate([[0], np.cumsum(convex[a:b])]))
+        return np.concatenate(out_all), np.concatenate(out_cvx)
+
+    def closest(self, points, samples) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Closest points on the exact curves near given samples.
+
+        Each query searches the curve of its hinted sample; when the closest
+        point there is a curve end at a smooth (non-corner) join, the search
+        continues on the neighbouring curve, so a touching point can slide
+        along tangent-continuous chains but never jumps across a corner.
+
+        Returns
+        -------
+        foot : (k, 2) closest points; curve : (k,) their curve; param : (k,)
+        """
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        samples = np.asarray(samples, dtype=np.int64)
+        curve = self.curve[samples].copy()
+        param = self._closest_on(points, curve, self.param[samples])
+        prev_c, next_c = self._curve_neighbours
+        smooth_start = self._smooth_start
+        for _ in range(3):
+            t0 = np.array([self.curves[c].t0 for c in curve])
+            t1 = np.array([self.curves[c].t1 for c in curve])
+            at_end = (param >= t1) & smooth_start[next_c[curve]]
+            at_start = (param <= t0) & smooth_start[curve]
+            moved = at_end | at_start
+            if not moved.any():
+                break
+            cand = np.where(at_end, next_c[curve], prev_c[curve])[moved]
+            hint = np.array([self.curves[c].t0 if e else self.curves[c].t1
+                             for c, e in zip(cand, at_end[moved])])
+            t_new = self._closest_on(points[moved], cand, hint)
+            old = self._evaluate(curve[moved], param[moved])
+            new = self._evaluate(cand, t_new)
+            better = (np.linalg.norm(new - points[moved], axis=1)
+                      < np.linalg.norm(old - points[moved], axis=1) - 1e-15 * self.diagonal)
+            if not better.any():
+                break
+            idx = np.nonzero(moved)[0][better]
+            curve[idx] = cand[better]
+            param[idx] = t_new[better]
+        return self._evaluate(curve, param), curve, param
+
+    def _closest_on(self, points, curve, hint) -> np.ndarray:
+        param = np.zeros(len(points))
+        for ci in np.unique(curve):
+            sel = np.nonzero(curve == ci)[0]
+            param[sel] = self.curves[ci].closest(points[sel], hint[sel])
+        return param
+
+    def _evaluate(self, curve, param) -> np.ndarray:
+        out = np.zeros((len(curve), 2))
+        for ci in np.unique(curve):
+            sel = np.nonzero(curve == ci)[0]
+            out[sel] = self.curves[ci].evaluate(param[sel])
+        return out
+
+    @functools.cached_property
+    def _smooth_start(self) -> np.ndarray:
+        """(E,) whether each curve's start joins the previous curve without a corner."""
+        smooth = np.ones(len(self.curves), dtype=bool)
+        smooth[self.curve[self.corners.sample]] = False
+        return smooth
+
+    @functools.cached_property
+    def _curve_neighbours(self) -> tuple[np.ndarray, np.ndarray]:
+        n = len(self.curves)
+        prev_c, next_c = np.arange(n) - 1, np.arange(n) + 1
+        for lp in np.unique(self.curve_loop):
+            members = np.nonzero(self.curve_loop == lp)[0]
+            prev_c[members[0]] = members[-1]
+            next_c[members[-1]] = members[0]
+        return prev_c, next_c
+
+    def refined(self, segments) -> "Boundary":
+        """A copy with the midpoint inserted on each boundary segment ``i -> next(i)``."""
+        segments = np.unique(np.asarray(segments, dtype=np.int64))
+        params = self._params_per_curve()
+        for s in segments:
+            c = self.curve[s]
+            t_a = self.param[s]
+            nxt = self.next_sample[s]
+            t_b = self.param[nxt] if self.curve[nxt] == c else self.curves[c].t1
+            params[c].append(0.5 * (t_a + t_b))
+        params = [np.unique(np.asarray(p)) for p in params]
+        return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
+                              self.frame, self.spacing, self.options)
+
+    def replace(self, **changes) -> "Boundary":
+        return dataclasses.replace(self, **changes)
+
+    # -- internals -----------------------------------------------------------
+    def _params_per_curve(self) -> list:
+        out = [[] for _ in self.curves]
+        for c, t in zip(self.curve.tolist(), self.param.tolist()):
+            out[c].append(t)
+        return out
+
+    @classmethod
+    def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options) -> "Boundary":
+        pts, tans, crv, par, loop, arc = [], [], [], [], [], []
+        offsets, lengths = [0], []
+        corner_samples, corner_angles = [], []
+        n_loops = int(curve_loop.max()) + 1
+        for lp in range(n_loops):
+            members = np.nonzero(curve_loop == lp)[0]
+            s0 = 0.0
+            for k, ci in enumerate(members):
+                c = curves[ci]
+                t = np.asarray(params[ci], dtype=float)
+                t = t[(t >= c.t0) & (t < c.t1)]
+                if len(t) == 0 or t[0] != c.t0:
+                    t = np.concatenate([[c.t0], t])
+                # corner test at the curve's start against the previous curve's end
+                prev = curves[members[k - 1]]
+                t_in = prev.tangent(prev.t1)[0]
+                t_out = c.tangent(c.t0)[0]
+                turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
+                seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
+                s = s0 + np.concatenate([[0.0], np.cumsum(seg)])
+                if abs(turn) > options.corner_tolerance:
+                    corner_samples.append(sum(len(x) for x in pts))
+                    corner_angles.append(math.pi - turn)
+                pts.append(c.evaluate(t))
+                tans.append(c.tangent(t))
+                crv.append(np.full(len(t), ci))
+                par.append(t)
+                loop.append(np.full(len(t), lp))
+                arc.append(s)
+                s0 = s[-1] + float(c.length_between(t[-1], c.t1)[0])
+            offsets.append(sum(len(x) for x in pts))
+            lengths.append(s0)
+        points = np.concatenate(pts)
+        corner_samples = np.asarray(corner_samples, dtype=np.int64)
+        angles = np.asarray(corner_angles, dtype=float)
+        corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi)
+        return cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
+                   points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
+                   param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),
+                   loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
+                   corners=corners, frame=frame, spacing=float(h), options=options)
+
+    def _check_simple(self) -> None:
+        import shapely
+
+        poly = self.polygon
+        if not poly.is_valid:
+            reason = shapely.is_valid_reason(poly)
+            raise InvalidFaceError(f"the face's boundary is not simple ({reason}): "
+                                   "wires must not cross or touch themselves or each other, "
+                                   "and holes must lie inside the outer loop")
+
+    def _feature_targets(self) -> np.ndarray:
+        """Largest allowed spacing at each sample from the local feature size (rule 3)."""
+        from scipy.spatial import cKDTree
+
+        n = len(self.points)
+        k = min(n, 24)
+        dist, idx = cKDTree(self.points).query(self.points, k=k)
+        i = np.repeat(np.arange(n)[:, None], k, axis=1)
+        same_loop = self.loop[i] == self.loop[idx]
+        along = np.abs(self.arclength[i] - self.arclength[idx])
+        loop_len = self.loop_lengths[self.loop[i]]
+        along = np.minimum(along, loop_len - along)
+        far = (~same_loop) | (along > 2.0 * dist + 1e-12)
+        # pairs whose shorter boundary path rounds only one convex corner: a flare
+        cum_all, cum_cvx = self.corner_counts()
+        base = self.loop_offsets[self.loop[i]]
+        li, lj = i - base, idx - base
+        lo, hi = np.minimum(li, lj), np.maximum(li, lj)
+        off = base + self.loop[i]
+        inside_all = cum_all[off + hi + 1] - cum_all[off + lo]
+        inside_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+        forward = np.abs(self.arclength[i] - self.arclength[idx]) <= loop_len / 2
+        total_all = cum_all[off + (self.loop_offsets[self.loop[i] + 1] - base)]
+        total_cvx = cum_cvx[off + (self.loop_offsets[self.loop[i] + 1] - base)]
+        path_all = np.where(forward, inside_all, total_all - inside_all + self.is_corner[i] + self.is_corner[idx])
+        path_cvx = np.where(forward, inside_cvx, total_cvx - inside_cvx
+                            + (self.is_corner[i] & self._convex_mask[i]) + (self.is_corner[idx] & self._convex_mask[idx]))
+        flare = same_loop & (path_all == 1) & (path_cvx == 1)
+        thick = np.where(far & ~flare & (dist > 0), dist, np.inf).min(axis=1)
+        return self.options.feature_fraction * 0.5 * thick
+
+    @functools.cached_property
+    def _convex_mask(self) -> np.ndarray:
+        mask = np.zeros(len(self.points), dtype=bool)
+        mask[self.corners.sample[self.corners.convex]] = True
+        return mask
+
+    def _refined_to_features(self, h_min: float) -> "Boundary":
+        boundary = self
+        for _ in range(12):
+            target = np.maximum(boundary._feature_targets(), h_min)
+            nxt = boundary.next_sample
+            seg_len = np.where(nxt > np.arange(len(boundary.points)),
+                               boundary.arclength[nxt] - boundary.arclength,
+                               boundary.loop_lengths[boundary.loop] - boundary.arclength)
+            seg_target = np.minimum(target, target[nxt])
+            pieces = np.ceil(seg_len / seg_target - 1e-9).astype(np.int64)
+            split = np.nonzero(pieces > 1)[0]
+            if len(split) == 0:
+                return boundary
+            params = boundary._params_per_curve()
+            for s in split:
+                c = boundary.curve[s]
+                t_a = boundary.param[s]
+                t_b = boundary.param[nxt[s]] if boundary.curve[nxt[s]] == c else boundary.curves[c].t1
+                params[c].extend(np.linspace(t_a, t_b, pieces[s] + 1)[1:-1].tolist())
+            params = [np.unique(np.asarray(p)) for p in params]
+            boundary = Boundary._assemble(boundary.curves, boundary.curve_loop, boundary.curve_ids,
+                                          params, boundary.frame, boundary.spacing, boundary.options)
+        return boundary
+
+
+def _signed_area(xy: np.ndarray) -> float:
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+
+
+def _initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
+    """Parameters meeting rules 1 and 2: equal steps of ∫ max(1/h, |κ|/max_turn) ds."""
+    if curve.kind == "line":
+        n = max(1, math.ceil(curve.length / h - 1e-9))
+        return np.linspace(curve.t0, curve.t1, n + 1)[:-1]
+    grid = np.linspace(curve.t0, curve.t1, 513)
+    speed = np.linalg.norm(curve.derivative(grid), axis=1)
+    kappa = np.abs(curve.curvature(grid))
+    density = speed * np.maximum(1.0 / h, kappa / max_turn)
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
+    n = max(2, math.ceil(cum[-1] - 1e-9))
+    return np.interp(np.linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)

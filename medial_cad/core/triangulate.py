@@ -1,0 +1,124 @@
+"""Delaunay triangulations of boundary samples whose edges include every
+boundary segment, and the triangles inside the face.
+
+The default backend is Qhull (:mod:`scipy.spatial`); segments it misses are
+split at their midpoint on the exact curve until all are present, which
+makes the result a conforming Delaunay triangulation. The optional
+``triangle`` backend computes a constrained one directly.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from ..errors import MedialAxisError
+from ..options import TriangulationBackend
+from .boundary import Boundary
+
+__all__ = ["Triangulation", "triangulate"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Triangulation:
+    """Triangles of a face.
+
+    Attributes
+    ----------
+    boundary : Boundary
+        The boundary whose samples are the vertices (possibly refined from
+        the input so that every segment is an edge).
+    triangles : (m, 3) int64
+        Triangles inside the face, counter-clockwise.
+    neighbours : (m, 3) int64
+        Neighbour across the edge opposite vertex ``j`` (index into
+        ``triangles``), or -1 across a boundary segment.
+    """
+
+    boundary: Boundary
+    triangles: np.ndarray
+    neighbours: np.ndarray
+
+
+def _raw(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend) -> np.ndarray:
+    if backend is TriangulationBackend.TRIANGLE:
+        try:
+            import triangle
+        except ImportError as exc:  # pragma: no cover - depends on the extra
+            raise MedialAxisError("the 'triangle' backend needs the optional package "
+                                  "'triangle' (pip install 'medial_cad[fast]')") from exc
+        out = triangle.triangulate({"vertices": points, "segments": segments}, "pQ")
+        if len(out["vertices"]) != len(points):
+            raise MedialAxisError("Triangle inserted points; the boundary intersects itself")
+        return np.asarray(out["triangles"], dtype=np.int64)
+    from scipy.spatial import Delaunay
+
+    try:
+        return np.asarray(Delaunay(points).simplices, dtype=np.int64)
+    except Exception as exc:  # Qhull errors (degenerate input)
+        raise MedialAxisError(f"Delaunay triangulation failed: {exc}") from exc
+
+
+def _edge_keys(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
+    return np.minimum(a, b) * n + np.maximum(a, b)
+
+
+def triangulate(boundary: Boundary, backend: TriangulationBackend = TriangulationBackend.SCIPY,
+                max_rounds: int = 30) -> Triangulation:
+    """Triangulate the samples so every boundary segment is an edge; keep the inside."""
+    backend = TriangulationBackend(backend)
+    for _ in range(max_rounds):
+        n = len(boundary.points)
+        seg_a = np.arange(n)
+        seg_b = boundary.next_sample
+        tris = _raw(boundary.points, np.column_stack([seg_a, seg_b]), backend)
+        # orient counter-clockwise
+        p = boundary.points
+        e1 = p[tris[:, 1]] - p[tris[:, 0]]
+        e2 = p[tris[:, 2]] - p[tris[:, 0]]
+        area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+        tris = np.where((area2 < 0)[:, None], tris[:, [0, 2, 1]], tris)
+        tris = tris[np.abs(area2) > 0]
+        edge_a = tris[:, [1, 2, 0]].ravel()  # edge j runs from vertex j+1 to j+2 (opposite j)
+        edge_b = tris[:, [2, 0, 1]].ravel()
+        keys = _edge_keys(edge_a, edge_b, n)
+        seg_keys = _edge_keys(seg_a, seg_b, n)
+        missing = ~np.isin(seg_keys, keys)
+        if not missing.any():
+            break
+        boundary = boundary.refined(np.nonzero(missing)[0])
+    else:
+        raise MedialAxisError("could not recover every boundary segment in the triangulation; "
+                              "the boundary may nearly touch itself")
+    # inside: the triangle on the left of a boundary segment a -> next(a) holds it as a -> b
+    directed = edge_a * n + edge_b
+    inside_seed = np.isin(directed, seg_a * n + seg_b).reshape(-1, 3).any(axis=1)
+    outside_seed = np.isin(directed, seg_b * n + seg_a).reshape(-1, 3).any(axis=1)
+    m = len(tris)
+    # triangle adjacency across non-boundary edges
+    order = np.argsort(keys, kind="stable")
+    sk = keys[order]
+    pair = np.nonzero(sk[1:] == sk[:-1])[0]
+    h1, h2 = order[pair], order[pair + 1]
+    is_seg = np.isin(sk[pair], seg_keys)
+    neighbours = np.full(3 * m, -1, dtype=np.int64)
+    neighbours[h1] = h2 // 3
+    neighbours[h2] = h1 // 3
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    keep = ~is_seg
+    graph = coo_matrix((np.ones(keep.sum()), (h1[keep] // 3, h2[keep] // 3)), shape=(m, m))
+    _, label = connected_components(graph, directed=False)
+    inside_labels = np.unique(label[inside_seed])
+    if np.intersect1d(inside_labels, np.unique(label[outside_seed])).size:
+        raise MedialAxisError("inside/outside classification is inconsistent; the boundary "
+                              "may intersect itself")
+    inside = np.isin(label, inside_labels)
+    new_index = np.full(m, -1, dtype=np.int64)
+    new_index[inside] = np.arange(inside.sum())
+    nb = neighbours.reshape(m, 3)[inside]
+    nb = np.where(nb >= 0, new_index[np.maximum(nb, 0)], -1)
+    # neighbours across boundary segments are outside: already -1 via new_index
+    return Triangulation(boundary, tris[inside], nb)

@@ -1,0 +1,5 @@
+"""Plots (matplotlib, the ``viz`` extra; imported lazily)."""
+
+from .plot import plot_medial_axis
+
+__all__ = ["plot_medial_axis"]
