@@ -61,7 +61,9 @@ class Options:
         two points on an inscribed circle belong to the same contact (finite
         contact along an arc, or the tip of a curvature contact).
     merge_tolerance : float
-        Medial points closer than this fraction of their radius are one point.
+        Medial vertices joined by an edge shorter than this fraction of their
+        radius are one vertex (four or more touching entities, as at the
+        centre of a square or a regular hexagon).
     backend : TriangulationBackend
         Triangulator used by :func:`medial_cad.medial_axis`.
     strict : bool
@@ -76,7 +78,7 @@ class Options:
     corner_tolerance: float = math.radians(1.0)
     closure_tolerance: float = 1e-7
     contact_tolerance: float = 1e-6
-    merge_tolerance: float = 1e-3
+    merge_tolerance: float = 1e-6
     backend: TriangulationBackend = TriangulationBackend.SCIPY
     strict: bool = False
 

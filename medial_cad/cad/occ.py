@@ -138,13 +138,13 @@ def face_loops(face, options: Options = DEFAULT_OPTIONS):
     ids : list of int — for every curve (outer first), the index of its edge
         in ``TopExp.MapShapes(face, TopAbs_EDGE)`` (0-based)
     """
+    face = to_topods_face(face)  # first: a clear error when OCP is missing
     from OCP.BRepTools import BRepTools, BRepTools_WireExplorer
     from OCP.TopAbs import TopAbs_EDGE, TopAbs_WIRE
     from OCP.TopExp import TopExp, TopExp_Explorer
     from OCP.TopTools import TopTools_IndexedMapOfShape
     from OCP.TopoDS import TopoDS
 
-    face = to_topods_face(face)
     frame = _plane_frame(face)
     edge_map = TopTools_IndexedMapOfShape()
     TopExp.MapShapes_s(face, TopAbs_EDGE, edge_map)

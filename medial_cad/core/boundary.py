@@ -334,8 +334,7 @@ class Boundary:
         prev_c, next_c = self._curve_neighbours
         smooth_start = self._smooth_start
         for _ in range(3):
-            t0 = np.array([self.curves[c].t0 for c in curve])
-            t1 = np.array([self.curves[c].t1 for c in curve])
+            t0, t1 = self.curve_t0[curve], self.curve_t1[curve]
             at_end = (param >= t1) & smooth_start[next_c[curve]]
             at_start = (param <= t0) & smooth_start[curve]
             moved = at_end | at_start
@@ -369,6 +368,16 @@ class Boundary:
             sel = np.nonzero(curve == ci)[0]
             out[sel] = self.curves[ci].evaluate(param[sel])
         return out
+
+    @functools.cached_property
+    def curve_t0(self) -> np.ndarray:
+        """(E,) first parameter of every curve."""
+        return np.array([c.t0 for c in self.curves])
+
+    @functools.cached_property
+    def curve_t1(self) -> np.ndarray:
+        """(E,) last parameter of every curve."""
+        return np.array([c.t1 for c in self.curves])
 
     @functools.cached_property
     def _smooth_start(self) -> np.ndarray:
@@ -470,30 +479,35 @@ class Boundary:
         from scipy.spatial import cKDTree
 
         n = len(self.points)
-        k = min(n, 24)
+        k = min(n, 16)
         dist, idx = cKDTree(self.points).query(self.points, k=k)
-        i = np.repeat(np.arange(n)[:, None], k, axis=1)
-        same_loop = self.loop[i] == self.loop[idx]
+        i = np.broadcast_to(np.arange(n)[:, None], idx.shape)
+        loop_i = self.loop[i]
+        same_loop = loop_i == self.loop[idx]
         along = np.abs(self.arclength[i] - self.arclength[idx])
-        loop_len = self.loop_lengths[self.loop[i]]
+        loop_len = self.loop_lengths[loop_i]
         along = np.minimum(along, loop_len - along)
-        far = (~same_loop) | (along > 2.0 * dist + 1e-12)
-        # pairs whose shorter boundary path rounds only one convex corner: a flare
+        far = ((~same_loop) | (along > 2.0 * dist)) & (dist > 0)
+        # among same-loop candidates, drop pairs whose shorter boundary path
+        # rounds just one convex corner: that is the corner's flare
+        rows, cols = np.nonzero(far & same_loop)
+        a, b = i[rows, cols], idx[rows, cols]
         cum_all, cum_cvx = self.corner_counts()
-        base = self.loop_offsets[self.loop[i]]
-        li, lj = i - base, idx - base
-        lo, hi = np.minimum(li, lj), np.maximum(li, lj)
-        off = base + self.loop[i]
-        inside_all = cum_all[off + hi + 1] - cum_all[off + lo]
-        inside_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
-        forward = np.abs(self.arclength[i] - self.arclength[idx]) <= loop_len / 2
-        total_all = cum_all[off + (self.loop_offsets[self.loop[i] + 1] - base)]
-        total_cvx = cum_cvx[off + (self.loop_offsets[self.loop[i] + 1] - base)]
-        path_all = np.where(forward, inside_all, total_all - inside_all + self.is_corner[i] + self.is_corner[idx])
-        path_cvx = np.where(forward, inside_cvx, total_cvx - inside_cvx
-                            + (self.is_corner[i] & self._convex_mask[i]) + (self.is_corner[idx] & self._convex_mask[idx]))
-        flare = same_loop & (path_all == 1) & (path_cvx == 1)
-        thick = np.where(far & ~flare & (dist > 0), dist, np.inf).min(axis=1)
+        lp = self.loop[a]
+        base = self.loop_offsets[lp]
+        off = base + lp
+        size = self.loop_offsets[lp + 1] - base
+        lo, hi = np.minimum(a, b) - base, np.maximum(a, b) - base
+        inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
+        inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+        forward = np.abs(self.arclength[a] - self.arclength[b]) <= self.loop_lengths[lp] / 2
+        ends_all = self.is_corner[a].astype(int) + self.is_corner[b]
+        ends_cvx = self._convex_mask[a].astype(int) + self._convex_mask[b]
+        path_all = np.where(forward, inner_all, cum_all[off + size] - inner_all + ends_all)
+        path_cvx = np.where(forward, inner_cvx, cum_cvx[off + size] - inner_cvx + ends_cvx)
+        flare = (path_all == 1) & (path_cvx == 1)
+        far[rows[flare], cols[flare]] = False
+        thick = np.where(far, dist, np.inf).min(axis=1)
         return self.options.feature_fraction * 0.5 * thick
 
     @functools.cached_property

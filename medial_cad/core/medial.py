@@ -256,8 +256,10 @@ class _Builder:
         u = self.nb[rows, cols]
         once = rows < u
         rows, cols, u = rows[once], cols[once], u[once]
+        # co-circular samples: circumcentres equal to rounding (near-equal
+        # vertices are merged after refinement, see medial_graph._merge_close)
         close = np.linalg.norm(self.centre[rows] - self.centre[u], axis=1) <= (
-            self.opt.merge_tolerance * np.maximum(self.R[rows], self.R[u]) + 1e-12 * self.diag)
+            1e-9 * np.maximum(self.R[rows], self.R[u]) + 1e-12 * self.diag)
         merge = self.contact[rows, cols] | (self.gap[rows, cols] & close)
         graph = coo_matrix((np.ones(merge.sum()), (rows[merge], u[merge])), shape=(m, m))
         n_clusters, label = connected_components(graph, directed=False)
@@ -267,6 +269,13 @@ class _Builder:
         self.links = np.column_stack([label[rows[link]], label[u[link]]])
         self.link_tris = np.column_stack([rows[link], u[link]])
         self.link_cols = cols[link]
+        # left/right samples of each gap link crossed out of either side: a
+        # counter-clockwise triangle is left across edge j with vertex j+2 on
+        # the left and j+1 on the right
+        t, j, w = rows[link], cols[link], u[link]
+        jw = np.argmax(self.nb[w] == t[:, None], axis=1)
+        self.link_sides_x = np.column_stack([self.T[t, (j + 2) % 3], self.T[t, (j + 1) % 3]])
+        self.link_sides_y = np.column_stack([self.T[w, (jw + 2) % 3], self.T[w, (jw + 1) % 3]])
         self.cdeg = np.bincount(self.links.ravel(), minlength=n_clusters)
         # hugging extent: boundary segments on a cluster's circle
         b = self.b
@@ -311,8 +320,7 @@ class _Builder:
         b = self.b
         corner = np.full(len(foot), -1, dtype=np.int64)
         starts, ends = _curve_end_corners(b)
-        t0 = np.array([b.curves[c].t0 for c in curve]) if len(curve) else np.zeros(0)
-        t1 = np.array([b.curves[c].t1 for c in curve]) if len(curve) else np.zeros(0)
+        t0, t1 = b.curve_t0[curve], b.curve_t1[curve]
         span = np.abs(t1 - t0)
         at0 = np.abs(param - t0) <= 1e-9 * span
         at1 = np.abs(param - t1) <= 1e-9 * span

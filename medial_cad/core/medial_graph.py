@@ -13,14 +13,12 @@ FINITE_EXTENT = 1e-3  # radians of hugging arc that make a finite contact
 
 
 def _link_sides(bd, k, from_cluster):
-    """(left sample, right sample) of gap link k traversed out of ``from_cluster``."""
-    t, u = bd.link_tris[k]
-    col = bd.link_cols[k]
-    if bd.label[t] != from_cluster:
-        col = int(np.argmax(bd.nb[u] == t))
-        t = u
-    T = bd.T[t]
-    return T[(col + 2) % 3], T[(col + 1) % 3]
+    """(left, right) samples of gap links ``k`` crossed out of ``from_cluster``
+    (arrays or scalars)."""
+    k = np.asarray(k)
+    out_of_x = bd.links[k, 0] == from_cluster
+    sides = np.where(out_of_x[..., None], bd.link_sides_x[k], bd.link_sides_y[k])
+    return sides[..., 0], sides[..., 1]
 
 
 def build_graph(bd):
@@ -78,7 +76,8 @@ def build_graph(bd):
     edges = []
     for start, end, path, k_first, k_last in chains:
         edges.append(_make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices))
-    return _prune(bd, vertices, edges)
+    vertices, edges = _prune(bd, vertices, edges)
+    return _merge_close(bd, vertices, edges)
 
 
 def _make_vertex(bd, cluster, centre, degree, finite, links):
@@ -115,7 +114,7 @@ def _make_vertex(bd, cluster, centre, degree, finite, links):
     # junction: Gauss–Newton on d_i(c) = r over its distinct contacts
     hint = []
     for k in links:
-        hint.extend(_link_sides(bd, k, cluster))
+        hint.extend(int(x) for x in _link_sides(bd, k, cluster))
     hint = np.unique(np.concatenate([np.asarray(hint, dtype=np.int64), samples]))
     c = np.asarray(centre, float)
     foot, _, _, dist, _ = bd.project(np.repeat(c[None], len(hint), axis=0), hint)
@@ -124,7 +123,7 @@ def _make_vertex(bd, cluster, centre, degree, finite, links):
     for i in np.argsort(dist):
         if dist[i] > r0 * 1.5 + 1e-9 * bd.diag:
             continue
-        if all(np.linalg.norm(foot[i] - foot[j]) > bd.opt.merge_tolerance * 10 * r0 for j in keep):
+        if all(np.linalg.norm(foot[i] - foot[j]) > 1e-6 * r0 for j in keep):
             keep.append(i)
     hint = hint[keep]
     r = float(np.mean(dist[keep])) if keep else r0
@@ -201,16 +200,13 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
     closed = start < 0
     n = len(path)
     if n:
-        clusters = np.array([p[0] for p in path])
-        left = np.zeros((n, 2), dtype=np.int64)
-        right = np.zeros((n, 2), dtype=np.int64)
-        for i, (cl, k_in, k_out) in enumerate(path):
-            # the in-link is traversed into cl: its sides seen from the previous cluster
-            prev = links_other(bd, k_in, cl)
-            l_in, r_in = _link_sides(bd, k_in, prev)
-            l_out, r_out = _link_sides(bd, k_out, cl)
-            left[i] = (l_in, l_out)
-            right[i] = (r_in, r_out)
+        route = np.asarray(path, dtype=np.int64)
+        clusters, k_in, k_out = route[:, 0], route[:, 1], route[:, 2]
+        prev = links_other(bd, k_in, clusters)
+        l_in, r_in = _link_sides(bd, k_in, prev)
+        l_out, r_out = _link_sides(bd, k_out, clusters)
+        left = np.column_stack([l_in, l_out])
+        right = np.column_stack([r_in, r_out])
         c, radius, angle, fl, fr = _refine(bd, mean_c[clusters], left, right)
     else:
         c = np.zeros((0, 2))
@@ -223,7 +219,7 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
             v = vertices[vid[vcluster]]
             from_cluster = vcluster if where == "start" else links_other(bd, k, vcluster)
             l, r = _link_sides(bd, k, from_cluster)
-            p, rr, aa, fl_v, fr_v = _vertex_end(bd, v, l, r)
+            p, rr, aa, fl_v, fr_v = _vertex_end(bd, v, int(l), int(r))
             if where == "start":
                 pts.insert(0, p[None]); rad.insert(0, [rr]); ang.insert(0, [aa])
                 lefts.insert(0, fl_v); rights.insert(0, fr_v)
@@ -243,8 +239,9 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
 
 
 def links_other(bd, k, cluster):
-    x, y = bd.links[k]
-    return y if x == cluster else x
+    """The cluster at the other end of links ``k`` from ``cluster``."""
+    x, y = bd.links[k, 0], bd.links[k, 1]
+    return np.where(x == cluster, y, x)
 
 
 def _refine(bd, c, left, right):
@@ -303,3 +300,53 @@ def _renumber(e, remap):
     import dataclasses
 
     return dataclasses.replace(e, start=remap[e.start], end=remap[e.end])
+
+
+def _merge_close(bd, vertices, edges):
+    """Merge junctions joined by an edge shorter than ``merge_tolerance`` × r_m:
+    one vertex touching four or more entities (a square's or a regular
+    polygon's centre) comes out of the triangulation as several junctions
+    that refine onto the same point."""
+    parent = list(range(len(vertices)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    short = set()
+    for k, e in enumerate(edges):
+        if e.closed or e.start == e.end:
+            continue
+        vs, ve = vertices[e.start], vertices[e.end]
+        if vs.kind != VertexKind.JUNCTION or ve.kind != VertexKind.JUNCTION:
+            continue
+        if e.length <= bd.opt.merge_tolerance * max(vs.radius, ve.radius) + 1e-12 * bd.diag:
+            short.add(k)
+            parent[find(e.start)] = find(e.end)
+    if not short:
+        return vertices, edges
+    groups = {}
+    for i in range(len(vertices)):
+        groups.setdefault(find(i), []).append(i)
+    new_vertices, remap = [], {}
+    for members in groups.values():
+        for i in members:
+            remap[i] = len(new_vertices)
+        if len(members) == 1:
+            new_vertices.append(vertices[members[0]])
+            continue
+        vs = [vertices[i] for i in members]
+        points = np.concatenate([v.contacts.points for v in vs])
+        _, first = np.unique(np.round(points / (1e-9 * bd.diag)), axis=0, return_index=True)
+        first = np.sort(first)
+        cont = Contacts(points[first], np.concatenate([v.contacts.curve for v in vs])[first],
+                        np.concatenate([v.contacts.param for v in vs])[first],
+                        np.concatenate([v.contacts.corner for v in vs])[first])
+        centre = np.mean([v.position for v in vs], axis=0)
+        rel = cont.points - centre
+        new_vertices.append(MedialVertex(centre, float(np.mean([v.radius for v in vs])), VertexKind.JUNCTION,
+                                         _max_gap_complement(np.arctan2(rel[:, 1], rel[:, 0])), cont))
+    new_edges = [e if e.closed else _renumber(e, remap) for k, e in enumerate(edges) if k not in short]
+    return new_vertices, new_edges

@@ -17,7 +17,7 @@ from ..errors import MedialAxisError
 from ..options import TriangulationBackend
 from .boundary import Boundary
 
-__all__ = ["Triangulation", "triangulate"]
+__all__ = ["Triangulation", "triangulate", "delaunay_simplices"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -41,7 +41,7 @@ class Triangulation:
     neighbours: np.ndarray
 
 
-def _raw(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend) -> np.ndarray:
+def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend) -> np.ndarray:
     if backend is TriangulationBackend.TRIANGLE:
         try:
             import triangle
@@ -54,10 +54,25 @@ def _raw(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend
         return np.asarray(out["triangles"], dtype=np.int64)
     from scipy.spatial import Delaunay
 
+    # Regularly spaced samples are full of co-circular quadruples and
+    # collinear runs, on which Qhull's exact mode is slow (minutes at 1e5
+    # points) and drops facets. A deterministic jitter of 1e-9 of the size
+    # breaks the ties (the triangles are then Delaunay for points within
+    # 1e-9 of ours, and the geometry is computed on the exact points), and
+    # four far-away points keep every sample off the convex hull, so no
+    # sliver of collinear samples can be a Delaunay triangle.
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    size = float(np.max(hi - lo)) or 1.0
+    rng = np.random.default_rng(12345)
+    jittered = points + rng.uniform(-1e-9, 1e-9, points.shape) * size
+    mid = 0.5 * (lo + hi)
+    far = mid + 10.0 * size * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
     try:
-        return np.asarray(Delaunay(points).simplices, dtype=np.int64)
+        tri = Delaunay(np.concatenate([jittered, far]), qhull_options="Qbb Qc Qz")
     except Exception as exc:  # Qhull errors (degenerate input)
         raise MedialAxisError(f"Delaunay triangulation failed: {exc}") from exc
+    simplices = np.asarray(tri.simplices, dtype=np.int64)
+    return simplices[np.all(simplices < len(points), axis=1)]
 
 
 def _edge_keys(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
@@ -72,7 +87,7 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         n = len(boundary.points)
         seg_a = np.arange(n)
         seg_b = boundary.next_sample
-        tris = _raw(boundary.points, np.column_stack([seg_a, seg_b]), backend)
+        tris = delaunay_simplices(boundary.points, np.column_stack([seg_a, seg_b]), backend)
         # orient counter-clockwise
         p = boundary.points
         e1 = p[tris[:, 1]] - p[tris[:, 0]]

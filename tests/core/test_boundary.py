@@ -59,6 +59,7 @@ def test_thin_slot_gets_enough_samples(strict):
     assert seg[near[near < len(seg)]].max() <= strict.feature_fraction * 0.5 * 5.0 * 1.05
 
 
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")
 def test_bad_polygons():
     with pytest.raises(InvalidFaceError, match="not simple"):
         Boundary.from_polygon(shapely.Polygon([(0, 0), (10, 10), (10, 0), (0, 10)]))
