@@ -14,17 +14,22 @@ from .core.boundary import Boundary, Corners, Frame
 from .core.geometry import Arc, Curve, EllipticArc, Line, Nurbs
 from .core.medial import Contacts, MedialAxis, MedialEdge, MedialVertex, VertexKind
 from .core.medial import medial_axis as _medial_axis
+from .core.singularities import FlowField, Host, SingularityError, Singularities, locate_singularities
 from .errors import (InvalidFaceError, MedialAxisError, MedialCadError, ReadError,
                      UnsupportedInputError, WriteError)
 from .options import DEFAULT_OPTIONS, Options, TriangulationBackend
 
 __version__ = "0.1.0"
 
+from .pipeline import Partition, partition  # noqa: E402  (needs as_boundary below at call time)
+
 __all__ = [
     "Boundary", "Corners", "Frame",
     "Curve", "Line", "Arc", "EllipticArc", "Nurbs",
     "MedialAxis", "MedialEdge", "MedialVertex", "Contacts", "VertexKind",
     "medial_axis", "as_boundary",
+    "Singularities", "FlowField", "Host", "SingularityError", "locate_singularities",
+    "Partition", "partition",
     "Options", "TriangulationBackend", "DEFAULT_OPTIONS",
     "MedialCadError", "InvalidFaceError", "UnsupportedInputError", "MedialAxisError",
     "ReadError", "WriteError",
@@ -32,10 +37,15 @@ __all__ = [
 
 
 def as_boundary(face, spacing: float | None = None, options: Options = DEFAULT_OPTIONS) -> Boundary:
-    """A :class:`Boundary` from a Boundary, a shapely Polygon or an OCC face
-    (``TopoDS_Face``, build123d ``Face``, cadquery ``Face``)."""
+    """A :class:`Boundary` from a Boundary, a built-in ``shapes.Shape``, a
+    shapely Polygon or an OCC face (``TopoDS_Face``, build123d ``Face``,
+    cadquery ``Face``)."""
     if isinstance(face, Boundary):
         return face
+    from .core.shapes import Shape
+
+    if isinstance(face, Shape):
+        return face.boundary(spacing=spacing, options=options)
     try:
         import shapely
 

@@ -37,8 +37,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def _demo(args) -> int:
     from .core import shapes
-    from .core.medial import medial_axis
-    from .viz.plot import plot_medial_axis
+    from .pipeline import partition
+    from .viz.plot import plot_medial_axis, plot_singularities
 
     out = args.output
     try:
@@ -46,12 +46,17 @@ def _demo(args) -> int:
     except OSError as exc:
         raise MedialCadError(f"cannot create output folder {out}: {exc.strerror or exc}") from exc
     shape = shapes.two_element_aerofoil()
-    axis = medial_axis(shape.boundary())
-    path = os.path.join(out, "medial_axis.png")
-    plot_medial_axis(axis, path, title="two-element aerofoil in a box: medial axis")
+    result = partition(shape.boundary())
+    axis, sing = result.medial_axis, result.singularities
+    paths = [os.path.join(out, "medial_axis.png"), os.path.join(out, "singularities.png")]
+    plot_medial_axis(axis, paths[0], title="two-element aerofoil in a box: medial axis")
+    plot_singularities(sing, paths[1], title="two-element aerofoil in a box: singularities")
     print(f"medial axis of the two-element aerofoil: {len(axis.vertices)} vertices, "
           f"{len(axis.edges)} edges, {len(axis.boundary)} boundary samples")
-    print(f"wrote {path}")
+    kinds = ", ".join(f"{k:+d} at ({x:.1f}, {y:.1f})" for k, (x, y) in zip(sing.types, sing.positions))
+    print(f"singularities: {kinds or 'none'} (sum {sing.index_sum}; index theorem {sing.expected_index_sum})")
+    for p in paths:
+        print(f"wrote {p}")
     return 0
 
 

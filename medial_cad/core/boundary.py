@@ -36,6 +36,7 @@ import numpy as np
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 from .geometry import Curve, Line
+from .patterns import corner_pattern
 
 __all__ = ["Boundary", "Corners", "Frame"]
 
@@ -76,12 +77,16 @@ class Corners:
     angle : (c,) float64
         Interior angle θ_c in (0, 2π): below π convex, above π concave.
     convex : (c,) bool
+    n_c : (c,) int64
+        Corner pattern: the number of quads at the corner
+        (:func:`medial_cad.core.patterns.corner_pattern`).
     """
 
     sample: np.ndarray
     position: np.ndarray
     angle: np.ndarray
     convex: np.ndarray
+    n_c: np.ndarray
 
     def __len__(self) -> int:
         return len(self.sample)
@@ -327,10 +332,14 @@ class Boundary:
         -------
         foot : (k, 2) closest points; curve : (k,) their curve; param : (k,)
         """
-        points = np.atleast_2d(np.asarray(points, dtype=float))
         samples = np.asarray(samples, dtype=np.int64)
-        curve = self.curve[samples].copy()
-        param = self._closest_on(points, curve, self.param[samples])
+        return self.closest_near(points, self.curve[samples], self.param[samples])
+
+    def closest_near(self, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Like :meth:`closest`, hinted by a curve index and parameter per query."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
+        param = self._closest_on(points, curve, np.asarray(param, dtype=float).reshape(-1))
         prev_c, next_c = self._curve_neighbours
         smooth_start = self._smooth_start
         for _ in range(3):
@@ -457,7 +466,8 @@ class Boundary:
         points = np.concatenate(pts)
         corner_samples = np.asarray(corner_samples, dtype=np.int64)
         angles = np.asarray(corner_angles, dtype=float)
-        corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi)
+        corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi,
+                          corner_pattern(angles))
         return cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
                    points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
                    param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),

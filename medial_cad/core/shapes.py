@@ -18,6 +18,7 @@ from .geometry import Arc, Curve, EllipticArc, Line, Nurbs
 __all__ = [
     "Shape", "rectangle", "l_shape", "disc", "stadium", "annulus", "ellipse",
     "regular_polygon", "naca4", "two_element_aerofoil", "plate_with_holes",
+    "dipped_rectangle", "indents", "paper_set",
 ]
 
 
@@ -156,3 +157,66 @@ def plate_with_holes(width: float = 200.0, height: float = 100.0, radius: float 
     """A rectangular plate with two circular holes on its centre line."""
     holes = tuple((Arc((cx, height / 2), radius, 0.0, -2 * math.pi),) for cx in (width / 4, 3 * width / 4))
     return Shape("plate_with_holes", _polyline([(0, 0), (width, 0), (width, height), (0, height)]), holes)
+
+
+def _dip(x0: float, y: float, tilt: float, shoulder: float, crest: float, up: bool) -> tuple:
+    """Arcs of a smooth dip starting at (x0, y) heading +x: a concave shoulder
+    (radius ``shoulder``) turning by ``tilt``, a convex crest (``crest``)
+    turning by −2 tilt, and a shoulder back to level; G1 throughout."""
+    s = 1.0 if up else -1.0
+    pieces = []
+    x, yy, heading = x0, y, 0.0
+    for radius, turn in ((shoulder, tilt), (crest, -2 * tilt), (shoulder, tilt)):
+        turn = s * turn
+        # centre on the left of the heading for a left (positive) turn
+        side = math.copysign(1.0, turn)
+        cx = x - side * radius * math.sin(heading)
+        cy = yy + side * radius * math.cos(heading)
+        start = math.atan2(yy - cy, x - cx)
+        arc = Arc((cx, cy), radius, start, turn)
+        pieces.append(arc)
+        x, yy = arc.end
+        heading += turn
+    return tuple(pieces), x
+
+
+def dipped_rectangle(tilt_deg: float = 30.0, length: float = 300.0, height: float = 100.0,
+                     shoulder: float = 55.0, crest: float = 5.0) -> Shape:
+    """A rectangle whose long sides both dip smoothly inward at mid-length,
+    reaching a maximum side tilt of ``tilt_deg``: exact arcs, tangent
+    continuous. The shoulders' radius (55) exceeds every inscribed circle's,
+    so the medial axis keeps the rectangle's topology (the paper's Fig. 4:
+    plain, squeezed = 30°, pinched = 60°) and only the medial angle changes."""
+    t = math.radians(tilt_deg)
+    half = (shoulder + crest) * math.sin(t)
+    x0 = 0.5 * length - half
+    bottom, x_end = _dip(x0, 0.0, t, shoulder, crest, up=True)
+    top, _ = _dip(x0, height, t, shoulder, crest, up=False)
+    top_rev = tuple(c.reversed() for c in reversed(top))
+    lowest = min(c.evaluate(np.linspace(0, 1, 50))[:, 1].min() for c in top)
+    highest = max(c.evaluate(np.linspace(0, 1, 50))[:, 1].max() for c in bottom)
+    if highest >= lowest or x0 <= 0:
+        raise ValueError("the dips do not fit in the rectangle")
+    outer = ((Line((0, 0), (x0, 0)),) + bottom + (Line(bottom[-1].end, (length, 0)),
+             Line((length, 0), (length, height)), Line((length, height), top[-1].end)) + top_rev
+             + (Line((x0, height), (0, height)), Line((0, height), (0, 0))))
+    name = {30.0: "squeezed_rectangle", 60.0: "pinched_rectangle"}.get(float(tilt_deg), "dipped_rectangle")
+    return Shape(name, outer)
+
+
+def indents(length: float = 200.0, height: float = 100.0, width: float = 40.0, depth: float = 25.0) -> Shape:
+    """A rectangle with two facing rectangular indents at mid-length (the
+    paper's Fig. 3): the four concave vertices pair up across the gap and
+    share inscribed circles."""
+    a, b = 0.5 * (length - width), 0.5 * (length + width)
+    return Shape("indents", _polyline([
+        (0, 0), (a, 0), (a, depth), (b, depth), (b, 0), (length, 0),
+        (length, height), (b, height), (b, height - depth), (a, height - depth), (a, height), (0, height),
+    ]))
+
+
+def paper_set() -> tuple:
+    """The paper's test faces with the usual known-answer shapes."""
+    return (rectangle(), dipped_rectangle(30.0), dipped_rectangle(60.0), indents(), two_element_aerofoil(),
+            regular_polygon(6), regular_polygon(3), stadium(), disc(), annulus(), plate_with_holes(),
+            ellipse(), l_shape())

@@ -74,7 +74,8 @@ def plot_medial_axis(axis: MedialAxis, path: str | os.PathLike | None = None, ax
             for v in vs:
                 ax.add_patch(_circle(v.position, v.radius, color))
     ax.set_aspect("equal")
-    ax.legend(loc="upper right", fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper right", fontsize=7)
     ax.set_title(title or f"medial axis: {len(axis.vertices)} vertices, {len(axis.edges)} edges")
     if path is not None:
         save(fig, path)
@@ -105,3 +106,65 @@ def save(fig, path) -> None:
         raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from exc
     finally:
         plt.close(fig)
+
+
+_FLOW_COLOURS = ("tab:blue", "tab:green", "tab:orange")
+
+
+def _crosses(ax, sing, spacing, size):
+    """The cross field sketched along medial radii (paper Fig. 10, right):
+    along each α the cross turns evenly from Ψ(R) to Ψ(R) + ρ."""
+    from matplotlib.collections import LineCollection
+
+    segs = []
+    for e, flow in zip(sing.medial_axis.edges, sing.flows):
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+        if arc[-1] <= 0:
+            continue
+        marks = np.unique(np.searchsorted(arc, np.arange(spacing / 2, arc[-1], spacing)))
+        for j in marks[marks < len(arc)]:
+            p, r_pt, l_pt = e.points[j], e.right.points[j], e.left.points[j]
+            for frac in (0.15, 0.5, 0.85):
+                # position along α: R -> p for frac < 0.5, p -> L after
+                if frac < 0.5:
+                    q = r_pt + (p - r_pt) * (frac / 0.5)
+                else:
+                    q = p + (l_pt - p) * ((frac - 0.5) / 0.5)
+                angle = flow.psi_right[j] + flow.rho[j] * frac
+                for a in (angle, angle + math.pi / 2):
+                    d = 0.5 * size * np.array([math.cos(a), math.sin(a)])
+                    segs.append([q - d, q + d])
+    if segs:
+        ax.add_collection(LineCollection(np.asarray(segs), colors="0.55", lw=0.5, zorder=2))
+
+
+def plot_singularities(sing, path=None, ax=None, title=None, crosses: bool = True):
+    """Medial axis coloured by optimum flow type, singularities (blue k < 0,
+    red k > 0, labelled with k) and the cross field along medial radii."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.lines import Line2D
+
+    fig, ax = _figure(ax)
+    axis = sing.medial_axis
+    plot_boundary(axis.boundary, ax)
+    diag = axis.boundary.diagonal
+    for e, flow in zip(axis.edges, sing.flows):
+        seg = np.stack([e.points[:-1], e.points[1:]], axis=1)
+        colours = [_FLOW_COLOURS[f] for f in np.minimum(flow.flow[:-1], flow.flow[1:])]
+        ax.add_collection(LineCollection(seg, colors=colours, lw=2.2, zorder=3))
+    if crosses:
+        _crosses(ax, sing, diag / 40, diag / 90)
+    for p, k in zip(sing.positions, sing.types):
+        colour = "tab:blue" if k < 0 else "tab:red"
+        ax.scatter([p[0]], [p[1]], s=40 + 25 * abs(k), c=colour, zorder=6, edgecolors="k", linewidths=0.5)
+        ax.annotate(f"{k:+d}", p, textcoords="offset points", xytext=(4, 4), fontsize=8, color=colour)
+    handles = [Line2D([], [], color=c, lw=2.2, label=f"flow n = {i}") for i, c in enumerate(_FLOW_COLOURS)]
+    handles += [Line2D([], [], marker="o", ls="", color="tab:blue", label="k < 0 (valence < 4)"),
+                Line2D([], [], marker="o", ls="", color="tab:red", label="k > 0 (valence > 4)")]
+    ax.legend(handles=handles, loc="upper right", fontsize=7)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_title(title or f"singularities: Σk = {sing.index_sum} (theorem: {sing.expected_index_sum})")
+    if path is not None:
+        save(fig, path)
+    return fig

@@ -1,0 +1,144 @@
+"""The boundary-aligned cross field, as one unwrapped angle along each loop.
+
+Ψ(s) is the absolute angle of the mesh's cross at arclength ``s`` of a loop
+(crosses repeat every π/2, so only Ψ mod π/2 is a direction; the unwrapped
+value carries the turning). Along smooth boundary Ψ follows the tangent; at a
+corner it turns by Bunin's corner source n_c π/2 − θ_c instead of the
+tangent's exterior angle π − θ_c, half before the corner point and half after
+it, so that at the corner itself it points along the corner's assigned cross
+(the bisector for even n_c, π/4 off it for odd n_c).
+
+Going once round a loop Ψ changes by ±2π − Σ (2 − n_c) π/2: a multiple of
+π/2, so Ψ mod π/2 is single-valued. Summing over all loops gives the index
+theorem Σ k = Σ (2 − n_c) − 4χ.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .boundary import Boundary
+from .patterns import corner_source
+
+__all__ = ["CrossAngles", "wrap_quarter"]
+
+QUARTER = math.pi / 2
+
+
+def wrap_quarter(angle) -> np.ndarray:
+    """The representative of ``angle`` mod π/2 in [−π/4, π/4)."""
+    return np.mod(np.asarray(angle, dtype=float) + QUARTER / 2, QUARTER) - QUARTER / 2
+
+
+def _wrap_pi(angle):
+    return np.mod(np.asarray(angle) + math.pi, 2 * math.pi) - math.pi
+
+
+def _angle(v):
+    return np.arctan2(v[..., 1], v[..., 0])
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class CrossAngles:
+    """Ψ at the samples of a boundary, and at any touching point.
+
+    Attributes
+    ----------
+    boundary : Boundary
+    at_sample : (n,) float64 — Ψ just after each sample (after a corner's jump)
+    loop_total : (L,) float64 — change of Ψ once round each loop
+    corner_jump : (c,) float64 — n_c π/2 − θ_c at each corner
+    """
+
+    boundary: Boundary
+    at_sample: np.ndarray
+    loop_total: np.ndarray
+    corner_jump: np.ndarray
+
+    @classmethod
+    def of(cls, boundary: Boundary) -> "CrossAngles":
+        b = boundary
+        n = len(b.points)
+        out_angle = _angle(b.tangents)
+        # incoming tangent at every sample: the outgoing one, except at the
+        # start of a curve, where it is the previous curve's end tangent
+        in_angle = out_angle.copy()
+        prev_c, _ = b._curve_neighbours
+        starts = np.nonzero(b.param == b.curve_t0[b.curve])[0]
+        for s in starts:
+            prev = b.curves[prev_c[b.curve[s]]]
+            in_angle[s] = _angle(prev.tangent(prev.t1)[0])
+        jump = corner_source(b.corners.angle, b.corners.n_c)
+        jump_at = np.zeros(n)
+        jump_at[b.corners.sample] = jump
+        nxt = b.next_sample
+        # step from sample i to next(i): smooth turning, then the jump at next(i)
+        step = _wrap_pi(in_angle[nxt] - out_angle) + jump_at[nxt]
+        # a sample that is not a corner but starts a curve: the smooth join's
+        # (sub-tolerance) tangent change counts as turning
+        smooth_join = np.zeros(n)
+        mask = np.ones(n, dtype=bool)
+        mask[b.corners.sample] = False
+        smooth_join[mask] = _wrap_pi(out_angle[mask] - in_angle[mask])
+        step = step + smooth_join[nxt]
+        at = np.zeros(n)
+        totals = np.zeros(b.n_loops)
+        for lp in range(b.n_loops):
+            a, e = b.loop_offsets[lp], b.loop_offsets[lp + 1]
+            at[a] = out_angle[a]
+            at[a + 1:e] = out_angle[a] + np.cumsum(step[a:e - 1])
+            totals[lp] = step[a:e].sum()
+        return cls(b, at, totals, jump)
+
+    def at(self, curve, param, corner) -> tuple[np.ndarray, np.ndarray]:
+        """Ψ and loop arclength at touching points.
+
+        Parameters
+        ----------
+        curve, param : (k,) — the touching point on the exact boundary
+        corner : (k,) int — its corner index, or -1
+
+        Returns
+        -------
+        psi : (k,) float64 ; s : (k,) float64 (arclength from the loop's first sample)
+        """
+        b = self.boundary
+        curve = np.asarray(curve, dtype=np.int64)
+        param = np.asarray(param, dtype=float)
+        corner = np.asarray(corner, dtype=np.int64)
+        psi = np.zeros(len(curve))
+        s = np.zeros(len(curve))
+        for ci in np.unique(curve):
+            sel = np.nonzero(curve == ci)[0]
+            samples = np.nonzero(b.curve == ci)[0]
+            order = samples[np.argsort(b.param[samples])]
+            k = np.clip(np.searchsorted(b.param[order], param[sel], side="right") - 1, 0, len(order) - 1)
+            i = order[k]
+            crv = b.curves[ci]
+            tangent = _angle(crv.tangent(param[sel]))
+            psi[sel] = self.at_sample[i] + _wrap_pi(tangent - _angle(b.tangents[i]))
+            s[sel] = b.arclength[i] + crv.length_between(b.param[i], param[sel])
+        at_corner = corner >= 0
+        if at_corner.any():
+            cs = b.corners.sample[corner[at_corner]]
+            psi[at_corner] = self.at_sample[cs] - 0.5 * self.corner_jump[corner[at_corner]]
+            s[at_corner] = b.arclength[cs]
+        return psi, s
+
+    def loop_of(self, curve) -> np.ndarray:
+        return self.boundary.curve_loop[np.asarray(curve, dtype=np.int64)]
+
+    def along(self, x: tuple, y: tuple, tol: float) -> np.ndarray:
+        """Turn of Ψ walking the boundary forward (face on the left) from x to y.
+
+        ``x`` and ``y`` are ``(psi, s, loop)`` triples of arrays on the same
+        loops; a forward distance within ``tol`` of zero is zero (no lap).
+        """
+        psi_x, s_x, loop = x
+        psi_y, s_y, _ = y
+        forward = s_y - s_x
+        lap = forward < -tol
+        return psi_y - psi_x + np.where(lap, self.loop_total[loop], 0.0)

@@ -1,0 +1,341 @@
+"""Stage 3: mesh singularities by the medial-angle flux balance (the paper's
+Algorithm 1, §3).
+
+Every analysis position on a medial edge carries the curve α made of its two
+medial radii, from the right touching point R through the medial point to
+the left touching point L. The cross field turns along α by the smallest
+rotation that takes R's cross onto L's,
+
+    ρ = wrap_{π/2}(Ψ(L) − Ψ(R))       (the flux Φ_α of eq. 4, minimised as in eq. 5),
+
+Ψ being the boundary's cross angle (:mod:`.crossfield`; at a concave vertex
+contact its assigned cross, which is the paper's θ_a, θ_b adjustment). The
+α curves cut the face into slivers between consecutive positions on an edge
+(Fig. 7) and one region round each medial vertex (Fig. 8). Going once round
+a region the cross turns by its α rotations plus the boundary's own turn
+between touching points; in a flat face that total is −k π/2 for the
+singularity of type k inside (eq. 1). So
+
+* a sliver whose ρ jumps (the optimum flow switches) holds a singularity,
+  placed at the switch point, found by bisection on the exact medial axis;
+* a vertex region holds k = −(Σ ± ρ + Σ boundary turns)/(π/2): k = +2 at a
+  regular hexagon's centre, −1 at an equilateral triangle's, −2 at a
+  semicircular end (eq. 7), −4 at a disc's centre, from one formula.
+
+Summed over the face the regions give the index theorem
+Σ k = Σ (2 − n_c) − 4χ, which strict mode asserts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+
+import numpy as np
+
+from ..errors import MedialCadError
+from .crossfield import QUARTER, CrossAngles, wrap_quarter
+from .medial import MedialAxis, MedialEdge
+
+__all__ = ["Host", "Singularities", "FlowField", "locate_singularities", "expected_index_sum",
+           "SingularityError"]
+
+
+class SingularityError(MedialCadError, RuntimeError):
+    """The flux balance did not close (strict mode)."""
+
+
+class Host(enum.IntEnum):
+    """What kind of medial element holds a singularity."""
+
+    VERTEX = 0  #: a medial vertex (``host_index`` into ``MedialAxis.vertices``)
+    EDGE = 1    #: a flow switch on a medial edge (``host_index`` into ``MedialAxis.edges``)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class FlowField:
+    """Per-edge flow data at every edge point.
+
+    Attributes
+    ----------
+    rho : (p,) float64 — cross rotation along the medial radii, in [−π/4, π/4)
+    flow : (p,) int64 — optimum mesh-flow type n (0, 1 or 2; eq. 6 with the
+        concave-vertex adjustment of Fig. 6 left)
+    psi_left, psi_right : (p,) float64 — Ψ at the touching points
+    """
+
+    rho: np.ndarray
+    flow: np.ndarray
+    psi_left: np.ndarray
+    psi_right: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Singularities:
+    """Singularity positions and types.
+
+    Attributes
+    ----------
+    positions : (n, 2) float64 — in the face's local frame
+    types : (n,) int64 — k = quads at the vertex − 4 (k = −1: valence 3)
+    host : (n,) int64 — :class:`Host`
+    host_index : (n,) int64 — the vertex or edge holding each
+    host_segment : (n,) int64 — for edge hosts, the sliver i (between edge
+        points i and i + 1); −1 for vertices
+    flows : tuple of FlowField — one per medial edge
+    index_sum, expected_index_sum : int — Σ k, and Σ_corners (2 − n_c) − 4χ
+    medial_axis : MedialAxis
+    """
+
+    positions: np.ndarray
+    types: np.ndarray
+    host: np.ndarray
+    host_index: np.ndarray
+    host_segment: np.ndarray
+    flows: tuple
+    index_sum: int
+    expected_index_sum: int
+    medial_axis: MedialAxis
+
+    def __len__(self) -> int:
+        return len(self.types)
+
+
+def expected_index_sum(boundary) -> int:
+    """The index theorem's right-hand side, Σ_corners (2 − n_c) − 4χ."""
+    return int(np.sum(2 - boundary.corners.n_c)) - 4 * boundary.euler_characteristic
+
+
+def _flow_types(axis: MedialAxis, edge: MedialEdge, cross: CrossAngles):
+    """Flow type n per point with concave-vertex radii turned onto their cross arm."""
+    def adjusted(points, side):
+        u = side.points - points
+        ang = np.arctan2(u[:, 1], u[:, 0])
+        at_corner = side.corner >= 0
+        if at_corner.any():
+            psi, _ = cross.at(side.curve[at_corner], side.param[at_corner], side.corner[at_corner])
+            ang[at_corner] = ang[at_corner] - wrap_quarter(ang[at_corner] - psi)
+        return ang
+
+    a = adjusted(edge.points, edge.left)
+    b = adjusted(edge.points, edge.right)
+    theta = np.abs(np.mod(a - b + math.pi, 2 * math.pi) - math.pi)
+    # a flare end or curvature contact (r = 0 or one touching point): the
+    # geometric medial angle is the right one
+    degenerate = np.linalg.norm(edge.left.points - edge.right.points, axis=1) <= 1e-12
+    theta = np.where(degenerate, edge.medial_angle, theta)
+    return np.clip(np.floor((math.pi - theta) / QUARTER + 0.5), 0, 2).astype(np.int64)
+
+
+def _continuous_flow(flow, rho, vertex_contact):
+    """While a touching point sits on a concave vertex its cross is fixed, so
+    the flow type may only change where ρ jumps: within each run of
+    continuous ρ, vertex-contact points take the type of the nearest point
+    touching two edges."""
+    flow = flow.copy()
+    cuts = np.nonzero(np.abs(np.diff(rho)) > QUARTER / 2)[0] + 1
+    for run in np.split(np.arange(len(rho)), cuts):
+        free = run[~vertex_contact[run]]
+        fixed = run[vertex_contact[run]]
+        if len(free) and len(fixed):
+            nearest = free[np.argmin(np.abs(fixed[:, None] - free[None, :]), axis=1)]
+            flow[fixed] = flow[nearest]
+    return flow
+
+
+def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singularities:
+    """Singularities of a face from its medial axis (see the module docstring)."""
+    b = axis.boundary
+    strict = b.options.strict if strict is None else strict
+    cross = CrossAngles.of(b)
+    tol = 1e-9 * max(b.loop_lengths.max(), 1e-300)
+    flows, states = [], []
+    pos, typ, host, hidx, hseg = [], [], [], [], []
+    total = 0.0
+    for ei, e in enumerate(axis.edges):
+        pl, sl = cross.at(e.left.curve, e.left.param, e.left.corner)
+        pr, sr = cross.at(e.right.curve, e.right.param, e.right.corner)
+        ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
+        rho = wrap_quarter(pl - pr)
+        vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
+            np.linalg.norm(e.left.points - e.right.points, axis=1) > 1e-12)
+        flow = _continuous_flow(_flow_types(axis, e, cross), rho, vertex_contact)
+        flows.append(FlowField(rho, flow, pl, pr))
+        states.append(((pl, sl, ll), (pr, sr, lr)))
+        # slivers between points i and i + 1 (Fig. 7)
+        left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
+        right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
+        turn = rho[1:] - rho[:-1] + left_turn + right_turn
+        k = -turn / QUARTER
+        total += float(np.sum(k))
+        for i in np.nonzero(np.abs(k) > 0.5)[0]:
+            pos.append(_switch_point(axis, e, i, rho, cross))
+            typ.append(int(round(k[i])))
+            host.append(Host.EDGE)
+            hidx.append(ei)
+            hseg.append(int(i))
+        if strict:
+            _check_integral(k, f"medial edge {ei}")
+    # vertex regions (Fig. 8)
+    for vi, v in enumerate(axis.vertices):
+        turn = 0.0
+        arrivals, starts = [], []
+        for ei, e in enumerate(axis.edges):
+            (left, right) = states[ei]
+            rho = flows[ei].rho
+            if e.start == vi:  # the region is behind position 0: cross α from R to L
+                turn += rho[0]
+                arrivals.append(tuple(x[0] for x in right))
+                starts.append(tuple(x[0] for x in left))
+            if e.end == vi:  # ahead of the last position: cross α from L to R
+                turn -= rho[-1]
+                arrivals.append(tuple(x[-1] for x in left))
+                starts.append(tuple(x[-1] for x in right))
+        if arrivals:
+            turn += _boundary_between(cross, arrivals, starts, tol)
+        else:  # an isolated vertex (a disc's centre): its region is all the loops it touches
+            loops = np.unique(b.curve_loop[v.contacts.curve])
+            turn += float(cross.loop_total[loops].sum())
+        k = -turn / QUARTER
+        total += k
+        if strict:
+            _check_integral(np.array([k]), f"medial vertex {vi}")
+        if abs(k) > 0.5:
+            pos.append(np.asarray(v.position, float))
+            typ.append(int(round(k)))
+            host.append(Host.VERTEX)
+            hidx.append(vi)
+            hseg.append(-1)
+    pos, typ, host, hidx, hseg = _merge_coincident(pos, typ, host, hidx, hseg, 1e-7 * b.diagonal)
+    expected = expected_index_sum(b)
+    index_sum = int(np.sum(typ)) if typ else 0
+    if strict and (index_sum != expected or abs(total - expected) > 1e-6):
+        raise SingularityError(f"index theorem fails: Σk = {index_sum} (flux total {total:.6f}) "
+                               f"but Σ(2 − n_c) − 4χ = {expected}")
+    return Singularities(np.asarray(pos, float).reshape(-1, 2), np.asarray(typ, np.int64),
+                         np.asarray(host, np.int64), np.asarray(hidx, np.int64),
+                         np.asarray(hseg, np.int64), tuple(flows), index_sum, expected, axis)
+
+
+def _merge_coincident(pos, typ, host, hidx, hseg, tol):
+    """Sum singularities at one point (a flow switch exactly at a medial vertex,
+    as at the symmetric junctions of a plate with holes, belongs to the vertex);
+    drop those that cancel."""
+    if not typ:
+        return pos, typ, host, hidx, hseg
+    groups = []
+    for i, p in enumerate(pos):
+        for g in groups:
+            if np.linalg.norm(pos[g[0]] - p) <= tol:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    out = ([], [], [], [], [])
+    for g in groups:
+        k = sum(typ[i] for i in g)
+        if k == 0:
+            continue
+        lead = min(g, key=lambda i: (host[i] != Host.VERTEX, i))  # prefer the vertex as host
+        for lst, val in zip(out, (pos[lead], k, host[lead], hidx[lead], hseg[lead])):
+            lst.append(val)
+    return out
+
+
+def _check_integral(k, where):
+    bad = np.abs(k - np.round(k)) > 1e-6
+    if bad.any():
+        raise SingularityError(f"{where}: flux residual {k[bad][0]:.6f} π/2 is not a whole number")
+
+
+def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
+    """Boundary turns from each α arrival to the next α start forward along its loop."""
+    total = 0.0
+    used = set()
+    for psi_x, s_x, loop_x in arrivals:
+        best, best_j = None, None
+        for j, (psi_y, s_y, loop_y) in enumerate(starts):
+            if loop_y != loop_x or j in used:
+                continue
+            length = cross.boundary.loop_lengths[loop_x]
+            forward = s_y - s_x
+            forward = forward + length if forward < -tol else max(forward, 0.0)
+            if best is None or forward < best:
+                best, best_j = forward, j
+        if best_j is None:
+            raise SingularityError("a medial vertex's touching points do not close up along the boundary")
+        used.add(best_j)
+        psi_y, s_y, loop_y = starts[best_j]
+        total += float(cross.along((np.array([psi_x]), np.array([s_x]), np.array([loop_x])),
+                                   (np.array([psi_y]), np.array([s_y]), np.array([loop_y])), tol)[0])
+    return total
+
+
+def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngles) -> np.ndarray:
+    """Where ρ jumps between edge points i and i + 1, by bisection on the exact axis."""
+    b = axis.boundary
+    lo, hi = 0.0, 1.0
+    p0, p1 = e.points[i], e.points[i + 1]
+    hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
+    hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
+    if np.linalg.norm(p1 - p0) <= 1e-12 * b.diagonal:
+        return p0.copy()
+    point = 0.5 * (p0 + p1)
+    for _ in range(48):
+        mid = 0.5 * (lo + hi)
+        point, rho_mid = _medial_point(b, cross, (1 - mid) * p0 + mid * p1, hint_l, hint_r)
+        if rho_mid is None:
+            break
+        if abs(rho_mid - rho[i]) < abs(rho_mid - rho[i + 1]):
+            lo = mid
+        else:
+            hi = mid
+        if (hi - lo) * np.linalg.norm(p1 - p0) < 1e-10 * b.diagonal:
+            break
+    return point
+
+
+def _medial_point(b, cross, guess, hint_l, hint_r):
+    """Newton onto the exact medial axis from ``guess``; returns (point, ρ)."""
+    c = np.asarray(guess, float)[None]
+
+    def side(hint):
+        best = None
+        for curve, param in zip(*hint):
+            foot, crv, par = b.closest_near(c, [curve], [param])
+            d = float(np.linalg.norm(foot[0] - c[0]))
+            if best is None or d < best[0]:
+                best = (d, foot[0], int(crv[0]), float(par[0]))
+        return best
+
+    for _ in range(20):
+        dl, fl, _, _ = side(hint_l)
+        dr, fr, _, _ = side(hint_r)
+        ul = (fl - c[0]) / max(dl, 1e-300)
+        ur = (fr - c[0]) / max(dr, 1e-300)
+        diff = ul - ur
+        nn = float(diff @ diff)
+        if nn < 1e-12:
+            break
+        step = (dl - dr) / nn * diff
+        c = c + step
+        if np.linalg.norm(step) < 1e-13 * b.diagonal:
+            break
+    dl, fl, cl, tl = side(hint_l)
+    dr, fr, cr, tr = side(hint_r)
+    from .medial import _curve_end_corners
+
+    starts, ends = _curve_end_corners(b)
+
+    def corner_of(curve, t):
+        span = abs(b.curve_t1[curve] - b.curve_t0[curve])
+        if abs(t - b.curve_t0[curve]) <= 1e-9 * span:
+            return starts[curve]
+        if abs(t - b.curve_t1[curve]) <= 1e-9 * span:
+            return ends[curve]
+        return -1
+
+    psi_l, _ = cross.at([cl], [tl], [corner_of(cl, tl)])
+    psi_r, _ = cross.at([cr], [tr], [corner_of(cr, tr)])
+    return c[0], float(wrap_quarter(psi_l - psi_r)[0])

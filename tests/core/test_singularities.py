@@ -1,0 +1,165 @@
+"""Singularity identification (issue 3): known answers computed from the geometry."""
+
+import math
+
+import numpy as np
+import pytest
+
+from medial_cad import Host, Options, locate_singularities, medial_axis, partition
+from medial_cad.core import shapes
+from medial_cad.core.patterns import corner_pattern, corner_source, flow_type
+
+
+def _sing(shape, options, **kw):
+    return locate_singularities(medial_axis(shape.boundary(options=options, **kw), options))
+
+
+def test_corner_pattern_ranges():
+    deg = np.radians([10, 44, 46, 60, 90, 120, 134, 136, 180, 224, 226, 270, 314, 316, 343.5, 359])
+    assert corner_pattern(deg).tolist() == [1, 1, 1, 1, 1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4]
+    # the pattern minimises |source| over 1..4
+    for a in np.radians(np.arange(46, 360, 7)):
+        best = min(range(1, 5), key=lambda n: abs(corner_source(a, n)))
+        assert corner_pattern(a) == best
+
+
+def test_flow_type_ranges():
+    deg = np.radians([180, 136, 134, 90, 46, 44, 0])
+    assert flow_type(deg).tolist() == [0, 0, 1, 1, 1, 2, 2]
+
+
+@pytest.mark.parametrize("shape", shapes.paper_set(), ids=lambda s: s.name)
+def test_index_theorem(shape, strict):
+    """Σ k = Σ_corners (2 − n_c) − 4χ, computed from the corners and holes."""
+    sing = _sing(shape, strict)
+    b = sing.medial_axis.boundary
+    expected = int(np.sum(2 - b.corners.n_c)) - 4 * (1 - b.n_holes)
+    assert sing.expected_index_sum == expected
+    assert int(sing.types.sum()) == expected
+    assert np.all(sing.types != 0)
+
+
+@pytest.mark.parametrize("shape", [shapes.rectangle(), shapes.l_shape(), shapes.annulus(),
+                                   shapes.regular_polygon(4), shapes.indents()], ids=lambda s: s.name)
+def test_no_singularities(shape, strict):
+    assert len(_sing(shape, strict)) == 0
+
+
+def test_equilateral_triangle(strict):
+    shape = shapes.regular_polygon(3, 50.0, rotation=0.2)
+    sing = _sing(shape, strict)
+    assert sing.types.tolist() == [-1]
+    vertices = np.array([c.start for c in shape.outer])
+    np.testing.assert_allclose(sing.positions[0], vertices.mean(axis=0), atol=1e-9)
+    assert sing.host[0] == Host.VERTEX
+
+
+def test_regular_hexagon(strict):
+    sing = _sing(shapes.regular_polygon(6, 50.0, rotation=0.1), strict)
+    assert sing.types.tolist() == [2]
+    np.testing.assert_allclose(sing.positions[0], [0, 0], atol=1e-9)
+    assert np.all(sing.medial_axis.boundary.corners.n_c == 1)  # 120° corners
+
+
+def test_disc(strict):
+    sing = _sing(shapes.disc(30.0, centre=(5.0, -2.0)), strict)
+    assert sing.types.sum() == -4 and len(sing) == 1
+    np.testing.assert_allclose(sing.positions[0], [5.0, -2.0], atol=1e-9)
+
+
+def test_stadium_ends(strict):
+    """Eq. 7: k = −floor(max θ_m / (π/2)) with max θ_m = π at each end."""
+    sing = _sing(shapes.stadium(100.0, 30.0), strict)
+    axis = sing.medial_axis
+    expected = [-math.floor(v.max_medial_angle / (math.pi / 2) + 1e-9) for v in axis.vertices]
+    assert expected == [-2, -2]
+    assert sorted(sing.types.tolist()) == [-2, -2]
+    np.testing.assert_allclose(sorted(sing.positions[:, 0]), [0.0, 100.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("tilt", [5.0, 15.0, 20.0])
+def test_gently_dipped_rectangle_has_no_singularity(tilt, strict):
+    assert len(_sing(shapes.dipped_rectangle(tilt), strict)) == 0
+
+
+@pytest.mark.parametrize("tilt", [30.0, 60.0])
+def test_squeezed_and_pinched_rectangles(tilt, strict):
+    shape = shapes.dipped_rectangle(tilt)
+    sing = _sing(shape, strict)
+    axis = sing.medial_axis
+    # the rectangle's medial topology: 2 junctions, 4 flares, one centre edge
+    assert len(axis.vertices) == 6 and len(axis.edges) == 5
+    assert sing.types.sum() == 0 and (sing.types > 0).sum() == (sing.types < 0).sum() >= 2
+    assert set(np.abs(sing.types)) == {1}
+    # symmetric about the waist x = 150, on the centre line
+    waist = 150.0
+    mirrored = np.column_stack([2 * waist - sing.positions[:, 0], sing.positions[:, 1]])
+    order = np.lexsort(sing.positions.T[::-1])
+    order_m = np.lexsort(mirrored.T[::-1])
+    np.testing.assert_allclose(sing.positions[order], mirrored[order_m], atol=1e-6)
+    np.testing.assert_allclose(sing.types[order], sing.types[order_m])
+    np.testing.assert_allclose(sing.positions[:, 1], 50.0, atol=1e-6)
+    # each sits at a flow switch: the medial angle there is 3π/4 (n = 0 | 1)
+    centre = [i for i, e in enumerate(axis.edges) if abs(e.points[:, 1] - 50).max() < 1e-6][0]
+    e = axis.edges[centre]
+    assert np.all(sing.host == Host.EDGE) and np.all(sing.host_index == centre)
+    for p in sing.positions:
+        theta = np.interp(p[0], e.points[:, 0], e.medial_angle) if e.points[0, 0] < e.points[-1, 0] else \
+            np.interp(p[0], e.points[::-1, 0], e.medial_angle[::-1])
+        assert theta == pytest.approx(3 * math.pi / 4, abs=2e-3)
+
+
+def test_two_element_aerofoil(strict):
+    """A box with two sharp-trailing-edge elements: Σk = 4, at the theorem's floor (four +1)."""
+    sing = _sing(shapes.two_element_aerofoil(), strict)
+    b = sing.medial_axis.boundary
+    assert sorted(b.corners.n_c.tolist()) == [1, 1, 1, 1, 4, 4]
+    assert sing.types.tolist() == [1, 1, 1, 1]
+
+
+def test_plate_with_holes(strict):
+    sing = _sing(shapes.plate_with_holes(), strict)
+    assert sing.types.tolist() == [1] * 8
+    # mirror-symmetric about both centre lines
+    pts = sing.positions
+    flipped = np.column_stack([200 - pts[:, 0], pts[:, 1]])
+    from scipy.spatial import cKDTree
+
+    assert cKDTree(pts).query(flipped)[0].max() < 1e-6
+    flipped = np.column_stack([pts[:, 0], 100 - pts[:, 1]])
+    assert cKDTree(pts).query(flipped)[0].max() < 1e-6
+
+
+@pytest.mark.parametrize("shape", [shapes.two_element_aerofoil(), shapes.dipped_rectangle(60.0),
+                                   shapes.plate_with_holes(), shapes.ellipse()], ids=lambda s: s.name)
+def test_stable_under_refinement(shape, strict):
+    coarse = _sing(shape, strict)
+    denser = strict.replace(spacing=strict.spacing / 2, max_turn=strict.max_turn / 2,
+                            feature_fraction=strict.feature_fraction / 2)
+    fine = _sing(shape, denser)
+    assert sorted(fine.types.tolist()) == sorted(coarse.types.tolist())
+    from scipy.spatial import cKDTree
+
+    dist, idx = cKDTree(coarse.positions).query(fine.positions)
+    assert np.array_equal(fine.types, coarse.types[idx])
+    # local medial radius at each singularity: distance to the boundary
+    import shapely
+
+    boundary = coarse.medial_axis.boundary.polygon.boundary
+    r = shapely.distance(shapely.points(coarse.positions[idx]), boundary)
+    assert np.all(dist < 0.01 * r)
+
+
+def test_partition_result(strict):
+    result = partition(shapes.regular_polygon(6), options=strict)
+    assert result.index_sum == result.expected_index_sum == 2
+    assert set(result.timings_ms) == {"boundary", "medial_axis", "singularities"}
+    assert result.singularities.medial_axis is result.medial_axis
+
+
+def test_flow_fields_cover_every_edge_point(strict):
+    sing = _sing(shapes.l_shape(), strict)
+    for e, f in zip(sing.medial_axis.edges, sing.flows):
+        assert len(f.rho) == len(f.flow) == len(e.points)
+        assert np.all((f.rho >= -math.pi / 4 - 1e-12) & (f.rho < math.pi / 4 + 1e-12))
+        assert set(np.unique(f.flow)) <= {0, 1, 2}
