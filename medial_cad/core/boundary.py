@@ -364,6 +364,24 @@ class Boundary:
             param[idx] = t_new[better]
         return self._evaluate(curve, param), curve, param
 
+    def locate(self, curve, param) -> tuple[np.ndarray, np.ndarray]:
+        """For points given by curve and parameter: the sample at or before
+        each on its curve (k,), and the exact arclength from the loop's first
+        sample (k,)."""
+        curve = np.asarray(curve, dtype=np.int64)
+        param = np.asarray(param, dtype=float)
+        sample = np.zeros(len(curve), dtype=np.int64)
+        s = np.zeros(len(curve))
+        for ci in np.unique(curve):
+            sel = np.nonzero(curve == ci)[0]
+            members = np.nonzero(self.curve == ci)[0]
+            order = members[np.argsort(self.param[members])]
+            k = np.clip(np.searchsorted(self.param[order], param[sel], side="right") - 1, 0, len(order) - 1)
+            i = order[k]
+            sample[sel] = i
+            s[sel] = self.arclength[i] + self.curves[ci].length_between(self.param[i], param[sel])
+        return sample, s
+
     def _closest_on(self, points, curve, hint) -> np.ndarray:
         param = np.zeros(len(points))
         for ci in np.unique(curve):

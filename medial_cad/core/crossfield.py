@@ -109,18 +109,12 @@ class CrossAngles:
         curve = np.asarray(curve, dtype=np.int64)
         param = np.asarray(param, dtype=float)
         corner = np.asarray(corner, dtype=np.int64)
+        i, s = b.locate(curve, param)
         psi = np.zeros(len(curve))
-        s = np.zeros(len(curve))
         for ci in np.unique(curve):
             sel = np.nonzero(curve == ci)[0]
-            samples = np.nonzero(b.curve == ci)[0]
-            order = samples[np.argsort(b.param[samples])]
-            k = np.clip(np.searchsorted(b.param[order], param[sel], side="right") - 1, 0, len(order) - 1)
-            i = order[k]
-            crv = b.curves[ci]
-            tangent = _angle(crv.tangent(param[sel]))
-            psi[sel] = self.at_sample[i] + _wrap_pi(tangent - _angle(b.tangents[i]))
-            s[sel] = b.arclength[i] + crv.length_between(b.param[i], param[sel])
+            tangent = _angle(b.curves[ci].tangent(param[sel]))
+            psi[sel] = self.at_sample[i[sel]] + _wrap_pi(tangent - _angle(b.tangents[i[sel]]))
         at_corner = corner >= 0
         if at_corner.any():
             cs = b.corners.sample[corner[at_corner]]

@@ -223,6 +223,18 @@ class _Builder:
         T = tri.triangles
         self.T = T
         self.centre, self.R = _circumcircles(self.b.points[T])
+        # a triangle of (nearly) collinear samples has no finite circle; it
+        # can only be a sliver along a boundary that the jittered
+        # triangulation kept: give it the circle of its longest edge
+        flat = ~np.isfinite(self.R) | (self.R > 1e3 * self.b.diagonal)
+        if flat.any():
+            p = self.b.points[T[flat]]
+            lengths = np.linalg.norm(p - np.roll(p, -1, axis=1), axis=2)
+            j = np.argmax(lengths, axis=1)
+            a = p[np.arange(len(j)), j]
+            c = p[np.arange(len(j)), (j + 1) % 3]
+            self.centre[flat] = 0.5 * (a + c)
+            self.R[flat] = 0.5 * lengths[np.arange(len(j)), j]
         ea = T[:, [1, 2, 0]]
         eb = T[:, [2, 0, 1]]
         nxt = self.b.next_sample

@@ -208,6 +208,13 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
         left = np.column_stack([l_in, l_out])
         right = np.column_stack([r_in, r_out])
         c, radius, angle, fl, fr = _refine(bd, mean_c[clusters], left, right)
+        # near a sharp tip a circumcentre can fall outside the face and both
+        # touching points clamp onto the tip: not a medial point, drop it
+        good = np.linalg.norm(fl[0] - fr[0], axis=1) > 1e-3 * radius + 1e-12 * bd.diag
+        if not good.all():
+            c, radius, angle = c[good], radius[good], angle[good]
+            fl = tuple(x[good] for x in fl)
+            fr = tuple(x[good] for x in fr)
     else:
         c = np.zeros((0, 2))
         radius = angle = np.zeros(0)
@@ -230,12 +237,58 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
         pts.append(c[:1]); rad.append(radius[:1]); ang.append(angle[:1])
         lefts.append(tuple(x[:1] for x in fl)); rights.append(tuple(x[:1] for x in fr))
     cat = lambda parts, i: np.concatenate([np.asarray(p[i]) for p in parts])  # noqa: E731
+    fl_all = tuple(cat(lefts, i) for i in range(3))
+    fr_all = tuple(cat(rights, i) for i in range(3))
+    keep = _monotone(bd.b, fl_all, fr_all, ends_fixed=not closed)
+    if not keep.all():
+        pts, rad, ang = [np.concatenate(pts)[keep]], [np.concatenate([np.asarray(r, float) for r in rad])[keep]], \
+            [np.concatenate([np.asarray(a, float) for a in ang])[keep]]
+        lefts, rights = [tuple(x[keep] for x in fl_all)], [tuple(x[keep] for x in fr_all)]
     return MedialEdge(
         start=-1 if closed else vid[start], end=-1 if closed else vid[end],
         points=np.concatenate(pts), radius=np.concatenate([np.asarray(r, float) for r in rad]),
         medial_angle=np.concatenate([np.asarray(a, float) for a in ang]),
         left=bd.contacts(cat(lefts, 0), cat(lefts, 1).astype(np.int64), cat(lefts, 2)),
         right=bd.contacts(cat(rights, 0), cat(rights, 1).astype(np.int64), cat(rights, 2)))
+
+
+def _monotone(b, fl, fr, ends_fixed: bool) -> np.ndarray:
+    """Keep points whose touching points advance consistently: going along an
+    edge, right contacts move forward along the boundary and left contacts
+    backward. A circumcentre that refines onto another part of the axis (near
+    a junction or a tiny feature) breaks this and is dropped; checked from
+    both ends, which are kept."""
+    _, sl = b.locate(fl[1], fl[2])
+    _, sr = b.locate(fr[1], fr[2])
+    ll, lr = b.curve_loop[fl[1]], b.curve_loop[fr[1]]
+    n = len(sl)
+    tol = 1e-12 * b.diagonal
+
+    def ordered(i, j):  # may point j follow point i?
+        if ll[i] != ll[j] or lr[i] != lr[j]:
+            return False
+        len_l, len_r = b.loop_lengths[ll[i]], b.loop_lengths[lr[i]]
+        back_l = np.mod(sl[i] - sl[j] + tol, len_l) - tol
+        fwd_r = np.mod(sr[j] - sr[i] + tol, len_r) - tol
+        return back_l <= len_l / 2 and fwd_r <= len_r / 2
+
+    keep = np.ones(n, dtype=bool)
+    if n < 3:
+        return keep
+    last = 0
+    for i in range(1, n - 1 if ends_fixed else n):
+        if ordered(last, i):
+            last = i
+        else:
+            keep[i] = False
+    if ends_fixed:
+        nxt = n - 1
+        for i in range(n - 2, 0, -1):
+            if keep[i] and ordered(i, nxt):
+                nxt = i
+            else:
+                keep[i] = False
+    return keep
 
 
 def links_other(bd, k, cluster):

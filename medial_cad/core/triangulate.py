@@ -61,10 +61,9 @@ def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: Triang
     # 1e-9 of ours, and the geometry is computed on the exact points), and
     # four far-away points keep every sample off the convex hull, so no
     # sliver of collinear samples can be a Delaunay triangle.
+    jittered = _jittered(points)
     lo, hi = points.min(axis=0), points.max(axis=0)
     size = float(np.max(hi - lo)) or 1.0
-    rng = np.random.default_rng(12345)
-    jittered = points + rng.uniform(-1e-9, 1e-9, points.shape) * size
     mid = 0.5 * (lo + hi)
     far = mid + 10.0 * size * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
     try:
@@ -73,6 +72,13 @@ def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: Triang
         raise MedialAxisError(f"Delaunay triangulation failed: {exc}") from exc
     simplices = np.asarray(tri.simplices, dtype=np.int64)
     return simplices[np.all(simplices < len(points), axis=1)]
+
+
+def _jittered(points: np.ndarray) -> np.ndarray:
+    """The points Qhull triangulates: ours moved by a deterministic 1e-9 of the size."""
+    size = float(np.max(points.max(axis=0) - points.min(axis=0))) or 1.0
+    rng = np.random.default_rng(12345)
+    return points + rng.uniform(-1e-9, 1e-9, points.shape) * size
 
 
 def _edge_keys(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
@@ -88,13 +94,13 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         seg_a = np.arange(n)
         seg_b = boundary.next_sample
         tris = delaunay_simplices(boundary.points, np.column_stack([seg_a, seg_b]), backend)
-        # orient counter-clockwise
-        p = boundary.points
+        # orient counter-clockwise in the coordinates the triangulator saw, so
+        # that nearly collinear triples keep a consistent orientation
+        p = _jittered(boundary.points) if backend is TriangulationBackend.SCIPY else boundary.points
         e1 = p[tris[:, 1]] - p[tris[:, 0]]
         e2 = p[tris[:, 2]] - p[tris[:, 0]]
         area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
         tris = np.where((area2 < 0)[:, None], tris[:, [0, 2, 1]], tris)
-        tris = tris[np.abs(area2) > 0]
         edge_a = tris[:, [1, 2, 0]].ravel()  # edge j runs from vertex j+1 to j+2 (opposite j)
         edge_b = tris[:, [2, 0, 1]].ravel()
         keys = _edge_keys(edge_a, edge_b, n)
