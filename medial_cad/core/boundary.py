@@ -286,16 +286,7 @@ class Boundary:
     @functools.cached_property
     def area(self) -> float:
         """Area of the face (exact curves, Green's theorem by Gauss quadrature)."""
-        total = 0.0
-        for c in self.curves:
-            grid = np.linspace(c.t0, c.t1, 65)
-            a, b = grid[:-1], grid[1:]
-            half, mid = 0.5 * (b - a), 0.5 * (a + b)
-            t = (mid[:, None] + half[:, None] * np.polynomial.legendre.leggauss(8)[0]).ravel()
-            p, d = c.evaluate(t), c.derivative(t)
-            integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), 8)
-            total += 0.5 * float(np.sum(half * (integrand @ np.polynomial.legendre.leggauss(8)[1])))
-        return total
+        return float(sum(c.green(c.t0, c.t1) for c in self.curves))
 
     @functools.cached_property
     def is_corner(self) -> np.ndarray:

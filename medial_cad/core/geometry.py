@@ -74,6 +74,17 @@ class Curve:
         speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
         return half * (speed @ _GAUSS_W)
 
+    def green(self, ta: float, tb: float, pieces: int = 64) -> float:
+        """½ ∫ (x dy − y dx) from ``ta`` to ``tb``: this piece's share of the
+        area of any closed loop through it (Green's theorem, Gauss–Legendre)."""
+        grid = np.linspace(ta, tb, pieces + 1)
+        a, b = grid[:-1], grid[1:]
+        half, mid = 0.5 * (b - a), 0.5 * (a + b)
+        t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
+        p, d = self.evaluate(t), self.derivative(t)
+        integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), len(_GAUSS_X))
+        return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
+
     @property
     def length(self) -> float:
         grid = np.linspace(self.t0, self.t1, 33)

@@ -264,27 +264,26 @@ def _monotone(b, fl, fr, ends_fixed: bool) -> np.ndarray:
     n = len(sl)
     tol = 1e-12 * b.diagonal
 
-    def ordered(i, j):  # may point j follow point i?
-        if ll[i] != ll[j] or lr[i] != lr[j]:
-            return False
+    def ordered(i, j):  # may points j follow points i? (vectorised)
         len_l, len_r = b.loop_lengths[ll[i]], b.loop_lengths[lr[i]]
         back_l = np.mod(sl[i] - sl[j] + tol, len_l) - tol
         fwd_r = np.mod(sr[j] - sr[i] + tol, len_r) - tol
-        return back_l <= len_l / 2 and fwd_r <= len_r / 2
+        return (ll[i] == ll[j]) & (lr[i] == lr[j]) & (back_l <= len_l / 2) & (fwd_r <= len_r / 2)
 
     keep = np.ones(n, dtype=bool)
-    if n < 3:
-        return keep
+    idx = np.arange(n)
+    if n < 3 or ordered(idx[:-1], idx[1:]).all():
+        return keep  # the usual case: every step advances
     last = 0
     for i in range(1, n - 1 if ends_fixed else n):
-        if ordered(last, i):
+        if ordered(np.array([last]), np.array([i]))[0]:
             last = i
         else:
             keep[i] = False
     if ends_fixed:
         nxt = n - 1
         for i in range(n - 2, 0, -1):
-            if keep[i] and ordered(i, nxt):
+            if keep[i] and ordered(np.array([i]), np.array([nxt]))[0]:
                 nxt = i
             else:
                 keep[i] = False

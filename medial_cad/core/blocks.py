@@ -1,0 +1,334 @@
+"""Blocks: the faces of the planar graph made by the boundary and a set of
+splits (groundwork of stage 4, the decomposition).
+
+A :class:`Split` is a polyline inside the face whose two ends lie exactly on
+the boundary (given by curve and parameter) and whose inner points are
+medial points; splits may share inner points (spokes of one medial vertex)
+but must not cross. :func:`blocks_from_splits` traces the faces of the
+graph with the face on the left of every half-edge, so every block's
+boundary is made of pieces of the exact boundary curves and of split
+segments, and the blocks tile the face exactly: each split segment is
+walked once in each direction, each boundary piece once.
+
+Each :class:`Block` carries its corners (every node or boundary corner on its
+boundary with the interior angle there and the number of quads
+n = round(angle / (π/2)) it takes, as for boundary corners), its logical
+side count m (corners with n = 1), its area by Green's theorem on the exact
+pieces, its holes (a block with a hole is not a topological disc) and the
+singularities inside.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..errors import MedialCadError
+from .boundary import Boundary
+from .patterns import corner_pattern
+
+__all__ = ["Split", "Piece", "Block", "blocks_from_splits", "DecompositionError"]
+
+
+class DecompositionError(MedialCadError, RuntimeError):
+    """Splits that do not make a valid planar subdivision of the face."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Split:
+    """A polyline from boundary point to boundary point (or to an inner point
+    of another split).
+
+    Attributes
+    ----------
+    points : (k, 2) float64 — k >= 2
+    start, end : (curve, param) of an end on the exact boundary, or None for
+        an end at an inner point of another split
+    kind : str — why it was made (``"concave"``, ``"singularity"``, ...)
+    """
+
+    points: np.ndarray
+    start: tuple
+    end: tuple
+    kind: str = "split"
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Piece:
+    """One piece of a block's boundary, walked with the block on its left.
+
+    ``intervals`` lists ``(curve, t_from, t_to)`` for a piece of the face's
+    boundary (empty for a split segment); ``points`` samples the piece.
+    """
+
+    points: np.ndarray
+    intervals: tuple = ()
+    split: int = -1
+
+    @property
+    def on_boundary(self) -> bool:
+        return self.split < 0
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Block:
+    """One block of a decomposition.
+
+    Attributes
+    ----------
+    pieces : tuple of Piece — the outer cycle, counter-clockwise
+    holes : tuple of tuple of Piece — inner cycles (a disc has none)
+    corner_points : (c, 2) ; corner_angles : (c,) ; corner_quads : (c,) int
+        Every vertex of the outer cycle where the direction changes, with the
+        block's interior angle and its quad count n; the logical corners
+        are those with n = 1.
+    area : float — exact (Green's theorem on the pieces)
+    polygon : shapely Polygon — the sampled block, for tests and plots
+    singularities : (s,) int — indices into ``Singularities`` inside
+    """
+
+    pieces: tuple
+    holes: tuple
+    corner_points: np.ndarray
+    corner_angles: np.ndarray
+    corner_quads: np.ndarray
+    area: float
+    polygon: object
+    singularities: np.ndarray
+
+    @property
+    def sides(self) -> int:
+        """m: the number of logical (n = 1) corners."""
+        return int(np.sum(self.corner_quads == 1))
+
+    @property
+    def is_disc(self) -> bool:
+        return not self.holes
+
+    @property
+    def logically_convex(self) -> bool:
+        return bool(np.all(self.corner_quads <= 2))
+
+
+def _normalise(b: Boundary, curve: int, param: float) -> tuple:
+    """A boundary point as (curve, param) with param < t1 (the end of a curve
+    is the start of the next)."""
+    curve = int(curve)
+    if param >= b.curve_t1[curve] - 1e-14 * (b.curve_t1[curve] - b.curve_t0[curve]):
+        _, nxt = b._curve_neighbours
+        return int(nxt[curve]), float(b.curve_t0[nxt[curve]])
+    return curve, float(max(param, b.curve_t0[curve]))
+
+
+def _angle(v) -> float:
+    return math.atan2(v[1], v[0])
+
+
+class _Graph:
+    def __init__(self, boundary: Boundary, splits):
+        self.b = boundary
+        self.splits = splits
+        self.tol = 1e-9 * boundary.diagonal
+        self.node_xy = []
+        self.node_key = {}
+        self.boundary_nodes = {}  # node -> (curve, param, loop, s)
+        self.out = {}  # node -> list of half-edge ids
+        self.half = []  # (u, v, depart_dir, arrive_dir, piece)
+        self._build()
+
+    def _node(self, xy, on_boundary=None):
+        if on_boundary is not None:
+            key = ("b", on_boundary[0], round(on_boundary[1], 12))
+        else:
+            key = ("p", round(xy[0] / self.tol), round(xy[1] / self.tol))
+        if key not in self.node_key:
+            self.node_key[key] = len(self.node_xy)
+            self.node_xy.append(np.asarray(xy, float))
+            if on_boundary is not None:
+                _, s = self.b.locate([on_boundary[0]], [on_boundary[1]])
+                self.boundary_nodes[self.node_key[key]] = (on_boundary[0], on_boundary[1],
+                                                           int(self.b.curve_loop[on_boundary[0]]), float(s[0]))
+        return self.node_key[key]
+
+    def _add(self, u, v, depart, arrive, piece):
+        self.half.append((u, v, np.asarray(depart, float), np.asarray(arrive, float), piece))
+        self.out.setdefault(u, []).append(len(self.half) - 1)
+
+    def _build(self):
+        b = self.b
+        for si, sp in enumerate(self.splits):
+            pts = np.asarray(sp.points, float)
+            nodes = []
+            for k, end in ((0, sp.start), (-1, sp.end)):
+                if end is None:  # ends on another split's inner point
+                    nodes.append(self._node(pts[k]))
+                else:
+                    c, t = _normalise(b, *end)
+                    nodes.append(self._node(b.curves[c].evaluate(t)[0], (c, t)))
+            nodes[1:1] = [self._node(p) for p in pts[1:-1]]
+            for u, v in zip(nodes[:-1], nodes[1:]):
+                pu, pv = self.node_xy[u], self.node_xy[v]
+                d = pv - pu
+                if np.hypot(*d) <= self.tol:
+                    raise DecompositionError(f"split {si} has a zero-length segment")
+                d = d / np.hypot(*d)
+                seg = np.array([pu, pv])
+                self._add(u, v, d, d, Piece(seg, (), si))
+                self._add(v, u, -d, -d, Piece(seg[::-1], (), si))
+        # boundary pieces between consecutive nodes of each loop
+        self.free_loops = []
+        for lp in range(b.n_loops):
+            nodes = sorted((s, n) for n, (c, t, loop, s) in self.boundary_nodes.items() if loop == lp)
+            if not nodes:
+                self.free_loops.append(lp)
+                continue
+            for k, (s_a, a) in enumerate(nodes):
+                s_b, nb = nodes[(k + 1) % len(nodes)]
+                intervals = self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
+                                            full=len(nodes) == 1)
+                pts = np.concatenate([b.curves[c].evaluate(np.linspace(t0, t1, 24)) for c, t0, t1 in intervals])
+                c0, t0, _ = intervals[0]
+                c1, _, t1 = intervals[-1]
+                self._add(a, nb, b.curves[c0].tangent(t0)[0], b.curves[c1].tangent(t1)[0],
+                          Piece(pts, tuple(intervals)))
+
+    def _intervals(self, start, end, full=False):
+        b = self.b
+        _, nxt = b._curve_neighbours
+        (ca, pa), (cb, pb) = start, end
+        if ca == cb and pb > pa and not full:
+            return [(ca, pa, pb)]
+        out = [(ca, pa, float(b.curve_t1[ca]))]
+        c = int(nxt[ca])
+        while c != cb:
+            out.append((c, float(b.curve_t0[c]), float(b.curve_t1[c])))
+            c = int(nxt[c])
+        if pb > b.curve_t0[cb] or (full and cb == ca):
+            out.append((cb, float(b.curve_t0[cb]), pb))
+        return [iv for iv in out if iv[2] > iv[1]]
+
+    def trace(self):
+        used = np.zeros(len(self.half), dtype=bool)
+        cycles = []
+        for h0 in range(len(self.half)):
+            if used[h0]:
+                continue
+            cycle, h = [], h0
+            for _ in range(len(self.half) + 1):
+                used[h] = True
+                cycle.append(h)
+                u, v, _, arrive, _ = self.half[h]
+                back = _angle(-arrive)
+                best, best_rot = None, None
+                for o in self.out.get(v, []):
+                    if self.half[o][1] == u and self.half[o][4].split == self.half[h][4].split >= 0 and \
+                            len(self.out[v]) > 1:
+                        continue  # the twin: only to leave a dead end
+                    rot = (back - _angle(self.half[o][2])) % (2 * math.pi)
+                    rot = rot if rot > 1e-12 else 2 * math.pi
+                    if best_rot is None or rot < best_rot:
+                        best, best_rot = o, rot
+                if best is None:
+                    raise DecompositionError("a split ends inside the face")
+                h = best
+                if h == h0:
+                    break
+            else:
+                raise DecompositionError("could not close a block boundary")
+            cycles.append(cycle)
+        return cycles
+
+
+def _cycle_area(pieces) -> float:
+    total = 0.0
+    for pc in pieces:
+        if pc.on_boundary:
+            continue
+        (x0, y0), (x1, y1) = pc.points[0], pc.points[-1]
+        total += 0.5 * (x0 * y1 - x1 * y0)
+    return total
+
+
+def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quads=None) -> tuple:
+    """The blocks a set of splits cuts the face into (see the module docstring).
+
+    ``node_quads`` maps inner points ``(x, y)`` to the number of quads each
+    incident block takes there, where the geometry alone cannot say: at a
+    valence-3 node of an O-grid the angles are 90°, 135°, 135° and every
+    block takes one quad. Elsewhere n = round(angle / (π/2)).
+    """
+    import shapely
+
+    graph = _Graph(boundary, list(splits))
+    cycles = graph.trace()
+    b = boundary
+    loops = []
+    for cycle in cycles:
+        pieces = tuple(graph.half[h][4] for h in cycle)
+        area = _cycle_area(pieces) + sum(b.curves[c].green(t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
+        loops.append((cycle, pieces, area))
+    for lp in graph.free_loops:  # a loop no split touches: one cycle of its own
+        members = np.nonzero(b.curve_loop == lp)[0]
+        pieces = tuple(Piece(b.curves[c].evaluate(np.linspace(b.curve_t0[c], b.curve_t1[c], 48)),
+                             ((int(c), float(b.curve_t0[c]), float(b.curve_t1[c])),)) for c in members)
+        loops.append((None, pieces, sum(b.curves[c].green(b.curve_t0[c], b.curve_t1[c]) for c in members)))
+    outer = [x for x in loops if x[2] > 0]
+    inner = [x for x in loops if x[2] <= 0]
+    polys = [shapely.Polygon(np.concatenate([pc.points for pc in x[1]])) for x in outer]
+    holes_of = [[] for _ in outer]
+    for x in inner:
+        probe = shapely.Point(x[1][0].points[len(x[1][0].points) // 2])
+        owners = [i for i, poly in enumerate(polys) if poly.buffer(1e-9 * b.diagonal).contains(probe)]
+        if not owners:
+            raise DecompositionError("a hole of the face lies in no block")
+        holes_of[min(owners, key=lambda i: polys[i].area)].append(x)
+    blocks = []
+    for (cycle, pieces, area), poly, holes in zip(outer, polys, holes_of):
+        pts, angles = _corners(graph, cycle, pieces, b)
+        quads = corner_pattern(angles)
+        for key, n in (node_quads or {}).items():
+            at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
+            quads[at] = n
+        ring_holes = [np.concatenate([pc.points for pc in h[1]]) for h in holes]
+        polygon = shapely.Polygon(poly.exterior.coords, ring_holes)
+        inside = np.zeros(0, dtype=np.int64)
+        if singularities is not None and len(singularities):
+            inside = np.nonzero(shapely.contains_xy(polygon, singularities.positions[:, 0],
+                                                    singularities.positions[:, 1]))[0]
+        blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
+                            float(area + sum(h[2] for h in holes)), polygon, inside))
+    # deterministic order: by the lowest-leftmost point of each block
+    keys = [tuple(np.round(min(map(tuple, np.concatenate([pc.points for pc in blk.pieces]))), 9))
+            for blk in blocks]
+    return tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
+
+
+def _corners(graph, cycle, pieces, b):
+    """Corners of a block's outer cycle: its nodes where the direction turns,
+    and the face's own corners inside its boundary pieces."""
+    pts, angles = [], []
+    if cycle is None:  # a whole loop: its corners are the face's
+        for k in range(len(b.corners)):
+            if b.curve_loop[b.curve[b.corners.sample[k]]] == b.curve_loop[pieces[0].intervals[0][0]]:
+                pts.append(b.corners.position[k])
+                angles.append(b.corners.angle[k])
+        return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
+    corner_at = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
+    for i, h in enumerate(cycle):
+        u, v, depart, arrive, piece = graph.half[h]
+        # corners inside this boundary piece (at the start of each later interval)
+        for c, t0, _ in piece.intervals[1:]:
+            k = corner_at.get((int(c), float(t0)))
+            if k is not None:
+                pts.append(b.corners.position[k])
+                angles.append(b.corners.angle[k])
+        nxt = graph.half[cycle[(i + 1) % len(cycle)]]
+        turn = math.atan2(arrive[0] * nxt[2][1] - arrive[1] * nxt[2][0], float(arrive @ nxt[2]))
+        angle = math.pi - turn
+        if angle <= 1e-9:  # a dead end walked back: a full turn
+            angle = 2 * math.pi
+        pts.append(graph.node_xy[v])
+        angles.append(angle)
+    return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
