@@ -274,16 +274,27 @@ def _monotone(b, fl, fr, ends_fixed: bool) -> np.ndarray:
     idx = np.arange(n)
     if n < 3 or ordered(idx[:-1], idx[1:]).all():
         return keep  # the usual case: every step advances
+    # some point is out of order: walk in plain Python floats
+    SL, SR, LL, LR = sl.tolist(), sr.tolist(), ll.tolist(), lr.tolist()
+    lengths = b.loop_lengths.tolist()
+
+    def ok(i, j):
+        if LL[i] != LL[j] or LR[i] != LR[j]:
+            return False
+        len_l, len_r = lengths[LL[i]], lengths[LR[i]]
+        return ((SL[i] - SL[j] + tol) % len_l - tol <= len_l / 2
+                and (SR[j] - SR[i] + tol) % len_r - tol <= len_r / 2)
+
     last = 0
     for i in range(1, n - 1 if ends_fixed else n):
-        if ordered(np.array([last]), np.array([i]))[0]:
+        if ok(last, i):
             last = i
         else:
             keep[i] = False
     if ends_fixed:
         nxt = n - 1
         for i in range(n - 2, 0, -1):
-            if keep[i] and ordered(np.array([i]), np.array([nxt]))[0]:
+            if keep[i] and ok(i, nxt):
                 nxt = i
             else:
                 keep[i] = False
