@@ -387,6 +387,26 @@ class Boundary:
             out[sel] = self.curves[ci].evaluate(param[sel])
         return out
 
+    def corner_at(self, curve, param) -> np.ndarray:
+        """(k,) the corner index at boundary points given by curve and
+        parameter (a curve end that is a corner), else -1."""
+        curve = np.asarray(curve, dtype=np.int64)
+        param = np.asarray(param, dtype=float)
+        starts, ends = self._curve_end_corners
+        t0, t1 = self.curve_t0[curve], self.curve_t1[curve]
+        span = np.abs(t1 - t0)
+        corner = np.where(np.abs(param - t0) <= 1e-9 * span, starts[curve], -1)
+        return np.where(np.abs(param - t1) <= 1e-9 * span, ends[curve], corner)
+
+    @functools.cached_property
+    def _curve_end_corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """Corner index at the start and at the end of every curve (-1 if smooth)."""
+        starts = np.full(len(self.curves), -1, dtype=np.int64)
+        at_start = self.param[self.corners.sample] == self.curve_t0[self.curve[self.corners.sample]]
+        starts[self.curve[self.corners.sample[at_start]]] = np.nonzero(at_start)[0]
+        _, next_c = self._curve_neighbours
+        return starts, starts[next_c]
+
     @functools.cached_property
     def curve_t0(self) -> np.ndarray:
         """(E,) first parameter of every curve."""

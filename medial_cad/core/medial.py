@@ -177,8 +177,9 @@ def _circumcircles(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     d = 2.0 * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0])
     bb = np.einsum("ij,ij->i", b, b)
     cc = np.einsum("ij,ij->i", c, c)
-    ux = (c[:, 1] * bb - b[:, 1] * cc) / d
-    uy = (b[:, 0] * cc - c[:, 0] * bb) / d
+    with np.errstate(divide="ignore", invalid="ignore"):  # collinear: handled by the caller
+        ux = (c[:, 1] * bb - b[:, 1] * cc) / d
+        uy = (b[:, 0] * cc - c[:, 0] * bb) / d
     centre = a + np.column_stack([ux, uy])
     return centre, np.hypot(ux, uy)
 
@@ -292,6 +293,7 @@ class _Builder:
         # hugging extent: boundary segments on a cluster's circle
         b = self.b
         seg_mid, seg_len = _segment_midpoints(b)
+        self.seg_len = seg_len
         tr, tc = np.nonzero(self.is_bnd)
         ea = self.T[tr, (tc + 1) % 3]
         eb = self.T[tr, (tc + 2) % 3]
@@ -329,16 +331,8 @@ class _Builder:
         return foot, curve, param, dist, unit
 
     def contacts(self, foot, curve, param) -> Contacts:
-        b = self.b
-        corner = np.full(len(foot), -1, dtype=np.int64)
-        starts, ends = _curve_end_corners(b)
-        t0, t1 = b.curve_t0[curve], b.curve_t1[curve]
-        span = np.abs(t1 - t0)
-        at0 = np.abs(param - t0) <= 1e-9 * span
-        at1 = np.abs(param - t1) <= 1e-9 * span
-        corner = np.where(at0, starts[curve], corner)
-        corner = np.where(at1, ends[curve], corner)
-        return Contacts(np.asarray(foot), np.asarray(curve), np.asarray(param), corner)
+        curve, param = np.asarray(curve), np.asarray(param)
+        return Contacts(np.asarray(foot), curve, param, self.b.corner_at(curve, param))
 
 
 def _segment_midpoints(b: Boundary) -> tuple[np.ndarray, np.ndarray]:
@@ -355,17 +349,6 @@ def _segment_midpoints(b: Boundary) -> tuple[np.ndarray, np.ndarray]:
         mid[sel] = crv.evaluate(0.5 * (ta + tb))
         length[sel] = crv.length_between(ta, tb)
     return mid, length
-
-
-def _curve_end_corners(b: Boundary) -> tuple[np.ndarray, np.ndarray]:
-    """Corner index at the start and at the end of every curve (-1 if smooth)."""
-    n = len(b.curves)
-    starts = np.full(n, -1, dtype=np.int64)
-    for k, s in enumerate(b.corners.sample):
-        if b.param[s] == b.curves[b.curve[s]].t0:
-            starts[b.curve[s]] = k
-    _, next_c = b._curve_neighbours
-    return starts, starts[next_c]
 
 
 def medial_axis(boundary: Boundary, options: Options | None = None) -> MedialAxis:

@@ -94,9 +94,8 @@ def _make_vertex(bd, cluster, centre, degree, finite, links):
             on_circle = [c for c in curves if b.curves[c].kind == "arc"
                          and np.hypot(*(b.curves[c].centre - centre)) <= 1e-9 * bd.diag
                          and abs(b.curves[c].radius - radius) <= 1e-9 * bd.diag]
-            _, seg_len = _segment_lengths(bd)
             rest = segs[~np.isin(b.curve[segs], on_circle)]
-            extent = (sum(b.curves[c].length for c in on_circle) + seg_len[rest].sum()) / radius
+            extent = (sum(b.curves[c].length for c in on_circle) + bd.seg_len[rest].sum()) / radius
         else:
             radius = float(np.mean(bd.R[members]))
             extent = bd.extent[cluster]
@@ -141,14 +140,6 @@ def _make_vertex(bd, cluster, centre, degree, finite, links):
     angles = np.arctan2(unit[:, 1], unit[:, 0])
     return MedialVertex(c, float(np.mean(dist)), VertexKind.JUNCTION,
                         _max_gap_complement(angles), cont)
-
-
-def _segment_lengths(bd):
-    if not hasattr(bd, "_seg"):
-        from .medial import _segment_midpoints
-
-        bd._seg = _segment_midpoints(bd.b)
-    return bd._seg
 
 
 def _max_gap_complement(angles) -> float:

@@ -324,18 +324,6 @@ def _medial_point(b, cross, guess, hint_l, hint_r):
             break
     dl, fl, cl, tl = side(hint_l)
     dr, fr, cr, tr = side(hint_r)
-    from .medial import _curve_end_corners
-
-    starts, ends = _curve_end_corners(b)
-
-    def corner_of(curve, t):
-        span = abs(b.curve_t1[curve] - b.curve_t0[curve])
-        if abs(t - b.curve_t0[curve]) <= 1e-9 * span:
-            return starts[curve]
-        if abs(t - b.curve_t1[curve]) <= 1e-9 * span:
-            return ends[curve]
-        return -1
-
-    psi_l, _ = cross.at([cl], [tl], [corner_of(cl, tl)])
-    psi_r, _ = cross.at([cr], [tr], [corner_of(cr, tr)])
+    psi_l, _ = cross.at([cl], [tl], b.corner_at([cl], [tl]))
+    psi_r, _ = cross.at([cr], [tr], b.corner_at([cr], [tr]))
     return c[0], float(wrap_quarter(psi_l - psi_r)[0])
