@@ -14,6 +14,8 @@ from .core.boundary import Boundary, Corners, Frame
 from .core.geometry import Arc, Curve, EllipticArc, Line, Nurbs
 from .core.medial import Contacts, MedialAxis, MedialEdge, MedialVertex, VertexKind
 from .core.medial import medial_axis as _medial_axis
+from .core.blocks import Block, DecompositionError, Split
+from .core.decompose import Decomposition, decompose
 from .core.singularities import FlowField, Host, SingularityError, Singularities, locate_singularities
 from .errors import (InvalidFaceError, MedialAxisError, MedialCadError, ReadError,
                      UnsupportedInputError, WriteError)
@@ -30,6 +32,7 @@ __all__ = [
     "medial_axis", "as_boundary",
     "Singularities", "FlowField", "Host", "SingularityError", "locate_singularities",
     "Partition", "partition",
+    "Decomposition", "decompose", "Block", "Split", "DecompositionError",
     "Options", "TriangulationBackend", "DEFAULT_OPTIONS",
     "MedialCadError", "InvalidFaceError", "UnsupportedInputError", "MedialAxisError",
     "ReadError", "WriteError",

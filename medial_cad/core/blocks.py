@@ -188,7 +188,7 @@ class _Graph:
                 s_b, nb = nodes[(k + 1) % len(nodes)]
                 intervals = self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
                                             full=len(nodes) == 1)
-                pts = np.concatenate([b.curves[c].evaluate(np.linspace(t0, t1, 24)) for c, t0, t1 in intervals])
+                pts = np.concatenate([_sample(b, c, t0, t1) for c, t0, t1 in intervals])
                 c0, t0, _ = intervals[0]
                 c1, _, t1 = intervals[-1]
                 self._add(a, nb, b.curves[c0].tangent(t0)[0], b.curves[c1].tangent(t1)[0],
@@ -241,6 +241,13 @@ class _Graph:
         return cycles
 
 
+def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
+    """Points along a piece of a curve, as dense as the boundary's samples."""
+    crv = b.curves[curve]
+    n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
+    return crv.evaluate(np.linspace(t0, t1, n))
+
+
 def _cycle_area(pieces) -> float:
     total = 0.0
     for pc in pieces:
@@ -271,7 +278,7 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
         loops.append((cycle, pieces, area))
     for lp in graph.free_loops:  # a loop no split touches: one cycle of its own
         members = np.nonzero(b.curve_loop == lp)[0]
-        pieces = tuple(Piece(b.curves[c].evaluate(np.linspace(b.curve_t0[c], b.curve_t1[c], 48)),
+        pieces = tuple(Piece(_sample(b, c, b.curve_t0[c], b.curve_t1[c]),
                              ((int(c), float(b.curve_t0[c]), float(b.curve_t1[c])),)) for c in members)
         loops.append((None, pieces, sum(b.curves[c].green(b.curve_t0[c], b.curve_t1[c]) for c in members)))
     outer = [x for x in loops if x[2] > 0]

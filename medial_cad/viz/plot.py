@@ -168,3 +168,58 @@ def plot_singularities(sing, path=None, ax=None, title=None, crosses: bool = Tru
     if path is not None:
         save(fig, path)
     return fig
+
+
+def _side_midpoints(block):
+    """Midpoints (along the boundary) of a block's logical sides."""
+    ring = np.asarray(block.polygon.exterior.coords)[:-1]
+    corners = block.corner_points[block.corner_quads == 1]
+    if len(corners) == 0:
+        return np.zeros((0, 2))
+    at = sorted({int(np.argmin(np.linalg.norm(ring - c, axis=1))) for c in corners})
+    seg = np.linalg.norm(np.diff(np.vstack([ring, ring[:1]]), axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    total = s[-1]
+    mids = []
+    for a, b in zip(at, at[1:] + [at[0]]):
+        sa, sb = s[a], s[b] if b > a else s[b] + total
+        target = (0.5 * (sa + sb)) % total
+        i = int(np.searchsorted(s, target, side="right") - 1)
+        f = (target - s[i]) / max(seg[i % len(seg)], 1e-300)
+        mids.append(ring[i % len(ring)] + f * (ring[(i + 1) % len(ring)] - ring[i % len(ring)]))
+    return np.asarray(mids)
+
+
+def plot_decomposition(decomposition, path=None, ax=None, title=None):
+    """Blocks (each its own colour), the splits, and the midpoint-subdivision
+    lines of every non-quadrilateral block dotted (paper Fig. 14)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Polygon as PolygonPatch
+
+    fig, ax = _figure(ax)
+    sing = decomposition.singularities
+    colours = plt.get_cmap("tab20")
+    for i, blk in enumerate(decomposition.blocks):
+        ring = np.asarray(blk.polygon.exterior.coords)
+        ax.add_patch(PolygonPatch(ring, closed=True, facecolor=colours(i % 20), alpha=0.45, lw=0))
+        if blk.sides != 4 and blk.is_disc:
+            inside = sing.positions[blk.singularities] if len(blk.singularities) else None
+            centre = inside[0] if inside is not None and len(inside) == 1 else blk.corner_points[
+                blk.corner_quads == 1].mean(axis=0)
+            for m in _side_midpoints(blk):
+                ax.plot([centre[0], m[0]], [centre[1], m[1]], ls=":", color="0.2", lw=1.0)
+        c = np.asarray(blk.polygon.representative_point().coords)[0]
+        ax.annotate(f"{blk.sides}", c, fontsize=7, ha="center", color="0.25")
+    plot_boundary(sing.medial_axis.boundary, ax)
+    for sp in decomposition.splits:
+        ax.plot(sp.points[:, 0], sp.points[:, 1], color="k", lw=1.6)
+    for p, k in zip(sing.positions, sing.types):
+        ax.scatter([p[0]], [p[1]], s=40, c="tab:blue" if k < 0 else "tab:red", zorder=6, edgecolors="k",
+                   linewidths=0.5)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    state = "valid" if decomposition.valid else f"{len(decomposition.problems)} problem(s)"
+    ax.set_title(title or f"{len(decomposition.blocks)} blocks ({state})")
+    if path is not None:
+        save(fig, path)
+    return fig

@@ -1,0 +1,300 @@
+"""Stage 4 (in progress): splits chosen from the medial axis and the
+singularities, cut into blocks by :mod:`.blocks`.
+
+Implemented so far, after the paper's Algorithm 2 (§4):
+
+1. *Splits from concavities.* Every corner with n_c >= 3 gets one split
+   along one of its cross arms (n_c = 3: either arm into the face; n_c = 4:
+   the central arm first). Candidates, best first: a pair of medial radii
+   from the vertex whose kink is logically straight (θ_m >= 3π/4, an
+   n_c = 2 type split, Fig. 12); a straight projection along the arm that
+   meets the boundary (away from its corners) or an earlier split within
+   20° of perpendicular; a pair of medial radii with an n_c = 1 type kink.
+   A split ending on another concave vertex (two facing vertices sharing an
+   inscribed circle, Fig. 3) is never used.
+3. *Discs.* A closed medial edge (an annulus) is cut by medial-radius pairs
+   at four positions evenly spaced along it (placed on the exact axis).
+
+Blocks are then checked for the templates (3 <= m <= 6 sides, logically
+convex, a disc, m = 4 + Σk of the singularities inside); what fails is
+reported in ``Decomposition.problems`` (and raised in strict mode).
+Isolating singularities into their own blocks (step 2) and removing
+logically non-convex corners (step 4) are the next steps.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .blocks import Block, DecompositionError, Split, blocks_from_splits
+from .crossfield import QUARTER, CrossAngles
+from .singularities import Singularities, _medial_point
+
+__all__ = ["Decomposition", "decompose"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Decomposition:
+    """Blocks of a face.
+
+    Attributes
+    ----------
+    blocks : tuple of Block — in a deterministic order
+    splits : tuple of Split
+    problems : tuple of str — one line per block a template cannot mesh yet
+    singularities : Singularities
+    """
+
+    blocks: tuple
+    splits: tuple
+    problems: tuple
+    singularities: Singularities
+
+    @property
+    def valid(self) -> bool:
+        return not self.problems
+
+
+def _ray_hits(boundary, origin, direction, splits, skip_curves=()):
+    """First hit of the ray origin + t·direction (t > 0) with the boundary or
+    with a split: (t, point, ('boundary', curve, param) | ('split', index, segment))."""
+    best = None
+    far = 4 * boundary.diagonal
+    end = origin + far * direction
+    for ci, crv in enumerate(boundary.curves):
+        if ci in skip_curves:
+            continue
+        # candidate hits from the sampled curve, refined by Newton on the exact curve
+        t = np.linspace(crv.t0, crv.t1, 129)
+        pts = crv.evaluate(t)
+        side = (pts - origin) @ np.array([-direction[1], direction[0]])
+        for k in np.nonzero(np.sign(side[:-1]) * np.sign(side[1:]) <= 0)[0]:
+            lo, hi = t[k], t[k + 1]
+            s_lo = side[k]
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                s_mid = float((crv.evaluate(mid)[0] - origin) @ np.array([-direction[1], direction[0]]))
+                if np.sign(s_mid) == np.sign(s_lo):
+                    lo, s_lo = mid, s_mid
+                else:
+                    hi = mid
+            param = 0.5 * (lo + hi)
+            p = crv.evaluate(param)[0]
+            dist = float((p - origin) @ direction)
+            if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
+                best = (dist, p, ("boundary", ci, param))
+    for si, sp in enumerate(splits):
+        for j, (a, b) in enumerate(zip(sp.points[:-1], sp.points[1:])):
+            hit = _segment_hit(origin, end, a, b)
+            if hit is not None:
+                dist = float((hit - origin) @ direction)
+                if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
+                    best = (dist, hit, ("split", si, j))
+    return best
+
+
+def _segment_hit(p, q, a, b):
+    d1, d2 = q - p, b - a
+    den = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(den) < 1e-300:
+        return None
+    w = a - p
+    t = (w[0] * d2[1] - w[1] * d2[0]) / den
+    u = (w[0] * d1[1] - w[1] * d1[0]) / den
+    if 0 <= t <= 1 and 0 <= u <= 1:
+        return p + t * d1
+    return None
+
+
+def _arms(boundary, k):
+    """Cross arms into the face at corner k, best first."""
+    b = boundary
+    s = b.corners.sample[k]
+    prev_c, _ = b._curve_neighbours
+    incoming = b.curves[prev_c[b.curve[s]]]
+    t_in = incoming.tangent(incoming.t1)[0]
+    t_out = b.tangents[s]
+    # interior bisector: from the corner into the face, between -t_in and t_out
+    a_in = math.atan2(-t_in[1], -t_in[0])
+    a_out = math.atan2(t_out[1], t_out[0])
+    sweep = (a_in - a_out) % (2 * math.pi)  # the face lies counter-clockwise from t_out to -t_in
+    bisector = a_out + sweep / 2
+    n_c = int(b.corners.n_c[k])
+    if n_c % 2 == 1:
+        offsets = [-QUARTER / 2, QUARTER / 2] if n_c == 3 else [-QUARTER / 2 + j * QUARTER for j in range(n_c)]
+    else:
+        offsets = sorted([j * QUARTER for j in range(-(n_c // 2) + 1, n_c // 2)], key=abs)
+    arms = []
+    for off in offsets:
+        a = bisector + off
+        rel = (a - a_out) % (2 * math.pi)
+        if 1e-6 < rel < sweep - 1e-6:  # strictly inside the face's wedge
+            arms.append(np.array([math.cos(a), math.sin(a)]))
+    return arms
+
+
+def _medial_pair(singularities, k, direction):
+    """A pair of medial radii from concave corner k along ``direction``:
+    (split points, other end (curve, param), θ_m at the kink, other end is a concave corner)."""
+    axis = singularities.medial_axis
+    b = axis.boundary
+    v = b.corners.position[k]
+    best = None
+    for e in axis.edges:
+        for side, other in ((e.left, e.right), (e.right, e.left)):
+            idx = np.nonzero(side.corner == k)[0]
+            if len(idx) < 2:
+                continue
+            rel = e.points[idx] - v
+            ang = np.arctan2(rel[:, 1], rel[:, 0])
+            f = np.mod(ang - math.atan2(direction[1], direction[0]) + math.pi, 2 * math.pi) - math.pi
+            for j in range(len(idx) - 1):
+                if idx[j + 1] != idx[j] + 1 or np.sign(f[j]) == np.sign(f[j + 1]) and f[j] != 0:
+                    continue
+                if abs(f[j]) > 0.5 or abs(f[j + 1]) > 0.5:
+                    continue
+                i0 = idx[j]
+                hint = (other.curve[i0:i0 + 2], other.param[i0:i0 + 2])
+                q, foot, curve, param = _on_ray(b, v, direction, hint, float(np.linalg.norm(rel[j])),
+                                                float(np.linalg.norm(rel[j + 1])))
+                if q is None:
+                    continue
+                u1, u2 = v - q, foot - q
+                theta = math.acos(max(-1.0, min(1.0, float(u1 @ u2) / (np.linalg.norm(u1) * np.linalg.norm(u2)))))
+                corner = int(b.corner_at([curve], [param])[0])
+                far_concave = corner >= 0 and not b.corners.convex[corner]
+                cand = (np.array([v, q, foot]), (curve, param), theta, far_concave)
+                if best is None or abs(theta - math.pi) < abs(best[2] - math.pi):
+                    best = cand
+    return best
+
+
+def _on_ray(b, v, d, hint, t_lo, t_hi):
+    """The medial point on the ray v + t d: |q − v| equals the distance to the other side."""
+    def gap(t):
+        q = v + t * d
+        best = None
+        for c, p in zip(*hint):
+            foot, crv, par = b.closest_near(q[None], [c], [p])
+            dist = float(np.linalg.norm(foot[0] - q))
+            if best is None or dist < best[0]:
+                best = (dist, foot[0], int(crv[0]), float(par[0]))
+        return t - best[0], best
+
+    lo, hi = min(t_lo, t_hi) * 0.5, max(t_lo, t_hi) * 2 + 1e-12
+    g_lo, _ = gap(lo)
+    g_hi, _ = gap(hi)
+    if np.sign(g_lo) == np.sign(g_hi):
+        return None, None, None, None
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        g_mid, _ = gap(mid)
+        if np.sign(g_mid) == np.sign(g_lo):
+            lo, g_lo = mid, g_mid
+        else:
+            hi = mid
+    t = 0.5 * (lo + hi)
+    _, (dist, foot, curve, param) = gap(t)
+    return v + t * d, foot, curve, param
+
+
+def _concave_splits(sing, splits):
+    b = sing.medial_axis.boundary
+    for k in np.nonzero(b.corners.n_c >= 3)[0]:
+        v = b.corners.position[k]
+        s = b.corners.sample[k]
+        options = []
+        for rank, d in enumerate(_arms(b, k)):
+            pair = _medial_pair(sing, k, d)
+            if pair is not None and not pair[3]:
+                kind = 0 if pair[2] >= 3 * math.pi / 4 else 2
+                options.append((kind, rank, Split(pair[0], (int(b.curve[s]), float(b.param[s])), pair[1], "concave")))
+            hit = _ray_hits(b, v, d, splits)
+            if hit is not None:
+                dist, p, where = hit
+                normal_ok = True
+                if where[0] == "boundary":
+                    tan = b.curves[where[1]].tangent(where[2])[0]
+                    normal_ok = abs(float(tan @ d)) <= math.sin(math.radians(20))
+                    # never end on a corner: a projection onto the facing
+                    # concave vertex is the split Fig. 3 argues against
+                    near = np.linalg.norm(b.corners.position - p, axis=1).min() if len(b.corners) else np.inf
+                    normal_ok = normal_ok and near > 1e-6 * b.diagonal
+                    end = (where[1], where[2])
+                else:
+                    end = None
+                if normal_ok:
+                    options.append((1, rank, (Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
+                                                    "concave"), where)))
+        if not options:
+            continue
+        options.sort(key=lambda o: (o[0], o[1]))
+        choice = options[0][2]
+        if isinstance(choice, tuple):  # a projection: a T-junction on an earlier split needs the point
+            split, where = choice
+            if where[0] == "split":
+                host = splits[where[1]]
+                pts = np.insert(host.points, where[2] + 1, split.points[-1], axis=0)
+                splits[where[1]] = dataclasses.replace(host, points=pts)
+            choice = split
+        splits.append(choice)
+
+
+def _ring_cuts(sing, splits, cuts=4):
+    axis = sing.medial_axis
+    for e in axis.edges:
+        if not e.closed:
+            continue
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+        b = axis.boundary
+        for j in range(cuts):
+            target = arc[-1] * (j + 0.5) / cuts
+            i = int(np.clip(np.searchsorted(arc, target) - 1, 0, len(arc) - 2))
+            f = (target - arc[i]) / max(arc[i + 1] - arc[i], 1e-300)
+            guess = e.points[i] + f * (e.points[i + 1] - e.points[i])
+            hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
+            hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
+            point, _ = _medial_point(b, CrossAngles.of(b), guess, hint_l, hint_r)
+            ends = []
+            for hint in (hint_l, hint_r):
+                feet = [b.closest_near(point[None], [c], [t]) for c, t in zip(*hint)]
+                foot, c, t = min(feet, key=lambda r: float(np.linalg.norm(r[0][0] - point)))
+                ends.append((foot[0], (int(c[0]), float(t[0]))))
+            splits.append(Split(np.array([ends[0][0], point, ends[1][0]]), ends[0][1], ends[1][1], "disc"))
+
+
+def _problems(blocks, sing) -> list:
+    out = []
+    for i, blk in enumerate(blocks):
+        k = int(sing.types[blk.singularities].sum()) if len(blk.singularities) else 0
+        if not blk.is_disc:
+            out.append(f"block {i} is not a topological disc")
+        elif not blk.logically_convex:
+            out.append(f"block {i} has a logically concave corner")
+        elif not 3 <= blk.sides <= 6:
+            out.append(f"block {i} has {blk.sides} sides (templates take 3 to 6)")
+        elif blk.sides != 4 + k:
+            out.append(f"block {i}: {blk.sides} sides but its singularities sum to {k} (needs {4 + k} sides)")
+        elif len(blk.singularities) > 1:
+            out.append(f"block {i} holds {len(blk.singularities)} singularities")
+    return out
+
+
+def decompose(singularities: Singularities, strict: bool | None = None) -> Decomposition:
+    """Blocks from the singularity configuration (see the module docstring)."""
+    b = singularities.medial_axis.boundary
+    strict = b.options.strict if strict is None else strict
+    splits: list = []
+    _concave_splits(singularities, splits)
+    _ring_cuts(singularities, splits)
+    blocks = blocks_from_splits(b, splits, singularities)
+    total = sum(blk.area for blk in blocks)
+    if abs(total - b.area) > 1e-9 * abs(b.area):
+        raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
+    problems = _problems(blocks, singularities)
+    if strict and problems:
+        raise DecompositionError("; ".join(problems))
+    return Decomposition(blocks, tuple(splits), tuple(problems), singularities)

@@ -1,0 +1,101 @@
+"""Decomposition (issue 4, in progress): what is implemented is checked exactly."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from medial_cad import Options, partition
+from medial_cad.core import shapes
+from medial_cad.core.decompose import decompose
+
+LOOSE = Options()  # strict decomposition would refuse the faces steps 2 and 4 still need
+
+
+def _decompose(shape):
+    return decompose(partition(shape, options=Options(strict=True)).singularities, strict=False)
+
+
+@pytest.mark.parametrize("shape", shapes.paper_set(), ids=lambda s: s.name)
+def test_blocks_tile_the_face_exactly(shape):
+    dec = _decompose(shape)
+    b = dec.singularities.medial_axis.boundary
+    assert sum(blk.area for blk in dec.blocks) == pytest.approx(b.area, rel=1e-9)
+    union = shapely.union_all([blk.polygon for blk in dec.blocks])
+    assert union.symmetric_difference(b.polygon).area < 1e-3 * b.area  # sampled outlines
+    for i, p in enumerate(dec.blocks):
+        for q in dec.blocks[i + 1:]:
+            assert shapely.intersection(p.polygon, q.polygon).area < 1e-9 * b.area
+    # splits end exactly on the boundary curves
+    for sp in dec.splits:
+        for end, point in ((sp.start, sp.points[0]), (sp.end, sp.points[-1])):
+            if end is not None:
+                np.testing.assert_allclose(b.curves[end[0]].evaluate(end[1])[0], point, atol=1e-9)
+
+
+@pytest.mark.parametrize("shape, sides", [
+    (shapes.rectangle(), [4]),
+    (shapes.l_shape(), [4, 4]),
+    (shapes.regular_polygon(3), [3]),
+    (shapes.regular_polygon(6), [6]),
+    (shapes.annulus(), [4, 4, 4, 4]),
+    (shapes.indents(), [4, 4, 4, 4, 4]),
+], ids=lambda x: getattr(x, "name", ""))
+def test_known_decompositions(shape, sides):
+    dec = _decompose(shape)
+    assert dec.valid, dec.problems
+    assert sorted(blk.sides for blk in dec.blocks) == sides
+    assert all(blk.is_disc and blk.logically_convex for blk in dec.blocks)
+    # each block holds at most one singularity, and m = 4 + k
+    for blk in dec.blocks:
+        k = dec.singularities.types[blk.singularities].sum()
+        assert len(blk.singularities) <= 1 and blk.sides == 4 + k
+
+
+def test_l_shape_split_leaves_the_reflex_corner_along_an_edge():
+    dec = _decompose(shapes.l_shape(100, 40))
+    (sp,) = dec.splits
+    b = dec.singularities.medial_axis.boundary
+    reflex = b.corners.position[~b.corners.convex][0]
+    np.testing.assert_allclose(sp.points[0], reflex)
+    d = sp.points[-1] - sp.points[0]
+    assert min(abs(d[0]), abs(d[1])) < 1e-9  # along an edge's extension
+    assert sorted(blk.area for blk in dec.blocks) == pytest.approx([2400.0, 4000.0])
+
+
+def test_indents_have_no_split_between_facing_concave_vertices():
+    dec = _decompose(shapes.indents())
+    b = dec.singularities.medial_axis.boundary
+    concave = b.corners.position[~b.corners.convex]
+    assert len(concave) == 4
+    for sp in dec.splits:
+        ends = [sp.points[0], sp.points[-1]]
+        at_concave = [np.linalg.norm(concave - e, axis=1).min() < 1e-9 for e in ends]
+        assert not all(at_concave)
+        # every split runs parallel to the indents' floors, out to a side wall
+        assert abs(sp.points[0][1] - sp.points[-1][1]) < 1e-9
+
+
+def test_annulus_rings_have_no_singularity():
+    dec = _decompose(shapes.annulus(20, 40))
+    assert len(dec.singularities) == 0
+    # cuts evenly spaced along the axis polyline: quarters to its chordal error
+    np.testing.assert_allclose([blk.area for blk in dec.blocks], math.pi * (40**2 - 20**2) / 4, rtol=1e-5)
+
+
+def test_deterministic():
+    a = _decompose(shapes.indents())
+    b = _decompose(shapes.indents())
+    assert [blk.area for blk in a.blocks] == [blk.area for blk in b.blocks]
+    assert all(np.array_equal(x.points, y.points) for x, y in zip(a.splits, b.splits))
+
+
+def test_unfinished_cases_are_reported_not_hidden():
+    """Faces that still need steps 2 and 4 come back with their problems listed."""
+    dec = _decompose(shapes.dipped_rectangle(60.0))
+    assert not dec.valid and dec.problems
+    from medial_cad.core.blocks import DecompositionError
+
+    with pytest.raises(DecompositionError):
+        decompose(dec.singularities, strict=True)
