@@ -13,7 +13,9 @@ Implemented so far, after the paper's Algorithm 2 (§4):
    A split ending on another concave vertex (two facing vertices sharing an
    inscribed circle, Fig. 3) is never used.
 3. *Discs.* A closed medial edge (an annulus) is cut by medial-radius pairs
-   at four positions evenly spaced along it (placed on the exact axis).
+   at four positions evenly spaced along it (placed on the exact axis);
+   then, while a block still has a hole, the hole is joined to another loop
+   by the most nearly straight pair of medial radii between them.
 
 Blocks are then checked for the templates (3 <= m <= 6 sides, logically
 convex, a disc, m = 4 + Σk of the singularities inside); what fails is
@@ -266,6 +268,35 @@ def _ring_cuts(sing, splits, cuts=4):
             splits.append(Split(np.array([ends[0][0], point, ends[1][0]]), ends[0][1], ends[1][1], "disc"))
 
 
+def _hole_cuts(sing, splits):
+    """Step 3: while a block has a hole, cut it to another loop with the most
+    nearly straight pair of medial radii (θ_m closest to π) whose touching
+    points are on the hole and on another loop, away from earlier splits."""
+    axis = sing.medial_axis
+    b = axis.boundary
+    for _ in range(b.n_loops):
+        blocks = blocks_from_splits(b, splits)
+        holed = [blk for blk in blocks if not blk.is_disc]
+        if not holed:
+            return
+        blk = holed[0]
+        hole_loop = int(b.curve_loop[blk.holes[0][0].intervals[0][0]])
+        best = None
+        for e in axis.edges:
+            ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
+            ok = ((ll == hole_loop) ^ (lr == hole_loop)) & (e.radius > 0)
+            for i in np.nonzero(ok)[0]:
+                score = abs(e.medial_angle[i] - math.pi)
+                if best is None or score < best[0]:
+                    best = (score, e, i)
+        if best is None:
+            raise DecompositionError(f"no medial radii join loop {hole_loop} to the rest of the face")
+        _, e, i = best
+        splits.append(Split(np.array([e.left.points[i], e.points[i], e.right.points[i]]),
+                            (int(e.left.curve[i]), float(e.left.param[i])),
+                            (int(e.right.curve[i]), float(e.right.param[i])), "disc"))
+
+
 def _problems(blocks, sing) -> list:
     out = []
     for i, blk in enumerate(blocks):
@@ -290,6 +321,7 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     splits: list = []
     _concave_splits(singularities, splits)
     _ring_cuts(singularities, splits)
+    _hole_cuts(singularities, splits)
     blocks = blocks_from_splits(b, splits, singularities)
     total = sum(blk.area for blk in blocks)
     if abs(total - b.area) > 1e-9 * abs(b.area):

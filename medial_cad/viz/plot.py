@@ -202,7 +202,7 @@ def plot_decomposition(decomposition, path=None, ax=None, title=None):
     for i, blk in enumerate(decomposition.blocks):
         ring = np.asarray(blk.polygon.exterior.coords)
         ax.add_patch(PolygonPatch(ring, closed=True, facecolor=colours(i % 20), alpha=0.45, lw=0))
-        if blk.sides != 4 and blk.is_disc:
+        if blk.sides != 4 and 3 <= blk.sides <= 6 and blk.is_disc and blk.logically_convex:
             inside = sing.positions[blk.singularities] if len(blk.singularities) else None
             centre = inside[0] if inside is not None and len(inside) == 1 else blk.corner_points[
                 blk.corner_quads == 1].mean(axis=0)

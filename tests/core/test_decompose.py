@@ -84,6 +84,20 @@ def test_annulus_rings_have_no_singularity():
     np.testing.assert_allclose([blk.area for blk in dec.blocks], math.pi * (40**2 - 20**2) / 4, rtol=1e-5)
 
 
+def test_holes_are_joined_so_every_block_is_a_disc():
+    dec = _decompose(shapes.plate_with_holes())
+    assert all(blk.is_disc for blk in dec.blocks)
+    disc_cuts = [sp for sp in dec.splits if sp.kind == "disc"]
+    assert len(disc_cuts) == 2
+    # each joins a hole to another loop along a straight pair of medial radii
+    b = dec.singularities.medial_axis.boundary
+    for sp in disc_cuts:
+        loops = {int(b.curve_loop[sp.start[0]]), int(b.curve_loop[sp.end[0]])}
+        assert len(loops) == 2
+        d1, d2 = sp.points[1] - sp.points[0], sp.points[2] - sp.points[1]
+        assert abs(d1[0] * d2[1] - d1[1] * d2[0]) < 1e-9 * np.linalg.norm(d1) * np.linalg.norm(d2)
+
+
 def test_deterministic():
     a = _decompose(shapes.indents())
     b = _decompose(shapes.indents())
