@@ -184,8 +184,8 @@ class _Graph:
             if not nodes:
                 self.free_loops.append(lp)
                 continue
-            for k, (s_a, a) in enumerate(nodes):
-                s_b, nb = nodes[(k + 1) % len(nodes)]
+            for k, (_, a) in enumerate(nodes):
+                _, nb = nodes[(k + 1) % len(nodes)]
                 intervals = self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
                                             full=len(nodes) == 1)
                 pts = np.concatenate([_sample(b, c, t0, t1) for c, t0, t1 in intervals])

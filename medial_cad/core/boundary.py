@@ -355,6 +355,18 @@ class Boundary:
             param[idx] = t_new[better]
         return self._evaluate(curve, param), curve, param
 
+    def closest_among(self, point, curves, params) -> tuple:
+        """The closest exact boundary point to one ``point`` over several
+        hints (curve and parameter each): (foot (2,), curve, param, distance)."""
+        point = np.asarray(point, dtype=float).reshape(1, 2)
+        best = None
+        for c, t in zip(np.atleast_1d(curves), np.atleast_1d(params)):
+            foot, crv, par = self.closest_near(point, [c], [t])
+            dist = float(np.linalg.norm(foot[0] - point[0]))
+            if best is None or dist < best[3]:
+                best = (foot[0], int(crv[0]), float(par[0]), dist)
+        return best
+
     def locate(self, curve, param) -> tuple[np.ndarray, np.ndarray]:
         """For points given by curve and parameter: the sample at or before
         each on its curve (k,), and the exact arclength from the loop's first

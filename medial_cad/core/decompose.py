@@ -31,7 +31,7 @@ import math
 
 import numpy as np
 
-from .blocks import Block, DecompositionError, Split, blocks_from_splits
+from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER, CrossAngles
 from .singularities import Singularities, _medial_point
 
@@ -177,14 +177,8 @@ def _medial_pair(singularities, k, direction):
 def _on_ray(b, v, d, hint, t_lo, t_hi):
     """The medial point on the ray v + t d: |q − v| equals the distance to the other side."""
     def gap(t):
-        q = v + t * d
-        best = None
-        for c, p in zip(*hint):
-            foot, crv, par = b.closest_near(q[None], [c], [p])
-            dist = float(np.linalg.norm(foot[0] - q))
-            if best is None or dist < best[0]:
-                best = (dist, foot[0], int(crv[0]), float(par[0]))
-        return t - best[0], best
+        foot, curve, param, dist = b.closest_among(v + t * d, *hint)
+        return t - dist, (dist, foot, curve, param)
 
     lo, hi = min(t_lo, t_hi) * 0.5, max(t_lo, t_hi) * 2 + 1e-12
     g_lo, _ = gap(lo)
@@ -260,12 +254,8 @@ def _ring_cuts(sing, splits, cuts=4):
             hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
             hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
             point, _ = _medial_point(b, CrossAngles.of(b), guess, hint_l, hint_r)
-            ends = []
-            for hint in (hint_l, hint_r):
-                feet = [b.closest_near(point[None], [c], [t]) for c, t in zip(*hint)]
-                foot, c, t = min(feet, key=lambda r: float(np.linalg.norm(r[0][0] - point)))
-                ends.append((foot[0], (int(c[0]), float(t[0]))))
-            splits.append(Split(np.array([ends[0][0], point, ends[1][0]]), ends[0][1], ends[1][1], "disc"))
+            (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
+            splits.append(Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), "disc"))
 
 
 def _hole_cuts(sing, splits):

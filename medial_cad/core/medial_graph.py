@@ -72,11 +72,16 @@ def build_graph(bd):
     # vertices
     vid = {c: i for i, c in enumerate(vertex_clusters)}
     vertices = [_make_vertex(bd, c, mean_c[c], deg[c], finite[c], incident[c]) for c in vertex_clusters]
+    spurious = {i for i, v in enumerate(vertices) if v is None}
+    for i in spurious:  # a placeholder until _prune drops it and its branch
+        vertices[i] = MedialVertex(mean_c[vertex_clusters[i]], 0.0, VertexKind.CURVATURE_CONTACT, 0.0,
+                                   Contacts(np.zeros((0, 2)), np.zeros(0, np.int64), np.zeros(0),
+                                            np.zeros(0, np.int64)))
 
     edges = []
     for start, end, path, k_first, k_last in chains:
         edges.append(_make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices))
-    vertices, edges = _prune(bd, vertices, edges)
+    vertices, edges = _prune(vertices, edges, spurious)
     return _merge_close(bd, vertices, edges)
 
 
@@ -168,9 +173,7 @@ def _curvature_vertex(bd, samples, centre):
         if best is None or k > best[0]:
             best = (k, s)
     if best is None or best[0] <= 0:
-        return MedialVertex(np.asarray(centre, float), 0.0, VertexKind.CURVATURE_CONTACT, 0.0,
-                            Contacts(np.zeros((0, 2)), np.zeros(0, np.int64), np.zeros(0), np.zeros(0, np.int64)),
-                            -2)  # marked spurious
+        return None  # no curvature maximum: a branch made by sampling, pruned
     s = best[1]
     crv = b.curves[b.curve[s]]
     window = 4 * (crv.t1 - crv.t0) * max(b.spacing / max(crv.length, 1e-300), 1e-6)
@@ -187,7 +190,6 @@ def _curvature_vertex(bd, samples, centre):
 
 
 def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
-    b = bd.b
     closed = start < 0
     n = len(path)
     if n:
@@ -337,9 +339,8 @@ def _vertex_end(bd, v, left_sample, right_sample):
     return p, float(0.5 * (fl[3][0] + fr[3][0])), angle, fl[:3], fr[:3]
 
 
-def _prune(bd, vertices, edges):
+def _prune(vertices, edges, spurious):
     """Remove branches that end at a spurious vertex (a curvature end on a line)."""
-    spurious = {i for i, v in enumerate(vertices) if v.corner == -2}
     if not spurious:
         return vertices, edges
     edges = [e for e in edges if e.closed or (e.start not in spurious and e.end not in spurious)]

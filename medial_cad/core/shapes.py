@@ -13,7 +13,7 @@ import numpy as np
 
 from ..options import DEFAULT_OPTIONS, Options
 from .boundary import Boundary
-from .geometry import Arc, Curve, EllipticArc, Line, Nurbs
+from .geometry import Arc, EllipticArc, Line, Nurbs
 
 __all__ = [
     "Shape", "rectangle", "l_shape", "disc", "stadium", "annulus", "ellipse",

@@ -255,7 +255,7 @@ def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
     used = set()
     for psi_x, s_x, loop_x in arrivals:
         best, best_j = None, None
-        for j, (psi_y, s_y, loop_y) in enumerate(starts):
+        for j, (_, s_y, loop_y) in enumerate(starts):
             if loop_y != loop_x or j in used:
                 continue
             length = cross.boundary.loop_lengths[loop_x]
@@ -301,13 +301,8 @@ def _medial_point(b, cross, guess, hint_l, hint_r):
     c = np.asarray(guess, float)[None]
 
     def side(hint):
-        best = None
-        for curve, param in zip(*hint):
-            foot, crv, par = b.closest_near(c, [curve], [param])
-            d = float(np.linalg.norm(foot[0] - c[0]))
-            if best is None or d < best[0]:
-                best = (d, foot[0], int(crv[0]), float(par[0]))
-        return best
+        foot, curve, param, dist = b.closest_among(c[0], *hint)
+        return dist, foot, curve, param
 
     for _ in range(20):
         dl, fl, _, _ = side(hint_l)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from medial_cad import Host, Options, locate_singularities, medial_axis, partition
+from medial_cad import Host, locate_singularities, medial_axis, partition
 from medial_cad.core import shapes
 from medial_cad.core.patterns import corner_pattern, corner_source, flow_type
 
