@@ -44,6 +44,12 @@ class Partition:
         """Σ_corners (2 − n_c) − 4χ (the index theorem)."""
         return self.singularities.expected_index_sum
 
+    def decompose(self, strict: bool | None = None):
+        """Stage 4 (in progress): the blocks, see :func:`medial_cad.decompose`."""
+        from .core.decompose import decompose
+
+        return decompose(self.singularities, strict=strict)
+
 
 def partition(face, spacing: float | None = None, options: Options | None = None) -> Partition:
     """Partition a face: a shapely Polygon, a ``TopoDS_Face``, a build123d or

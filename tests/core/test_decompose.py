@@ -10,9 +10,6 @@ from medial_cad import Options, partition
 from medial_cad.core import shapes
 from medial_cad.core.decompose import decompose
 
-LOOSE = Options()  # strict decomposition would refuse the faces steps 2 and 4 still need
-
-
 def _decompose(shape):
     return decompose(partition(shape, options=Options(strict=True)).singularities, strict=False)
 
@@ -96,6 +93,12 @@ def test_holes_are_joined_so_every_block_is_a_disc():
         assert len(loops) == 2
         d1, d2 = sp.points[1] - sp.points[0], sp.points[2] - sp.points[1]
         assert abs(d1[0] * d2[1] - d1[1] * d2[0]) < 1e-9 * np.linalg.norm(d1) * np.linalg.norm(d2)
+
+
+def test_reachable_from_partition():
+    result = partition(shapes.l_shape(), options=Options(strict=True))
+    dec = result.decompose()
+    assert dec.singularities is result.singularities and len(dec.blocks) == 2
 
 
 def test_deterministic():
