@@ -36,33 +36,11 @@ import numpy as np
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 from .geometry import Curve, Line
+from .frame import Frame
 from .patterns import corner_pattern
+from .sampling import initial_params, refine_to_features
 
 __all__ = ["Boundary", "Corners", "Frame"]
-
-
-@dataclasses.dataclass(frozen=True)
-class Frame:
-    """The plane of a face: ``origin + x * x_axis + y * y_axis`` in 3-D."""
-
-    origin: tuple = (0.0, 0.0, 0.0)
-    x_axis: tuple = (1.0, 0.0, 0.0)
-    y_axis: tuple = (0.0, 1.0, 0.0)
-
-    @property
-    def normal(self) -> np.ndarray:
-        return np.cross(self.x_axis, self.y_axis)
-
-    def to_3d(self, points) -> np.ndarray:
-        """Local (k, 2) points to global (k, 3) points."""
-        p = np.atleast_2d(np.asarray(points, dtype=float))
-        return (np.asarray(self.origin) + p[:, :1] * np.asarray(self.x_axis)
-                + p[:, 1:2] * np.asarray(self.y_axis))
-
-    def to_2d(self, points) -> np.ndarray:
-        """Global (k, 3) points to local (k, 2) points (projected on the plane)."""
-        p = np.atleast_2d(np.asarray(points, dtype=float)) - np.asarray(self.origin)
-        return np.column_stack([p @ np.asarray(self.x_axis), p @ np.asarray(self.y_axis)])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -240,11 +218,11 @@ class Boundary:
         h_min = min(options.min_spacing * diag, h)
         curves = tuple(c for lp in oriented_loops for c in lp)
         curve_loop = np.concatenate([np.full(len(lp), i) for i, lp in enumerate(oriented_loops)])
-        params = [_initial_params(c, h, options.max_turn) for c in curves]
+        params = [initial_params(c, h, options.max_turn) for c in curves]
         boundary = cls._assemble(curves, curve_loop, tuple(i for lp in oriented_ids for i in lp),
                                  params, frame, h, options)
         boundary._check_simple()
-        return boundary._refined_to_features(h_min)
+        return refine_to_features(boundary, h_min)
 
     # -- derived -------------------------------------------------------------
     @property
@@ -287,6 +265,13 @@ class Boundary:
     def area(self) -> float:
         """Area of the face (exact curves, Green's theorem by Gauss quadrature)."""
         return float(sum(c.green(c.t0, c.t1) for c in self.curves))
+
+    @functools.cached_property
+    def convex_mask(self) -> np.ndarray:
+        """(n,) whether each sample is a convex corner."""
+        mask = np.zeros(len(self.points), dtype=bool)
+        mask[self.corners.sample[self.corners.convex]] = True
+        return mask
 
     @functools.cached_property
     def is_corner(self) -> np.ndarray:
@@ -525,87 +510,6 @@ class Boundary:
                                    "wires must not cross or touch themselves or each other, "
                                    "and holes must lie inside the outer loop")
 
-    def _feature_targets(self) -> np.ndarray:
-        """Largest allowed spacing at each sample from the local feature size (rule 3)."""
-        from scipy.spatial import cKDTree
-
-        n = len(self.points)
-        k = min(n, 16)
-        dist, idx = cKDTree(self.points).query(self.points, k=k)
-        i = np.broadcast_to(np.arange(n)[:, None], idx.shape)
-        loop_i = self.loop[i]
-        same_loop = loop_i == self.loop[idx]
-        along = np.abs(self.arclength[i] - self.arclength[idx])
-        loop_len = self.loop_lengths[loop_i]
-        along = np.minimum(along, loop_len - along)
-        far = ((~same_loop) | (along > 2.0 * dist)) & (dist > 0)
-        # among same-loop candidates, drop pairs whose shorter boundary path
-        # rounds just one convex corner: that is the corner's flare
-        rows, cols = np.nonzero(far & same_loop)
-        a, b = i[rows, cols], idx[rows, cols]
-        cum_all, cum_cvx = self.corner_counts()
-        lp = self.loop[a]
-        base = self.loop_offsets[lp]
-        off = base + lp
-        size = self.loop_offsets[lp + 1] - base
-        lo, hi = np.minimum(a, b) - base, np.maximum(a, b) - base
-        inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
-        inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
-        forward = np.abs(self.arclength[a] - self.arclength[b]) <= self.loop_lengths[lp] / 2
-        ends_all = self.is_corner[a].astype(int) + self.is_corner[b]
-        ends_cvx = self._convex_mask[a].astype(int) + self._convex_mask[b]
-        path_all = np.where(forward, inner_all, cum_all[off + size] - inner_all + ends_all)
-        path_cvx = np.where(forward, inner_cvx, cum_cvx[off + size] - inner_cvx + ends_cvx)
-        flare = (path_all == 1) & (path_cvx == 1)
-        far[rows[flare], cols[flare]] = False
-        thick = np.where(far, dist, np.inf).min(axis=1)
-        return self.options.feature_fraction * 0.5 * thick
-
-    @functools.cached_property
-    def _convex_mask(self) -> np.ndarray:
-        mask = np.zeros(len(self.points), dtype=bool)
-        mask[self.corners.sample[self.corners.convex]] = True
-        return mask
-
-    def _refined_to_features(self, h_min: float) -> "Boundary":
-        boundary = self
-        for _ in range(12):
-            target = np.maximum(boundary._feature_targets(), h_min)
-            nxt = boundary.next_sample
-            seg_len = np.where(nxt > np.arange(len(boundary.points)),
-                               boundary.arclength[nxt] - boundary.arclength,
-                               boundary.loop_lengths[boundary.loop] - boundary.arclength)
-            seg_target = np.minimum(target, target[nxt])
-            pieces = np.ceil(seg_len / seg_target - 1e-9).astype(np.int64)
-            split = np.nonzero(pieces > 1)[0]
-            if len(split) == 0:
-                return boundary
-            params = boundary._params_per_curve()
-            for s in split:
-                c = boundary.curve[s]
-                t_a = boundary.param[s]
-                t_b = boundary.param[nxt[s]] if boundary.curve[nxt[s]] == c else boundary.curves[c].t1
-                params[c].extend(np.linspace(t_a, t_b, pieces[s] + 1)[1:-1].tolist())
-            params = [np.unique(np.asarray(p)) for p in params]
-            boundary = Boundary._assemble(boundary.curves, boundary.curve_loop, boundary.curve_ids,
-                                          params, boundary.frame, boundary.spacing, boundary.options)
-        return boundary
-
-
 def _signed_area(xy: np.ndarray) -> float:
     x, y = xy[:, 0], xy[:, 1]
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
-
-
-def _initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
-    """Parameters meeting rules 1 and 2: equal steps of ∫ max(1/h, |κ|/max_turn) ds."""
-    if curve.kind == "line":
-        n = max(1, math.ceil(curve.length / h - 1e-9))
-        return np.linspace(curve.t0, curve.t1, n + 1)[:-1]
-    grid = np.linspace(curve.t0, curve.t1, 513)
-    speed = np.linalg.norm(curve.derivative(grid), axis=1)
-    kappa = np.abs(curve.curvature(grid))
-    density = speed * np.maximum(1.0 / h, kappa / max_turn)
-    cum = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
-    n = max(2, math.ceil(cum[-1] - 1e-9))
-    return np.interp(np.linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)
