@@ -17,6 +17,9 @@ Implemented so far, after the paper's Algorithm 2 (§4):
    then, while a block still has a hole, the hole is joined to another loop
    by the most nearly straight pair of medial radii between them.
 
+A disc's centre (k = −4) becomes an O-grid: a central square whose four
+corners are valence-3 nodes, joined radially to the circle.
+
 Blocks are then checked for the templates (3 <= m <= 6 sides, logically
 convex, a disc, m = 4 + Σk of the singularities inside); what fails is
 reported in ``Decomposition.problems`` (and raised in strict mode).
@@ -48,12 +51,16 @@ class Decomposition:
     splits : tuple of Split
     problems : tuple of str — one line per block a template cannot mesh yet
     singularities : Singularities
+    resolved : tuple of int — singularities realised by the splits' nodes
+        rather than by a template's centre (a disc's k = −4 becomes the
+        O-grid's four valence-3 nodes)
     """
 
     blocks: tuple
     splits: tuple
     problems: tuple
     singularities: Singularities
+    resolved: tuple = ()
 
     @property
     def valid(self) -> bool:
@@ -287,10 +294,39 @@ def _hole_cuts(sing, splits):
                             (int(e.right.curve[i]), float(e.right.param[i])), "disc"))
 
 
-def _problems(blocks, sing) -> list:
+def _o_grid_cores(sing, splits, node_quads, resolved, core=0.5):
+    """A disc's centre (an isolated finite contact, k = −4): a central square
+    whose corners, at ``core`` × r from the centre, are four valence-3 nodes,
+    joined radially to the circle: five 4-sided blocks (the O-grid)."""
+    axis = sing.medial_axis
+    b = axis.boundary
+    for si in np.nonzero(sing.host == 0)[0]:
+        v = axis.vertices[sing.host_index[si]]
+        if sing.types[si] != -4 or axis.degree()[sing.host_index[si]] != 0:
+            continue
+        c, r = np.asarray(v.position, float), v.radius
+        angles = math.pi / 4 + QUARTER * np.arange(4)
+        dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+        inner = c + core * r * dirs
+        rims = []
+        for d in dirs:
+            near = int(np.argmin(np.linalg.norm(b.points - (c + r * d), axis=1)))
+            foot, curve, param, _ = b.closest_among(c + r * d, [b.curve[near]], [b.param[near]])
+            rims.append((foot, (curve, param)))
+        splits.append(Split(np.array([rims[0][0], inner[0], inner[1], rims[1][0]]), rims[0][1], rims[1][1], "core"))
+        splits.append(Split(np.array([rims[2][0], inner[2], inner[3], rims[3][0]]), rims[2][1], rims[3][1], "core"))
+        splits.append(Split(np.array([inner[1], inner[2]]), None, None, "core"))
+        splits.append(Split(np.array([inner[3], inner[0]]), None, None, "core"))
+        node_quads.update({tuple(q): 1 for q in inner})
+        resolved.add(int(si))
+
+
+def _problems(blocks, sing, resolved=()) -> list:
     out = []
     for i, blk in enumerate(blocks):
-        k = int(sing.types[blk.singularities].sum()) if len(blk.singularities) else 0
+        inside = np.array([j for j in blk.singularities if j not in resolved], dtype=np.int64)
+        blk_k = int(sing.types[inside].sum()) if len(inside) else 0
+        k = blk_k
         if not blk.is_disc:
             out.append(f"block {i} is not a topological disc")
         elif not blk.logically_convex:
@@ -299,8 +335,8 @@ def _problems(blocks, sing) -> list:
             out.append(f"block {i} has {blk.sides} sides (templates take 3 to 6)")
         elif blk.sides != 4 + k:
             out.append(f"block {i}: {blk.sides} sides but its singularities sum to {k} (needs {4 + k} sides)")
-        elif len(blk.singularities) > 1:
-            out.append(f"block {i} holds {len(blk.singularities)} singularities")
+        elif len(inside) > 1:
+            out.append(f"block {i} holds {len(inside)} singularities")
     return out
 
 
@@ -309,14 +345,17 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     b = singularities.medial_axis.boundary
     strict = b.options.strict if strict is None else strict
     splits: list = []
+    node_quads: dict = {}
+    resolved: set = set()
     _concave_splits(singularities, splits)
     _ring_cuts(singularities, splits)
     _hole_cuts(singularities, splits)
-    blocks = blocks_from_splits(b, splits, singularities)
+    _o_grid_cores(singularities, splits, node_quads, resolved)
+    blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)
     if abs(total - b.area) > 1e-9 * abs(b.area):
         raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
-    problems = _problems(blocks, singularities)
+    problems = _problems(blocks, singularities, resolved)
     if strict and problems:
         raise DecompositionError("; ".join(problems))
-    return Decomposition(blocks, tuple(splits), tuple(problems), singularities)
+    return Decomposition(blocks, tuple(splits), tuple(problems), singularities, tuple(sorted(resolved)))

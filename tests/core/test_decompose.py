@@ -37,6 +37,7 @@ def test_blocks_tile_the_face_exactly(shape):
     (shapes.regular_polygon(3), [3]),
     (shapes.regular_polygon(6), [6]),
     (shapes.annulus(), [4, 4, 4, 4]),
+    (shapes.disc(), [4, 4, 4, 4, 4]),
     (shapes.indents(), [4, 4, 4, 4, 4]),
 ], ids=lambda x: getattr(x, "name", ""))
 def test_known_decompositions(shape, sides):
@@ -44,10 +45,12 @@ def test_known_decompositions(shape, sides):
     assert dec.valid, dec.problems
     assert sorted(blk.sides for blk in dec.blocks) == sides
     assert all(blk.is_disc and blk.logically_convex for blk in dec.blocks)
-    # each block holds at most one singularity, and m = 4 + k
+    # each block holds at most one singularity (a disc's −4 is resolved into
+    # the O-grid's four nodes), and m = 4 + k
     for blk in dec.blocks:
-        k = dec.singularities.types[blk.singularities].sum()
-        assert len(blk.singularities) <= 1 and blk.sides == 4 + k
+        inside = [j for j in blk.singularities if j not in dec.resolved]
+        k = dec.singularities.types[inside].sum()
+        assert len(inside) <= 1 and blk.sides == 4 + k
 
 
 def test_l_shape_split_leaves_the_reflex_corner_along_an_edge():
@@ -93,6 +96,27 @@ def test_holes_are_joined_so_every_block_is_a_disc():
         assert len(loops) == 2
         d1, d2 = sp.points[1] - sp.points[0], sp.points[2] - sp.points[1]
         assert abs(d1[0] * d2[1] - d1[1] * d2[0]) < 1e-9 * np.linalg.norm(d1) * np.linalg.norm(d2)
+
+
+def test_disc_is_an_o_grid():
+    """A central 4-sided block inside four ring blocks; its corners are the
+    four valence-3 nodes the centre's k = −4 becomes."""
+    r, centre = 30.0, np.array([5.0, -2.0])
+    dec = _decompose(shapes.disc(r, centre=tuple(centre)))
+    assert dec.valid, dec.problems
+    assert [blk.sides for blk in dec.blocks] == [4] * 5
+    assert dec.resolved == (0,) and dec.singularities.types.tolist() == [-4]
+    core = [blk for blk in dec.blocks if blk.polygon.contains(shapely.Point(*centre))]
+    assert len(core) == 1
+    side = 2 * 0.5 * r / math.sqrt(2)
+    assert core[0].area == pytest.approx(side**2, rel=1e-9)
+    rings = [blk for blk in dec.blocks if blk is not core[0]]
+    np.testing.assert_allclose([blk.area for blk in rings], (math.pi * r**2 - side**2) / 4, rtol=1e-9)
+    # each square corner joins three blocks: valence 3 (k = −1), four of them = −4
+    corners = core[0].corner_points[core[0].corner_quads == 1]
+    for q in corners:
+        touching = [blk for blk in dec.blocks if np.min(np.linalg.norm(blk.corner_points - q, axis=1)) < 1e-9]
+        assert len(touching) == 3
 
 
 def test_reachable_from_partition():
