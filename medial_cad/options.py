@@ -66,6 +66,10 @@ class Options:
         centre of a square or a regular hexagon).
     backend : TriangulationBackend
         Triangulator used by :func:`medial_cad.medial_axis`.
+    singularity_merge : float
+        Singularities closer than this fraction of their local medial radius
+        are kept in one block by the decomposition (the paper's §4 threshold;
+        a close ± pair then meshes as a regular grid).
     strict : bool
         When true every stage checks its own invariants and raises instead of
         returning a bad result. On in the test suite.
@@ -80,13 +84,14 @@ class Options:
     contact_tolerance: float = 1e-6
     merge_tolerance: float = 1e-6
     backend: TriangulationBackend = TriangulationBackend.SCIPY
+    singularity_merge: float = 0.25
     strict: bool = False
 
     def __post_init__(self) -> None:
         from .errors import MedialCadError
 
         positive = ("spacing", "max_turn", "feature_fraction", "min_spacing",
-                    "closure_tolerance", "contact_tolerance", "merge_tolerance")
+                    "closure_tolerance", "contact_tolerance", "merge_tolerance", "singularity_merge")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):

@@ -17,14 +17,20 @@ Implemented so far, after the paper's Algorithm 2 (§4):
    then, while a block still has a hole, the hole is joined to another loop
    by the most nearly straight pair of medial radii between them.
 
+2. *Isolating singularities* (so far where they lie on one medial edge):
+   singularities closer than ``Options.singularity_merge`` × r_m form one
+   cluster; a block holding several clusters is cut between them with the
+   straightest pair of medial radii (θ_m >= 3π/4).
+
 A disc's centre (k = −4) becomes an O-grid: a central square whose four
 corners are valence-3 nodes, joined radially to the circle.
 
 Blocks are then checked for the templates (3 <= m <= 6 sides, logically
 convex, a disc, m = 4 + Σk of the singularities inside); what fails is
 reported in ``Decomposition.problems`` (and raised in strict mode).
-Isolating singularities into their own blocks (step 2) and removing
-logically non-convex corners (step 4) are the next steps.
+Still to come: separating singularities on different edges, building the
+3- and 5-sided blocks round single ±1 singularities, and removing logically
+non-convex corners (step 4).
 """
 
 from __future__ import annotations
@@ -321,12 +327,118 @@ def _o_grid_cores(sing, splits, node_quads, resolved, core=0.5):
         resolved.add(int(si))
 
 
-def _problems(blocks, sing, resolved=()) -> list:
+def _clusters(sing, fraction, resolved) -> list:
+    """Groups of singularities closer than ``fraction`` × their local medial
+    radius (distance to the boundary), as lists of indices."""
+    import shapely
+
+    b = sing.medial_axis.boundary
+    free = [i for i in range(len(sing)) if i not in resolved]
+    if not free:
+        return []
+    pts = sing.positions[free]
+    radius = shapely.distance(shapely.points(pts), b.polygon.boundary)
+    parent = list(range(len(free)))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i in range(len(free)):
+        for j in range(i + 1, len(free)):
+            if np.linalg.norm(pts[i] - pts[j]) < fraction * min(radius[i], radius[j]):
+                parent[find(i)] = find(j)
+    groups = {}
+    for i in range(len(free)):
+        groups.setdefault(find(i), []).append(free[i])
+    return sorted(groups.values())
+
+
+def _separate_clusters(sing, splits, clusters, node_quads):
+    """Step 2 (same-edge case): while a block holds several clusters that lie
+    on one medial edge, cut it between consecutive clusters with the most
+    nearly straight pair of medial radii (θ_m >= 3π/4, the straightest)."""
+    axis = sing.medial_axis
+    b = axis.boundary
+    for _ in range(len(clusters)):
+        blocks = blocks_from_splits(b, splits, sing, node_quads)
+        crowded = None
+        for blk in blocks:
+            members = [c for c in clusters if all(i in blk.singularities for i in c)]
+            if len(members) > 1:
+                crowded = (blk, members)
+                break
+        if crowded is None:
+            return
+        blk, members = crowded
+        edges = {int(sing.host_index[c[0]]) for c in members if sing.host[c[0]] == 1}
+        cut = None
+        for ei in sorted(edges):
+            e = axis.edges[ei]
+            on_edge = sorted((int(sing.host_segment[c[0]]), c) for c in members
+                             if sing.host[c[0]] == 1 and sing.host_index[c[0]] == ei)
+            for (seg_a, _), (seg_b, _) in zip(on_edge, on_edge[1:]):
+                lo, hi = seg_a + 1, seg_b
+                if hi <= lo:
+                    continue
+                i = lo + int(np.argmax(e.medial_angle[lo:hi + 1]))
+                if e.medial_angle[i] >= 3 * math.pi / 4 and (cut is None or e.medial_angle[i] > cut[0]):
+                    cut = (e.medial_angle[i], e, i)
+        if cut is None:
+            return  # clusters on different edges: not handled yet, reported
+        _, e, i = cut
+        splits.append(_straightest_cut(b, e, i, "singularity"))
+
+
+def _cut_at(b, cross, e, i, f, kind):
+    """The pair of medial radii at fraction f between edge points i and i + 1
+    (on the exact axis), and its medial angle."""
+    j = min(i, len(e.points) - 2)
+    guess = e.points[j] + f * (e.points[j + 1] - e.points[j])
+    hint_l = (e.left.curve[j:j + 2], e.left.param[j:j + 2])
+    hint_r = (e.right.curve[j:j + 2], e.right.param[j:j + 2])
+    point, _ = _medial_point(b, cross, guess, hint_l, hint_r)
+    (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
+    u, w = fl - point, fr - point
+    theta = math.acos(max(-1.0, min(1.0, float(u @ w) / max(np.linalg.norm(u) * np.linalg.norm(w), 1e-300))))
+    return Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), kind), theta
+
+
+def _straightest_cut(b, e, i, kind):
+    """Refine a cut near edge point i to where θ_m is largest (golden section
+    over the two neighbouring segments of the exact axis)."""
+    cross = CrossAngles.of(b)
+    lo_i = max(i - 1, 0)
+    span = min(i + 1, len(e.points) - 1) - lo_i  # segments covered
+
+    def theta(x):  # x in [0, span]: segment lo_i + floor(x), fraction
+        seg = min(int(x), span - 1)
+        return _cut_at(b, cross, e, lo_i + seg, x - seg, kind)
+
+    golden = (math.sqrt(5) - 1) / 2
+    a, c = 0.0, float(span)
+    x1, x2 = c - golden * (c - a), a + golden * (c - a)
+    t1, t2 = theta(x1)[1], theta(x2)[1]
+    for _ in range(40):
+        if t1 > t2:
+            c, x2, t2 = x2, x1, t1
+            x1 = c - golden * (c - a)
+            t1 = theta(x1)[1]
+        else:
+            a, x1, t1 = x1, x2, t2
+            x2 = a + golden * (c - a)
+            t2 = theta(x2)[1]
+    return theta(0.5 * (a + c))[0]
+
+
+def _problems(blocks, sing, resolved=(), clusters=None) -> list:
     out = []
     for i, blk in enumerate(blocks):
         inside = np.array([j for j in blk.singularities if j not in resolved], dtype=np.int64)
-        blk_k = int(sing.types[inside].sum()) if len(inside) else 0
-        k = blk_k
+        k = int(sing.types[inside].sum()) if len(inside) else 0
+        groups = [c for c in (clusters or [[j] for j in inside]) if set(c) & set(inside.tolist())]
         if not blk.is_disc:
             out.append(f"block {i} is not a topological disc")
         elif not blk.logically_convex:
@@ -335,8 +447,8 @@ def _problems(blocks, sing, resolved=()) -> list:
             out.append(f"block {i} has {blk.sides} sides (templates take 3 to 6)")
         elif blk.sides != 4 + k:
             out.append(f"block {i}: {blk.sides} sides but its singularities sum to {k} (needs {4 + k} sides)")
-        elif len(inside) > 1:
-            out.append(f"block {i} holds {len(inside)} singularities")
+        elif len(groups) > 1:
+            out.append(f"block {i} holds {len(groups)} separate singularities")
     return out
 
 
@@ -351,11 +463,13 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     _ring_cuts(singularities, splits)
     _hole_cuts(singularities, splits)
     _o_grid_cores(singularities, splits, node_quads, resolved)
+    clusters = _clusters(singularities, b.options.singularity_merge, resolved)
+    _separate_clusters(singularities, splits, clusters, node_quads)
     blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)
     if abs(total - b.area) > 1e-9 * abs(b.area):
         raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
-    problems = _problems(blocks, singularities, resolved)
+    problems = _problems(blocks, singularities, resolved, clusters)
     if strict and problems:
         raise DecompositionError("; ".join(problems))
     return Decomposition(blocks, tuple(splits), tuple(problems), singularities, tuple(sorted(resolved)))

@@ -119,6 +119,21 @@ def test_disc_is_an_o_grid():
         assert len(touching) == 3
 
 
+def test_squeezed_rectangle_blocks_isolate_its_pairs():
+    """Each close ± pair (within the merge threshold) gets a block of its own;
+    the cut between them is the straight pair of medial radii at the waist."""
+    dec = _decompose(shapes.dipped_rectangle(30.0))
+    assert dec.valid, dec.problems
+    assert [blk.sides for blk in dec.blocks] == [4, 4]
+    for blk in dec.blocks:
+        assert sorted(dec.singularities.types[blk.singularities].tolist()) == [-1, 1]
+    (cut,) = dec.splits
+    np.testing.assert_allclose(cut.points[:, 0], 150.0, atol=1e-6)  # the waist, straight
+    # with a smaller threshold the pairs no longer count as one: reported
+    tight = partition(shapes.dipped_rectangle(30.0), options=Options(strict=True, singularity_merge=0.05))
+    assert not decompose(tight.singularities, strict=False).valid
+
+
 def test_reachable_from_partition():
     result = partition(shapes.l_shape(), options=Options(strict=True))
     dec = result.decompose()
