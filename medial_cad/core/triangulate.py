@@ -104,8 +104,13 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         edge_a = tris[:, [1, 2, 0]].ravel()  # edge j runs from vertex j+1 to j+2 (opposite j)
         edge_b = tris[:, [2, 0, 1]].ravel()
         keys = _edge_keys(edge_a, edge_b, n)
-        seg_keys = _edge_keys(seg_a, seg_b, n)
-        missing = ~np.isin(seg_keys, keys)
+        # a half-edge a -> b is boundary segment a (forward) or b (backward)
+        forward = seg_b[edge_a] == edge_b
+        backward = seg_b[edge_b] == edge_a
+        present = np.zeros(n, dtype=bool)
+        present[edge_a[forward]] = True
+        present[edge_b[backward]] = True
+        missing = ~present
         if not missing.any():
             break
         boundary = boundary.refined(np.nonzero(missing)[0])
@@ -113,16 +118,15 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         raise MedialAxisError("could not recover every boundary segment in the triangulation; "
                               "the boundary may nearly touch itself")
     # inside: the triangle on the left of a boundary segment a -> next(a) holds it as a -> b
-    directed = edge_a * n + edge_b
-    inside_seed = np.isin(directed, seg_a * n + seg_b).reshape(-1, 3).any(axis=1)
-    outside_seed = np.isin(directed, seg_b * n + seg_a).reshape(-1, 3).any(axis=1)
+    inside_seed = forward.reshape(-1, 3).any(axis=1)
+    outside_seed = backward.reshape(-1, 3).any(axis=1)
     m = len(tris)
     # triangle adjacency across non-boundary edges
     order = np.argsort(keys, kind="stable")
     sk = keys[order]
     pair = np.nonzero(sk[1:] == sk[:-1])[0]
     h1, h2 = order[pair], order[pair + 1]
-    is_seg = np.isin(sk[pair], seg_keys)
+    is_seg = forward[h1] | backward[h1]
     neighbours = np.full(3 * m, -1, dtype=np.int64)
     neighbours[h1] = h2 // 3
     neighbours[h2] = h1 // 3
@@ -136,7 +140,9 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     if np.intersect1d(inside_labels, np.unique(label[outside_seed])).size:
         raise MedialAxisError("inside/outside classification is inconsistent; the boundary "
                               "may intersect itself")
-    inside = np.isin(label, inside_labels)
+    is_inside_label = np.zeros(label.max() + 1, dtype=bool)
+    is_inside_label[inside_labels] = True
+    inside = is_inside_label[label]
     new_index = np.full(m, -1, dtype=np.int64)
     new_index[inside] = np.arange(inside.sum())
     nb = neighbours.reshape(m, 3)[inside]
