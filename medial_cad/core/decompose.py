@@ -218,7 +218,7 @@ def _concave_splits(sing, splits):
         options = []
         for rank, d in enumerate(_arms(b, k)):
             pair = _medial_pair(sing, k, d)
-            if pair is not None and not pair[3]:
+            if pair is not None and not pair[3] and not _crosses_any(splits, pair[0]):
                 kind = 0 if pair[2] >= 3 * math.pi / 4 else 2
                 options.append((kind, rank, Split(pair[0], (int(b.curve[s]), float(b.param[s])), pair[1], "concave")))
             hit = _ray_hits(b, v, d, splits)
@@ -290,7 +290,7 @@ def _hole_cuts(sing, splits):
             ok = ((ll == hole_loop) ^ (lr == hole_loop)) & (e.radius > 0)
             for i in np.nonzero(ok)[0]:
                 score = abs(e.medial_angle[i] - math.pi)
-                if best is None or score < best[0]:
+                if (best is None or score < best[0]) and _clear_of(splits, e, i):
                     best = (score, e, i)
         if best is None:
             raise DecompositionError(f"no medial radii join loop {hole_loop} to the rest of the face")
@@ -380,16 +380,40 @@ def _separate_clusters(sing, splits, clusters, node_quads):
             on_edge = sorted((int(sing.host_segment[c[0]]), c) for c in members
                              if sing.host[c[0]] == 1 and sing.host_index[c[0]] == ei)
             for (seg_a, _), (seg_b, _) in zip(on_edge, on_edge[1:]):
-                lo, hi = seg_a + 1, seg_b
-                if hi <= lo:
-                    continue
-                i = lo + int(np.argmax(e.medial_angle[lo:hi + 1]))
-                if e.medial_angle[i] >= 3 * math.pi / 4 and (cut is None or e.medial_angle[i] > cut[0]):
-                    cut = (e.medial_angle[i], e, i)
+                for i in range(seg_a + 1, seg_b + 1):
+                    if e.medial_angle[i] < 3 * math.pi / 4 or (cut is not None and e.medial_angle[i] <= cut[0]):
+                        continue
+                    if _clear_of(splits, e, i):
+                        cut = (e.medial_angle[i], e, i)
         if cut is None:
             return  # clusters on different edges: not handled yet, reported
         _, e, i = cut
         splits.append(_straightest_cut(b, e, i, "singularity"))
+
+
+def _crosses_any(splits, points) -> bool:
+    """Whether a polyline meets an earlier split anywhere but at its own ends."""
+    import shapely
+
+    line = shapely.LineString(points)
+    ends = shapely.MultiPoint([points[0], points[-1]]).buffer(1e-9 * max(line.length, 1e-300))
+    return any(not shapely.LineString(sp.points).intersection(line).difference(ends).is_empty
+               for sp in splits)
+
+
+def _clear_of(splits, e, i, margin=0.5) -> bool:
+    """Whether the medial-radius pair at edge point i can be a cut: an inner
+    point of the edge with two distinct touching points, ``margin`` × r_m
+    away from every earlier split (no crossing, no sliver block)."""
+    import shapely
+
+    if not 0 < i < len(e.points) - 1 or np.linalg.norm(e.left.points[i] - e.right.points[i]) <= 1e-3 * e.radius[i]:
+        return False  # an end of the edge, or a point whose radii collapse (near a tip)
+    cut = shapely.LineString([e.left.points[i], e.points[i], e.right.points[i]])
+    for sp in splits:
+        if shapely.distance(cut, shapely.LineString(sp.points)) < margin * e.radius[i]:
+            return False
+    return True
 
 
 def _cut_at(b, cross, e, i, f, kind):
@@ -410,8 +434,10 @@ def _straightest_cut(b, e, i, kind):
     """Refine a cut near edge point i to where θ_m is largest (golden section
     over the two neighbouring segments of the exact axis)."""
     cross = CrossAngles.of(b)
-    lo_i = max(i - 1, 0)
-    span = min(i + 1, len(e.points) - 1) - lo_i  # segments covered
+    lo_i = max(i - 1, 1)  # stay off the edge's end points (vertices, flare tips)
+    span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
+    if span < 1:
+        return _cut_at(b, cross, e, i, 0.0, kind)[0]
 
     def theta(x):  # x in [0, span]: segment lo_i + floor(x), fraction
         seg = min(int(x), span - 1)
@@ -430,7 +456,10 @@ def _straightest_cut(b, e, i, kind):
             a, x1, t1 = x1, x2, t2
             x2 = a + golden * (c - a)
             t2 = theta(x2)[1]
-    return theta(0.5 * (a + c))[0]
+    best = theta(0.5 * (a + c))[0]
+    if np.linalg.norm(best.points[0] - best.points[-1]) <= 1e-3 * np.linalg.norm(best.points[1] - best.points[0]):
+        return _cut_at(b, cross, e, i, 0.0, kind)[0]  # refined onto a collapsing pair: keep the sample
+    return best
 
 
 def _problems(blocks, sing, resolved=(), clusters=None) -> list:

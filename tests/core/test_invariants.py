@@ -1,4 +1,4 @@
-"""Property-based checks of stages 1–3 on generated faces (CI-sized)."""
+"""Property-based checks of stages 1–4 on generated faces (CI-sized)."""
 
 import math
 
@@ -38,6 +38,10 @@ def _check(poly):
     sing = result.singularities
     b = result.boundary
     assert sing.index_sum == int(np.sum(2 - b.corners.n_c)) - 4 * (1 - b.n_holes)
+    # the decomposition, finished or not, tiles the face exactly
+    dec = result.decompose(strict=False)
+    assert sum(blk.area for blk in dec.blocks) == pytest.approx(b.area, rel=1e-9)
+    assert all(blk.is_disc for blk in dec.blocks)
     # medial graph cycles = holes (the graph is connected)
     axis = result.medial_axis
     closed = sum(e.closed for e in axis.edges)
