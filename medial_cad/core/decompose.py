@@ -42,6 +42,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER, CrossAngles
+from .graphs import components
 from .singularities import Singularities, _medial_point
 
 __all__ = ["Decomposition", "decompose"]
@@ -338,21 +339,11 @@ def _clusters(sing, fraction, resolved) -> list:
         return []
     pts = sing.positions[free]
     radius = shapely.distance(shapely.points(pts), b.polygon.boundary)
-    parent = list(range(len(free)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for i in range(len(free)):
-        for j in range(i + 1, len(free)):
-            if np.linalg.norm(pts[i] - pts[j]) < fraction * min(radius[i], radius[j]):
-                parent[find(i)] = find(j)
+    close = [(i, j) for i in range(len(free)) for j in range(i + 1, len(free))
+             if np.linalg.norm(pts[i] - pts[j]) < fraction * min(radius[i], radius[j])]
     groups = {}
-    for i in range(len(free)):
-        groups.setdefault(find(i), []).append(free[i])
+    for i, label in enumerate(components(len(free), close)):
+        groups.setdefault(label, []).append(free[i])
     return sorted(groups.values())
 
 

@@ -43,6 +43,7 @@ import numpy as np
 from ..errors import MedialAxisError
 from ..options import Options
 from .boundary import Boundary
+from .graphs import components
 from .triangulate import Triangulation, triangulate
 
 __all__ = ["VertexKind", "Contacts", "MedialVertex", "MedialEdge", "MedialAxis", "medial_axis"]
@@ -261,9 +262,6 @@ class _Builder:
 
     # -- clusters ------------------------------------------------------------
     def cluster(self):
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
-
         m = len(self.T)
         rows, cols = np.nonzero(self.nb >= 0)
         u = self.nb[rows, cols]
@@ -274,8 +272,8 @@ class _Builder:
         close = np.linalg.norm(self.centre[rows] - self.centre[u], axis=1) <= (
             1e-9 * np.maximum(self.R[rows], self.R[u]) + 1e-12 * self.diag)
         merge = self.contact[rows, cols] | (self.gap[rows, cols] & close)
-        graph = coo_matrix((np.ones(merge.sum()), (rows[merge], u[merge])), shape=(m, m))
-        n_clusters, label = connected_components(graph, directed=False)
+        label = components(m, np.column_stack([rows[merge], u[merge]]))
+        n_clusters = int(label.max()) + 1 if m else 0
         self.label = label
         self.n_clusters = n_clusters
         link = self.gap[rows, cols] & (label[rows] != label[u])

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from .graphs import components
 from .medial import Contacts, MedialEdge, MedialVertex, VertexKind
 
 FINITE_EXTENT = 1e-3  # radians of hugging arc that make a finite contact
@@ -362,15 +363,7 @@ def _merge_close(bd, vertices, edges):
     one vertex touching four or more entities (a square's or a regular
     polygon's centre) comes out of the triangulation as several junctions
     that refine onto the same point."""
-    parent = list(range(len(vertices)))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    short = set()
+    short, joined = set(), []
     for k, e in enumerate(edges):
         if e.closed or e.start == e.end:
             continue
@@ -379,12 +372,12 @@ def _merge_close(bd, vertices, edges):
             continue
         if e.length <= bd.opt.merge_tolerance * max(vs.radius, ve.radius) + 1e-12 * bd.diag:
             short.add(k)
-            parent[find(e.start)] = find(e.end)
+            joined.append((e.start, e.end))
     if not short:
         return vertices, edges
     groups = {}
-    for i in range(len(vertices)):
-        groups.setdefault(find(i), []).append(i)
+    for i, label in enumerate(components(len(vertices), joined)):
+        groups.setdefault(label, []).append(i)
     new_vertices, remap = [], {}
     for members in groups.values():
         for i in members:

@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import MedialAxisError
 from ..options import TriangulationBackend
 from .boundary import Boundary
+from .graphs import components
 
 __all__ = ["Triangulation", "triangulate", "delaunay_simplices"]
 
@@ -130,12 +131,8 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     neighbours = np.full(3 * m, -1, dtype=np.int64)
     neighbours[h1] = h2 // 3
     neighbours[h2] = h1 // 3
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     keep = ~is_seg
-    graph = coo_matrix((np.ones(keep.sum()), (h1[keep] // 3, h2[keep] // 3)), shape=(m, m))
-    _, label = connected_components(graph, directed=False)
+    label = components(m, np.column_stack([h1[keep] // 3, h2[keep] // 3]))
     inside_labels = np.unique(label[inside_seed])
     if np.intersect1d(inside_labels, np.unique(label[outside_seed])).size:
         raise MedialAxisError("inside/outside classification is inconsistent; the boundary "
