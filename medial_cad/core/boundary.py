@@ -431,16 +431,18 @@ class Boundary:
             next_c[members[-1]] = members[0]
         return prev_c, next_c
 
-    def refined(self, segments) -> "Boundary":
-        """A copy with the midpoint inserted on each boundary segment ``i -> next(i)``."""
-        segments = np.unique(np.asarray(segments, dtype=np.int64))
+    def refined(self, segments, pieces=2) -> "Boundary":
+        """A copy with each boundary segment ``i -> next(i)`` in ``segments``
+        split into ``pieces`` equal parameter steps (an int, or one per segment)."""
+        segments = np.asarray(segments, dtype=np.int64)
+        pieces = np.broadcast_to(np.asarray(pieces, dtype=np.int64), segments.shape)
         params = self._params_per_curve()
-        for s in segments:
+        nxt = self.next_sample
+        for s, k in zip(segments.tolist(), pieces.tolist()):
             c = self.curve[s]
             t_a = self.param[s]
-            nxt = self.next_sample[s]
-            t_b = self.param[nxt] if self.curve[nxt] == c else self.curves[c].t1
-            params[c].append(0.5 * (t_a + t_b))
+            t_b = self.param[nxt[s]] if self.curve[nxt[s]] == c else self.curves[c].t1
+            params[c].extend(np.linspace(t_a, t_b, k + 1)[1:-1].tolist())
         params = [np.unique(np.asarray(p)) for p in params]
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
                               self.frame, self.spacing, self.options)

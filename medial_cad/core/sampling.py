@@ -77,13 +77,5 @@ def refine_to_features(boundary, h_min: float):
         split = np.nonzero(pieces > 1)[0]
         if len(split) == 0:
             return boundary
-        params = boundary._params_per_curve()
-        for s in split:
-            c = boundary.curve[s]
-            t_a = boundary.param[s]
-            t_b = boundary.param[nxt[s]] if boundary.curve[nxt[s]] == c else boundary.curves[c].t1
-            params[c].extend(np.linspace(t_a, t_b, pieces[s] + 1)[1:-1].tolist())
-        params = [np.unique(np.asarray(p)) for p in params]
-        boundary = type(boundary)._assemble(boundary.curves, boundary.curve_loop, boundary.curve_ids,
-                                            params, boundary.frame, boundary.spacing, boundary.options)
+        boundary = boundary.refined(split, pieces[split])
     return boundary
