@@ -255,21 +255,19 @@ def _concave_splits(sing, splits):
 
 def _ring_cuts(sing, splits, cuts=4):
     axis = sing.medial_axis
+    b = axis.boundary
+    cross = None
     for e in axis.edges:
         if not e.closed:
             continue
+        if cross is None:
+            cross = CrossAngles.of(b)
         arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
-        b = axis.boundary
         for j in range(cuts):
             target = arc[-1] * (j + 0.5) / cuts
             i = int(np.clip(np.searchsorted(arc, target) - 1, 0, len(arc) - 2))
             f = (target - arc[i]) / max(arc[i + 1] - arc[i], 1e-300)
-            guess = e.points[i] + f * (e.points[i + 1] - e.points[i])
-            hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
-            hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
-            point, _ = _medial_point(b, CrossAngles.of(b), guess, hint_l, hint_r)
-            (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
-            splits.append(Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), "disc"))
+            splits.append(_cut_at(b, cross, e, i, f, "disc")[0])
 
 
 def _hole_cuts(sing, splits):
@@ -353,6 +351,7 @@ def _separate_clusters(sing, splits, clusters, node_quads):
     nearly straight pair of medial radii (θ_m >= 3π/4, the straightest)."""
     axis = sing.medial_axis
     b = axis.boundary
+    cross = CrossAngles.of(b)
     for _ in range(len(clusters)):
         blocks = blocks_from_splits(b, splits, sing, node_quads)
         crowded = None
@@ -379,7 +378,7 @@ def _separate_clusters(sing, splits, clusters, node_quads):
         if cut is None:
             return  # clusters on different edges: not handled yet, reported
         _, e, i = cut
-        splits.append(_straightest_cut(b, e, i, "singularity"))
+        splits.append(_straightest_cut(b, cross, e, i, "singularity"))
 
 
 def _crosses_any(splits, points) -> bool:
@@ -421,10 +420,9 @@ def _cut_at(b, cross, e, i, f, kind):
     return Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), kind), theta
 
 
-def _straightest_cut(b, e, i, kind):
+def _straightest_cut(b, cross, e, i, kind):
     """Refine a cut near edge point i to where θ_m is largest (golden section
     over the two neighbouring segments of the exact axis)."""
-    cross = CrossAngles.of(b)
     lo_i = max(i - 1, 1)  # stay off the edge's end points (vertices, flare tips)
     span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
     if span < 1:
