@@ -43,7 +43,8 @@ import numpy as np
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER, CrossAngles
 from .graphs import components
-from .singularities import Singularities, _medial_point
+from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair, ray_hit, straightest_cut
+from .singularities import Singularities
 
 __all__ = ["Decomposition", "decompose"]
 
@@ -74,155 +75,18 @@ class Decomposition:
         return not self.problems
 
 
-def _ray_hits(boundary, origin, direction, splits, skip_curves=()):
-    """First hit of the ray origin + t·direction (t > 0) with the boundary or
-    with a split: (t, point, ('boundary', curve, param) | ('split', index, segment))."""
-    best = None
-    far = 4 * boundary.diagonal
-    end = origin + far * direction
-    for ci, crv in enumerate(boundary.curves):
-        if ci in skip_curves:
-            continue
-        # candidate hits from the sampled curve, refined by Newton on the exact curve
-        t = np.linspace(crv.t0, crv.t1, 129)
-        pts = crv.evaluate(t)
-        side = (pts - origin) @ np.array([-direction[1], direction[0]])
-        for k in np.nonzero(np.sign(side[:-1]) * np.sign(side[1:]) <= 0)[0]:
-            lo, hi = t[k], t[k + 1]
-            s_lo = side[k]
-            for _ in range(60):
-                mid = 0.5 * (lo + hi)
-                s_mid = float((crv.evaluate(mid)[0] - origin) @ np.array([-direction[1], direction[0]]))
-                if np.sign(s_mid) == np.sign(s_lo):
-                    lo, s_lo = mid, s_mid
-                else:
-                    hi = mid
-            param = 0.5 * (lo + hi)
-            p = crv.evaluate(param)[0]
-            dist = float((p - origin) @ direction)
-            if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
-                best = (dist, p, ("boundary", ci, param))
-    for si, sp in enumerate(splits):
-        for j, (a, b) in enumerate(zip(sp.points[:-1], sp.points[1:])):
-            hit = _segment_hit(origin, end, a, b)
-            if hit is not None:
-                dist = float((hit - origin) @ direction)
-                if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
-                    best = (dist, hit, ("split", si, j))
-    return best
-
-
-def _segment_hit(p, q, a, b):
-    d1, d2 = q - p, b - a
-    den = d1[0] * d2[1] - d1[1] * d2[0]
-    if abs(den) < 1e-300:
-        return None
-    w = a - p
-    t = (w[0] * d2[1] - w[1] * d2[0]) / den
-    u = (w[0] * d1[1] - w[1] * d1[0]) / den
-    if 0 <= t <= 1 and 0 <= u <= 1:
-        return p + t * d1
-    return None
-
-
-def _arms(boundary, k):
-    """Cross arms into the face at corner k, best first."""
-    b = boundary
-    s = b.corners.sample[k]
-    prev_c, _ = b._curve_neighbours
-    incoming = b.curves[prev_c[b.curve[s]]]
-    t_in = incoming.tangent(incoming.t1)[0]
-    t_out = b.tangents[s]
-    # interior bisector: from the corner into the face, between -t_in and t_out
-    a_in = math.atan2(-t_in[1], -t_in[0])
-    a_out = math.atan2(t_out[1], t_out[0])
-    sweep = (a_in - a_out) % (2 * math.pi)  # the face lies counter-clockwise from t_out to -t_in
-    bisector = a_out + sweep / 2
-    n_c = int(b.corners.n_c[k])
-    if n_c % 2 == 1:
-        offsets = [-QUARTER / 2, QUARTER / 2] if n_c == 3 else [-QUARTER / 2 + j * QUARTER for j in range(n_c)]
-    else:
-        offsets = sorted([j * QUARTER for j in range(-(n_c // 2) + 1, n_c // 2)], key=abs)
-    arms = []
-    for off in offsets:
-        a = bisector + off
-        rel = (a - a_out) % (2 * math.pi)
-        if 1e-6 < rel < sweep - 1e-6:  # strictly inside the face's wedge
-            arms.append(np.array([math.cos(a), math.sin(a)]))
-    return arms
-
-
-def _medial_pair(singularities, k, direction):
-    """A pair of medial radii from concave corner k along ``direction``:
-    (split points, other end (curve, param), θ_m at the kink, other end is a concave corner)."""
-    axis = singularities.medial_axis
-    b = axis.boundary
-    v = b.corners.position[k]
-    best = None
-    for e in axis.edges:
-        for side, other in ((e.left, e.right), (e.right, e.left)):
-            idx = np.nonzero(side.corner == k)[0]
-            if len(idx) < 2:
-                continue
-            rel = e.points[idx] - v
-            ang = np.arctan2(rel[:, 1], rel[:, 0])
-            f = np.mod(ang - math.atan2(direction[1], direction[0]) + math.pi, 2 * math.pi) - math.pi
-            for j in range(len(idx) - 1):
-                if idx[j + 1] != idx[j] + 1 or np.sign(f[j]) == np.sign(f[j + 1]) and f[j] != 0:
-                    continue
-                if abs(f[j]) > 0.5 or abs(f[j + 1]) > 0.5:
-                    continue
-                i0 = idx[j]
-                hint = (other.curve[i0:i0 + 2], other.param[i0:i0 + 2])
-                q, foot, curve, param = _on_ray(b, v, direction, hint, float(np.linalg.norm(rel[j])),
-                                                float(np.linalg.norm(rel[j + 1])))
-                if q is None:
-                    continue
-                u1, u2 = v - q, foot - q
-                theta = math.acos(max(-1.0, min(1.0, float(u1 @ u2) / (np.linalg.norm(u1) * np.linalg.norm(u2)))))
-                corner = int(b.corner_at([curve], [param])[0])
-                far_concave = corner >= 0 and not b.corners.convex[corner]
-                cand = (np.array([v, q, foot]), (curve, param), theta, far_concave)
-                if best is None or abs(theta - math.pi) < abs(best[2] - math.pi):
-                    best = cand
-    return best
-
-
-def _on_ray(b, v, d, hint, t_lo, t_hi):
-    """The medial point on the ray v + t d: |q − v| equals the distance to the other side."""
-    def gap(t):
-        foot, curve, param, dist = b.closest_among(v + t * d, *hint)
-        return t - dist, (dist, foot, curve, param)
-
-    lo, hi = min(t_lo, t_hi) * 0.5, max(t_lo, t_hi) * 2 + 1e-12
-    g_lo, _ = gap(lo)
-    g_hi, _ = gap(hi)
-    if np.sign(g_lo) == np.sign(g_hi):
-        return None, None, None, None
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        g_mid, _ = gap(mid)
-        if np.sign(g_mid) == np.sign(g_lo):
-            lo, g_lo = mid, g_mid
-        else:
-            hi = mid
-    t = 0.5 * (lo + hi)
-    _, (dist, foot, curve, param) = gap(t)
-    return v + t * d, foot, curve, param
-
-
 def _concave_splits(sing, splits):
     b = sing.medial_axis.boundary
     for k in np.nonzero(b.corners.n_c >= 3)[0]:
         v = b.corners.position[k]
         s = b.corners.sample[k]
         options = []
-        for rank, d in enumerate(_arms(b, k)):
-            pair = _medial_pair(sing, k, d)
-            if pair is not None and not pair[3] and not _crosses_any(splits, pair[0]):
+        for rank, d in enumerate(arms(b, k)):
+            pair = medial_pair(sing, k, d)
+            if pair is not None and not pair[3] and not crosses_any(splits, pair[0]):
                 kind = 0 if pair[2] >= 3 * math.pi / 4 else 2
                 options.append((kind, rank, Split(pair[0], (int(b.curve[s]), float(b.param[s])), pair[1], "concave")))
-            hit = _ray_hits(b, v, d, splits)
+            hit = ray_hit(b, v, d, splits)
             if hit is not None:
                 dist, p, where = hit
                 normal_ok = True
@@ -267,7 +131,7 @@ def _ring_cuts(sing, splits, cuts=4):
             target = arc[-1] * (j + 0.5) / cuts
             i = int(np.clip(np.searchsorted(arc, target) - 1, 0, len(arc) - 2))
             f = (target - arc[i]) / max(arc[i + 1] - arc[i], 1e-300)
-            splits.append(_cut_at(b, cross, e, i, f, "disc")[0])
+            splits.append(cut_at(b, cross, e, i, f, "disc")[0])
 
 
 def _hole_cuts(sing, splits):
@@ -289,7 +153,7 @@ def _hole_cuts(sing, splits):
             ok = ((ll == hole_loop) ^ (lr == hole_loop)) & (e.radius > 0)
             for i in np.nonzero(ok)[0]:
                 score = abs(e.medial_angle[i] - math.pi)
-                if (best is None or score < best[0]) and _clear_of(splits, e, i):
+                if (best is None or score < best[0]) and clear_of(splits, e, i):
                     best = (score, e, i)
         if best is None:
             raise DecompositionError(f"no medial radii join loop {hole_loop} to the rest of the face")
@@ -373,82 +237,12 @@ def _separate_clusters(sing, splits, clusters, node_quads):
                 for i in range(seg_a + 1, seg_b + 1):
                     if e.medial_angle[i] < 3 * math.pi / 4 or (cut is not None and e.medial_angle[i] <= cut[0]):
                         continue
-                    if _clear_of(splits, e, i):
+                    if clear_of(splits, e, i):
                         cut = (e.medial_angle[i], e, i)
         if cut is None:
             return  # clusters on different edges: not handled yet, reported
         _, e, i = cut
-        splits.append(_straightest_cut(b, cross, e, i, "singularity"))
-
-
-def _crosses_any(splits, points) -> bool:
-    """Whether a polyline meets an earlier split anywhere but at its own ends."""
-    import shapely
-
-    line = shapely.LineString(points)
-    ends = shapely.MultiPoint([points[0], points[-1]]).buffer(1e-9 * max(line.length, 1e-300))
-    return any(not shapely.LineString(sp.points).intersection(line).difference(ends).is_empty
-               for sp in splits)
-
-
-def _clear_of(splits, e, i, margin=0.5) -> bool:
-    """Whether the medial-radius pair at edge point i can be a cut: an inner
-    point of the edge with two distinct touching points, ``margin`` × r_m
-    away from every earlier split (no crossing, no sliver block)."""
-    import shapely
-
-    if not 0 < i < len(e.points) - 1 or np.linalg.norm(e.left.points[i] - e.right.points[i]) <= 1e-3 * e.radius[i]:
-        return False  # an end of the edge, or a point whose radii collapse (near a tip)
-    cut = shapely.LineString([e.left.points[i], e.points[i], e.right.points[i]])
-    for sp in splits:
-        if shapely.distance(cut, shapely.LineString(sp.points)) < margin * e.radius[i]:
-            return False
-    return True
-
-
-def _cut_at(b, cross, e, i, f, kind):
-    """The pair of medial radii at fraction f between edge points i and i + 1
-    (on the exact axis), and its medial angle."""
-    j = min(i, len(e.points) - 2)
-    guess = e.points[j] + f * (e.points[j + 1] - e.points[j])
-    hint_l = (e.left.curve[j:j + 2], e.left.param[j:j + 2])
-    hint_r = (e.right.curve[j:j + 2], e.right.param[j:j + 2])
-    point, _ = _medial_point(b, cross, guess, hint_l, hint_r)
-    (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
-    u, w = fl - point, fr - point
-    theta = math.acos(max(-1.0, min(1.0, float(u @ w) / max(np.linalg.norm(u) * np.linalg.norm(w), 1e-300))))
-    return Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), kind), theta
-
-
-def _straightest_cut(b, cross, e, i, kind):
-    """Refine a cut near edge point i to where θ_m is largest (golden section
-    over the two neighbouring segments of the exact axis)."""
-    lo_i = max(i - 1, 1)  # stay off the edge's end points (vertices, flare tips)
-    span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
-    if span < 1:
-        return _cut_at(b, cross, e, i, 0.0, kind)[0]
-
-    def theta(x):  # x in [0, span]: segment lo_i + floor(x), fraction
-        seg = min(int(x), span - 1)
-        return _cut_at(b, cross, e, lo_i + seg, x - seg, kind)
-
-    golden = (math.sqrt(5) - 1) / 2
-    a, c = 0.0, float(span)
-    x1, x2 = c - golden * (c - a), a + golden * (c - a)
-    t1, t2 = theta(x1)[1], theta(x2)[1]
-    for _ in range(40):
-        if t1 > t2:
-            c, x2, t2 = x2, x1, t1
-            x1 = c - golden * (c - a)
-            t1 = theta(x1)[1]
-        else:
-            a, x1, t1 = x1, x2, t2
-            x2 = a + golden * (c - a)
-            t2 = theta(x2)[1]
-    best = theta(0.5 * (a + c))[0]
-    if np.linalg.norm(best.points[0] - best.points[-1]) <= 1e-3 * np.linalg.norm(best.points[1] - best.points[0]):
-        return _cut_at(b, cross, e, i, 0.0, kind)[0]  # refined onto a collapsing pair: keep the sample
-    return best
+        splits.append(straightest_cut(b, cross, e, i, "singularity"))
 
 
 def _problems(blocks, sing, resolved=(), clusters=None) -> list:
