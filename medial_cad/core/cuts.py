@@ -5,6 +5,7 @@ cut from crossing or crowding earlier splits."""
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -16,34 +17,78 @@ __all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clea
            "straightest_cut"]
 
 
+_SAMPLES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _curve_samples(boundary):
+    """(curve index, param, point) of 129 samples per curve, cached per boundary."""
+    if boundary not in _SAMPLES:
+        cs, ts, ps = [], [], []
+        for ci, crv in enumerate(boundary.curves):
+            t = np.linspace(crv.t0, crv.t1, 129)
+            cs.append(np.full(len(t), ci))
+            ts.append(t)
+            ps.append(crv.evaluate(t))
+        _SAMPLES[boundary] = (np.concatenate(cs), np.concatenate(ts), np.concatenate(ps))
+    return _SAMPLES[boundary]
+
+
+def _root(f, lo, hi, f_lo, f_hi, xtol):
+    """A root of f in [lo, hi] where f changes sign (Illinois regula falsi)."""
+    if f_lo == 0:
+        return lo
+    if f_hi == 0:
+        return hi
+    side = 0
+    for _ in range(100):
+        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        fx = f(x)
+        if fx == 0 or abs(hi - lo) < xtol:
+            return x
+        if np.sign(fx) == np.sign(f_lo):
+            lo, f_lo = x, fx
+            if side == -1:
+                f_hi *= 0.5
+            side = -1
+        else:
+            hi, f_hi = x, fx
+            if side == 1:
+                f_lo *= 0.5
+            side = 1
+        if abs(fx) < 1e-15 * (1.0 + abs(x)):
+            return x
+    return x
+
+
 def ray_hit(boundary, origin, direction, splits, skip_curves=()):
     """First hit of the ray origin + t·direction (t > 0) with the boundary or
     with a split: (t, point, ('boundary', curve, param) | ('split', index, segment))."""
     best = None
     far = 4 * boundary.diagonal
     end = origin + far * direction
-    for ci, crv in enumerate(boundary.curves):
-        if ci in skip_curves:
-            continue
-        # candidate hits from the sampled curve, refined by Newton on the exact curve
-        t = np.linspace(crv.t0, crv.t1, 129)
-        pts = crv.evaluate(t)
-        side = (pts - origin) @ np.array([-direction[1], direction[0]])
-        for k in np.nonzero(np.sign(side[:-1]) * np.sign(side[1:]) <= 0)[0]:
-            lo, hi = t[k], t[k + 1]
-            s_lo = side[k]
-            for _ in range(60):
-                mid = 0.5 * (lo + hi)
-                s_mid = float((crv.evaluate(mid)[0] - origin) @ np.array([-direction[1], direction[0]]))
-                if np.sign(s_mid) == np.sign(s_lo):
-                    lo, s_lo = mid, s_mid
-                else:
-                    hi = mid
-            param = 0.5 * (lo + hi)
-            p = crv.evaluate(param)[0]
-            dist = float((p - origin) @ direction)
-            if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
-                best = (dist, p, ("boundary", ci, param))
+    normal = np.array([-direction[1], direction[0]])
+    curve, param, pts = _curve_samples(boundary)
+    side = (pts - origin) @ normal
+    along = (pts - origin) @ direction
+    # sign changes between consecutive samples of one curve, ahead of the origin
+    k = np.nonzero((np.sign(side[:-1]) * np.sign(side[1:]) <= 0) & (curve[:-1] == curve[1:])
+                   & (np.maximum(along[:-1], along[1:]) > 0))[0]
+    k = k[~np.isin(curve[k], list(skip_curves))]
+    # chord estimates of the hit distance; only the nearest few are refined
+    w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
+    approx = along[k] + w * (along[k + 1] - along[k])
+    tol = 1e-9 * boundary.diagonal
+    order = np.argsort(np.where(approx > -tol, approx, np.inf))[:4]
+    for j in k[order]:
+        if best is not None and approx[np.searchsorted(k, j)] > best[0] + 1e-2 * boundary.diagonal:
+            break  # chords are within the sampling sagitta of the curve: no nearer hit
+        crv = boundary.curves[curve[j]]
+        t = _root(lambda u, crv=crv: float((crv.evaluate(u)[0] - origin) @ normal), param[j], param[j + 1],
+                  side[j], side[j + 1], 1e-13 * max(1.0, abs(param[j + 1] - param[j])))
+        p = crv.evaluate(t)[0]
+        dist = float((p - origin) @ direction)
+        if dist > tol and (best is None or dist < best[0]):
+            best = (dist, p, ("boundary", int(curve[j]), t))
     for si, sp in enumerate(splits):
         for j, (a, b) in enumerate(zip(sp.points[:-1], sp.points[1:])):
             hit = segment_hit(origin, end, a, b)

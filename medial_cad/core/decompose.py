@@ -43,7 +43,8 @@ import numpy as np
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER, CrossAngles
 from .graphs import components
-from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair, ray_hit, straightest_cut
+from .isolate import convexify, isolate
+from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair, ray_hit
 from .singularities import Singularities
 
 __all__ = ["Decomposition", "decompose"]
@@ -209,42 +210,6 @@ def _clusters(sing, fraction, resolved) -> list:
     return sorted(groups.values())
 
 
-def _separate_clusters(sing, splits, clusters, node_quads):
-    """Step 2 (same-edge case): while a block holds several clusters that lie
-    on one medial edge, cut it between consecutive clusters with the most
-    nearly straight pair of medial radii (θ_m >= 3π/4, the straightest)."""
-    axis = sing.medial_axis
-    b = axis.boundary
-    cross = CrossAngles.of(b)
-    for _ in range(len(clusters)):
-        blocks = blocks_from_splits(b, splits, sing, node_quads)
-        crowded = None
-        for blk in blocks:
-            members = [c for c in clusters if all(i in blk.singularities for i in c)]
-            if len(members) > 1:
-                crowded = (blk, members)
-                break
-        if crowded is None:
-            return
-        blk, members = crowded
-        edges = {int(sing.host_index[c[0]]) for c in members if sing.host[c[0]] == 1}
-        cut = None
-        for ei in sorted(edges):
-            e = axis.edges[ei]
-            on_edge = sorted((int(sing.host_segment[c[0]]), c) for c in members
-                             if sing.host[c[0]] == 1 and sing.host_index[c[0]] == ei)
-            for (seg_a, _), (seg_b, _) in zip(on_edge, on_edge[1:]):
-                for i in range(seg_a + 1, seg_b + 1):
-                    if e.medial_angle[i] < 3 * math.pi / 4 or (cut is not None and e.medial_angle[i] <= cut[0]):
-                        continue
-                    if clear_of(splits, e, i):
-                        cut = (e.medial_angle[i], e, i)
-        if cut is None:
-            return  # clusters on different edges: not handled yet, reported
-        _, e, i = cut
-        splits.append(straightest_cut(b, cross, e, i, "singularity"))
-
-
 def _problems(blocks, sing, resolved=(), clusters=None) -> list:
     out = []
     for i, blk in enumerate(blocks):
@@ -261,6 +226,41 @@ def _problems(blocks, sing, resolved=(), clusters=None) -> list:
             out.append(f"block {i}: {blk.sides} sides but its singularities sum to {k} (needs {4 + k} sides)")
         elif len(groups) > 1:
             out.append(f"block {i} holds {len(groups)} separate singularities")
+    if not out:
+        out += _node_problems(blocks, sing, resolved)
+    return out
+
+
+def _node_problems(blocks, sing, resolved) -> list:
+    """Where blocks meet: a boundary node takes the quads its angle asks
+    for (n_c), and the interior nodes that are not valence 4 realise exactly
+    the resolved singularities (Σ (valence − 4) = Σ k of those)."""
+    from .patterns import corner_pattern
+
+    b = sing.medial_axis.boundary
+    tol = 1e-9 * b.diagonal
+    nodes = {}
+    on_outline = {(round(q[0] / tol), round(q[1] / tol)) for q in b.corners.position}
+    for blk in blocks:
+        for pc in blk.pieces:
+            if pc.on_boundary:
+                on_outline |= {(round(q[0] / tol), round(q[1] / tol)) for q in (pc.points[0], pc.points[-1])}
+        for q, angle, n in zip(blk.corner_points, blk.corner_angles, blk.corner_quads):
+            key = (round(q[0] / tol), round(q[1] / tol))
+            entry = nodes.setdefault(key, [q, 0.0, 0])
+            entry[1] += angle
+            entry[2] += int(n)
+    out, excess = [], 0
+    for key, (q, angle, quads) in nodes.items():
+        if key in on_outline:
+            want = int(corner_pattern(np.array([angle]))[0]) if angle < 2 * math.pi - 1e-6 else 4
+            if quads != want:
+                out.append(f"boundary node {np.round(q, 6).tolist()} takes {quads} quads, its angle asks for {want}")
+        else:
+            excess += quads - 4
+    k = int(sing.types[list(resolved)].sum()) if resolved else 0
+    if not out and excess != k:
+        out.append(f"irregular split nodes sum to {excess}, the singularities they realise to {k}")
     return out
 
 
@@ -276,7 +276,9 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     _hole_cuts(singularities, splits)
     _o_grid_cores(singularities, splits, node_quads, resolved)
     clusters = _clusters(singularities, b.options.singularity_merge, resolved)
-    _separate_clusters(singularities, splits, clusters, node_quads)
+    cross = CrossAngles.of(b)
+    isolate(singularities, splits, clusters, node_quads, resolved, cross)
+    convexify(singularities, splits, node_quads, resolved)
     blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)
     if abs(total - b.area) > 1e-9 * abs(b.area):

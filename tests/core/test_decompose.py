@@ -147,9 +147,38 @@ def test_deterministic():
     assert all(np.array_equal(x.points, y.points) for x, y in zip(a.splits, b.splits))
 
 
-def test_unfinished_cases_are_reported_not_hidden():
-    """Faces that still need steps 2 and 4 come back with their problems listed."""
+def test_pinched_rectangle_isolates_every_singularity():
+    """Fig. 4 bottom right: each +1 the centre of a 5-sided block, each −1 a
+    valence-3 node where a kinked pair of medial radii meets the projection
+    from its concave side (so the −1 is resolved by the splits)."""
     dec = _decompose(shapes.dipped_rectangle(60.0))
+    assert dec.valid, dec.problems
+    sing = dec.singularities
+    assert sorted(sing.types[list(dec.resolved)].tolist()) == [-1, -1]
+    fives = [blk for blk in dec.blocks if blk.sides == 5]
+    assert len(fives) == 2
+    for blk in fives:
+        assert sing.types[[j for j in blk.singularities if j not in dec.resolved]].tolist() == [1]
+    assert sorted(blk.sides for blk in dec.blocks) == [4, 4, 4, 4, 5, 5]
+    # the valence-3 nodes: interior points where exactly three blocks meet
+    nodes = {}
+    for blk in dec.blocks:
+        for q in blk.corner_points:
+            nodes.setdefault(tuple(np.round(q, 6)), set()).add(id(blk))
+    b = sing.medial_axis.boundary
+    inner = [q for q, owners in nodes.items()
+             if b.polygon.boundary.distance(shapely.Point(q)) > 1e-3 and len(owners) == 3]
+    assert len(inner) == 2
+    minus = sing.positions[list(dec.resolved)]
+    for q in inner:  # on the axis of symmetry, within half the local radius of a −1
+        assert abs(q[1] - 50.0) < 1e-6
+        d = np.linalg.norm(minus - np.array(q), axis=1)
+        j = int(np.argmin(d))
+        assert d[j] < 0.5 * b.polygon.boundary.distance(shapely.Point(minus[j]))
+
+
+def test_problems_are_reported_and_raised_in_strict_mode():
+    dec = _decompose(shapes.stadium())
     assert not dec.valid and dec.problems
     from medial_cad.core.blocks import DecompositionError
 

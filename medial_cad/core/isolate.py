@@ -1,0 +1,369 @@
+"""Steps 2 and 4 of the decomposition: cuts that isolate singularities, and
+projections that remove logically concave corners.
+
+Both steps choose among candidate cuts by the index theorem applied to each
+block: a disc block whose corners take n_i quads must hold singularities
+summing to Σ (2 − n_i) − 4 (:func:`block_index`). A candidate is accepted
+only if every block it creates satisfies that balance, so the geometry of a
+cut (a kink counted as a corner or not) always agrees with the flux balance
+that placed the singularities.
+
+Step 2, for a block holding several clusters (singularities closer than the
+merge threshold count as one): candidates lie on the medial path between
+two of its clusters — pairs of medial radii at points of that path, and
+straight rays from a touching point through a path point (or a junction on
+it) to a boundary or split they meet within 20° of perpendicular. Ranked as
+the paper's §4.2 says: logically straight cuts (θ_m >= 3π/4, or a
+perpendicular straight ray) by their deviation from straight, then n_c = 1
+type pairs by |θ_m − π/2|; ties go to the cut nearest the middle between
+the two clusters.
+
+Step 4, for a block with a logically concave corner (n = 3) at a split node:
+a straight projection along one of the corner's two cross arms to a
+logically perpendicular side. The node then joins three blocks with one
+quad each: a valence-3 vertex, which realises the block's nearest k = −1
+singularity (recorded as resolved).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .blocks import DecompositionError, Split, blocks_from_splits
+from .crossfield import QUARTER
+from .cuts import clear_of, cut_at, ray_hit, straightest_cut
+from .singularities import Host
+
+__all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
+
+_PERPENDICULAR = math.radians(20)
+
+
+def block_index(blk) -> int:
+    """Σ (2 − n_i) − 4χ over the block's corners: the Σ k its singularities need."""
+    return int(np.sum(2 - blk.corner_quads)) - 4 * (1 - len(blk.holes))
+
+
+def balanced(blk, sing, resolved) -> bool:
+    inside = [j for j in blk.singularities if j not in resolved]
+    return block_index(blk) == int(np.sum(sing.types[inside])) if inside else block_index(blk) == 0
+
+
+def with_cut(splits, split, where=None) -> list:
+    """A copy of ``splits`` with ``split`` added; ``where`` = ('split', i, segment)
+    for an end on an earlier split (the T point is inserted into it)."""
+    out = list(splits)
+    if where is not None and where[0] == "split":
+        host = out[where[1]]
+        pts = np.insert(host.points, where[2] + 1, split.points[-1], axis=0)
+        out[where[1]] = Split(pts, host.start, host.end, host.kind)
+    out.append(split)
+    return out
+
+
+def _perpendicular_hit(b, origin, d, splits, past=0.0):
+    """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
+    if it first meets a boundary curve (away from corners) or a split within
+    20° of perpendicular, beyond the distance ``past``; else None."""
+    hit = ray_hit(b, origin, d, splits)
+    if hit is None or hit[0] <= past:
+        return None
+    dist, p, where = hit
+    if where[0] == "boundary":
+        tangent = b.curves[where[1]].tangent(where[2])[0]
+        if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
+            return None
+        end = (where[1], where[2])
+    else:
+        seg = splits[where[1]].points[where[2]:where[2] + 2]
+        tangent = (seg[1] - seg[0]) / max(np.linalg.norm(seg[1] - seg[0]), 1e-300)
+        if np.linalg.norm(seg - p, axis=1).min() <= 1e-3 * dist:
+            return None  # onto a split's node: not a T
+        end = None
+    deviation = math.asin(min(1.0, abs(float(tangent @ d))))
+    if deviation > _PERPENDICULAR:
+        return None
+    return p, end, where, deviation
+
+
+# -- step 2 -----------------------------------------------------------------
+
+def _edge_arc(e) -> np.ndarray:
+    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+
+
+class _Paths:
+    """Shortest paths along the medial axis between singularity hosts."""
+
+    def __init__(self, axis):
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        self.axis = axis
+        n = len(axis.vertices)
+        self.best_edge = {}
+        for ei, e in enumerate(axis.edges):
+            if e.closed or e.start == e.end:
+                continue
+            key = (min(e.start, e.end), max(e.start, e.end))
+            length = _edge_arc(e)[-1]
+            if key not in self.best_edge or length < self.best_edge[key][1]:
+                self.best_edge[key] = (ei, length)
+        rows = [k[0] for k in self.best_edge] + [k[1] for k in self.best_edge]
+        cols = [k[1] for k in self.best_edge] + [k[0] for k in self.best_edge]
+        vals = [v[1] for v in self.best_edge.values()] * 2
+        graph = coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
+        self.dist, self.pred = dijkstra(graph, return_predecessors=True)
+
+    def _ends(self, sing, i):
+        """(vertex, partial interval, partial length) ways to leave a host."""
+        if sing.host[i] == Host.VERTEX:
+            return [(int(sing.host_index[i]), None, 0.0)]
+        ei, s = int(sing.host_index[i]), int(sing.host_segment[i])
+        e = self.axis.edges[ei]
+        arc = _edge_arc(e)
+        out = []
+        if e.start >= 0:
+            out.append((e.start, (ei, 1, s), arc[s]))
+        if e.end >= 0:
+            out.append((e.end, (ei, s + 1, len(e.points) - 2), arc[-1] - arc[min(s + 1, len(arc) - 1)]))
+        return out
+
+    def between(self, sing, a, b):
+        """(edge intervals (edge, lo, hi), inner vertices) of the shortest medial
+        path between singularities a and b."""
+        if sing.host[a] == sing.host[b] == Host.EDGE and sing.host_index[a] == sing.host_index[b]:
+            lo, hi = sorted((int(sing.host_segment[a]), int(sing.host_segment[b])))
+            return [(int(sing.host_index[a]), lo + 1, hi)], []
+        best = None
+        for va, ia, la in self._ends(sing, a):
+            for vb, ib, lb in self._ends(sing, b):
+                total = la + lb + self.dist[va, vb]
+                if np.isfinite(total) and (best is None or total < best[0]):
+                    best = (total, va, ia, vb, ib)
+        if best is None:
+            return [], []
+        _, va, ia, vb, ib = best
+        chain = [vb]
+        while chain[-1] != va:
+            chain.append(int(self.pred[va, chain[-1]]))
+        chain = chain[::-1]
+        intervals = [iv for iv in (ia, ib) if iv is not None]
+        for u, v in zip(chain[:-1], chain[1:]):
+            ei = self.best_edge[(min(u, v), max(u, v))][0]
+            intervals.append((ei, 1, len(self.axis.edges[ei].points) - 2))
+        inner = [v for v in chain if not (v == va and ia is None) and not (v == vb and ib is None)]
+        return intervals, inner
+
+
+def _rank(kind, deviation, balance, stretch=0.0):
+    """Lower is better: the kind first, then the deviation from straight (or
+    from π/2) with a quarter weight on imbalance between the two clusters
+    and on length beyond the local inscribed diameter."""
+    return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
+
+
+def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner):
+    import shapely
+
+    pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
+    own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
+
+    def balance(q):
+        da, db = np.linalg.norm(q - pa), np.linalg.norm(q - pb)
+        return abs(da - db) / max(da + db, 1e-300)
+
+    def far_from_singularities(q, r):
+        return not len(own) or np.linalg.norm(own - q, axis=1).min() >= 0.3 * r
+
+    out = []
+
+    def rays(q, touching, r):
+        for p, curve, param in touching:
+            d = q - p
+            if np.linalg.norm(d) <= 1e-9 * b.diagonal:
+                continue
+            d = d / np.linalg.norm(d)
+            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + 0.3 * r)
+            if hit is None:
+                continue
+            point, end, where, dev = hit
+            line = shapely.LineString([p, point])
+            host = where[1] if where[0] == "split" else -1
+            if any(shapely.distance(line, shapely.LineString(sp.points)) < 0.2 * r
+                   for si, sp in enumerate(splits) if si != host):
+                continue  # would leave a sliver beside an earlier split
+            sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
+            out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
+
+    for ei, lo, hi in intervals:
+        e = axis.edges[ei]
+        if hi < lo:
+            continue
+        for i in np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)):
+            q, r = e.points[i], float(e.radius[i])
+            if not clear_of(splits, e, i, margin=0.1) or not far_from_singularities(q, r):
+                continue
+            if not blk.polygon.contains(shapely.Point(*q)):
+                continue
+            sp, theta = cut_at(b, cross, e, i, 0.0, "singularity")
+            if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
+                out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
+            else:
+                out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
+            rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
+                     (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
+    for v in inner:  # junctions on the path: straight rays along their spokes
+        vert = axis.vertices[v]
+        q, r = np.asarray(vert.position, float), float(vert.radius)
+        if not far_from_singularities(q, r) or not blk.polygon.contains(shapely.Point(*q)):
+            continue
+        touching = []
+        for e in axis.edges:
+            for end, j in ((e.start, 0), (e.end, -1)):
+                if end == v:
+                    touching += [(e.left.points[j], e.left.curve[j], e.left.param[j]),
+                                 (e.right.points[j], e.right.curve[j], e.right.param[j])]
+        rays(q, touching, r)
+    out.sort(key=lambda c: c[0])
+    return out
+
+
+def _new_blocks_balanced(before, after, sing, resolved) -> bool:
+    """Whether a trial's new blocks are discs that satisfy the index balance
+    (and the blocks still cover the face: a cut can close a sliver cycle
+    the graph does not keep)."""
+    area = sing.medial_axis.boundary.area
+    if abs(sum(blk.area for blk in after) - area) > 1e-9 * abs(area):
+        return False
+    def key(blk):
+        c = blk.polygon.centroid
+        return round(blk.area, 9), round(c.x, 6), round(c.y, 6)
+
+    old = {key(blk) for blk in before}
+    fresh = [blk for blk in after if key(blk) not in old]
+    return bool(fresh) and all(blk.is_disc and balanced(blk, sing, resolved) for blk in fresh)
+
+
+def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> list:
+    """Step 2: cut blocks holding several clusters (see the module docstring)."""
+    axis = sing.medial_axis
+    b = axis.boundary
+    paths = _Paths(axis)
+    blocks = blocks_from_splits(b, splits, sing, node_quads)
+    stuck = set()
+    for _ in range(2 * len(clusters)):
+        target = None
+        for bi, blk in enumerate(blocks):
+            members = [c for c in clusters if set(c) & set(blk.singularities.tolist())
+                       and not set(c) <= resolved]
+            key = tuple(sorted(blk.singularities.tolist()))
+            if len(members) > 1 and key not in stuck:
+                target = (bi, blk, members, key)
+                break
+        if target is None:
+            break
+        _, blk, members, key = target
+        candidates = []
+        for x in range(len(members)):
+            for y in range(x + 1, len(members)):
+                pair = (members[x][0], members[y][0])
+                intervals, inner = paths.between(sing, *pair)
+                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner)
+        candidates.sort(key=lambda c: c[0])
+        for _, sp, where, pair in candidates[:tries]:
+            if isinstance(sp, tuple):
+                sp = straightest_cut(b, cross, *sp, "singularity")
+            trial = with_cut(splits, sp, where)
+            try:
+                after = blocks_from_splits(b, trial, sing, node_quads)
+            except DecompositionError:  # a candidate that does not make a planar subdivision
+                continue
+            holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
+            if pair[0] not in holder or holder.get(pair[0]) == holder.get(pair[1]):
+                continue  # the cut must separate the two clusters it was made for
+            if _new_blocks_balanced(blocks, after, sing, resolved):
+                splits[:] = trial
+                blocks = after
+                break
+        else:
+            stuck.add(key)
+    return splits
+
+
+# -- step 4 -----------------------------------------------------------------
+
+def _concave_nodes(blk, b):
+    """(index, point, arm directions) of the block's concave corners (n = 3)
+    that are not corners of the face (those were split in step 1)."""
+    pts = np.concatenate([pc.points[:1] for pc in blk.pieces])
+    out = []
+    for ci in np.nonzero(blk.corner_quads == 3)[0]:
+        q = blk.corner_points[ci]
+        if len(b.corners) and np.linalg.norm(b.corners.position - q, axis=1).min() <= 1e-9 * b.diagonal:
+            continue
+        k = int(np.argmin(np.linalg.norm(pts - q, axis=1)))
+        prev_pc, next_pc = blk.pieces[k - 1], blk.pieces[k]
+        t_in = prev_pc.points[-1] - prev_pc.points[-2]
+        t_out = next_pc.points[1] - next_pc.points[0]
+        a_in = math.atan2(-t_in[1], -t_in[0])
+        a_out = math.atan2(t_out[1], t_out[0])
+        sweep = (a_in - a_out) % (2 * math.pi)  # the block lies counter-clockwise from t_out to −t_in
+        bisector = a_out + sweep / 2
+        arms = [(np.array([math.cos(bisector + s), math.sin(bisector + s)]), s == 0)
+                for s in (0.0, -QUARTER / 2, QUARTER / 2)]
+        out.append((ci, q, arms))
+    return out
+
+
+def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
+    """Step 4: project from concave split nodes (see the module docstring)."""
+    b = sing.medial_axis.boundary
+    blocks = blocks_from_splits(b, splits, sing, node_quads)
+    done = set()
+    for _ in range(4 * len(blocks) + 4):
+        work = None
+        for blk in blocks:
+            for _, q, arms in _concave_nodes(blk, b):
+                if (round(q[0], 9), round(q[1], 9)) not in done:
+                    work = (blk, q, arms)
+                    break
+            if work:
+                break
+        if work is None:
+            break
+        blk, q, arms = work
+        done.add((round(q[0], 9), round(q[1], 9)))
+        import shapely
+
+        near = blk.polygon.buffer(1e-6 * b.diagonal)  # a −1 on the projection line counts
+        inside = [j for j in range(len(sing)) if j not in resolved and sing.types[j] == -1
+                  and near.contains(shapely.Point(*sing.positions[j]))]
+        absorbed = min(inside, key=lambda j: np.linalg.norm(sing.positions[j] - q)) if inside else None
+        options = []
+        for d, bisects in arms:
+            if bisects and absorbed is None:
+                continue
+            hit = _perpendicular_hit(b, q, d, splits)
+            if hit is not None:
+                point, end, where, dev = hit
+                options.append((dev, Split(np.array([q, point]), None, end, "convex"), where, bisects))
+        for _, sp, where, bisects in sorted(options, key=lambda o: o[0])[:tries]:
+            trial = with_cut(splits, sp, where)
+            now = resolved | ({absorbed} if bisects else set())
+            # along the bisector the node becomes valence 3: every block takes one quad there
+            quads = {**node_quads, (q[0], q[1]): 1} if bisects else node_quads
+            try:
+                after = blocks_from_splits(b, trial, sing, quads)
+            except DecompositionError:
+                continue
+            if _new_blocks_balanced(blocks, after, sing, now):
+                splits[:] = trial
+                blocks = after
+                if bisects:
+                    node_quads[(q[0], q[1])] = 1
+                    resolved.add(absorbed)
+                break
+    return splits
