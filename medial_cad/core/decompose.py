@@ -93,7 +93,7 @@ def _concave_splits(sing, splits):
                 normal_ok = True
                 if where[0] == "boundary":
                     tan = b.curves[where[1]].tangent(where[2])[0]
-                    normal_ok = abs(float(tan @ d)) <= math.sin(math.radians(20))
+                    normal_ok = abs(float(tan @ d)) <= math.sin(math.radians(20)) + 1e-9
                     # never end on a corner: a projection onto the facing
                     # concave vertex is the split Fig. 3 argues against
                     near = np.linalg.norm(b.corners.position - p, axis=1).min() if len(b.corners) else np.inf
@@ -106,7 +106,8 @@ def _concave_splits(sing, splits):
                                                     "concave"), where)))
         if not options:
             continue
-        options.sort(key=lambda o: (o[0], o[1]))
+        # n_c = 4 takes the central arm (Fig. 12 right) whatever its kind
+        options.sort(key=lambda o: (o[1], o[0]) if b.corners.n_c[k] == 4 else (o[0], o[1]))
         choice = options[0][2]
         if isinstance(choice, tuple):  # a projection: a T-junction on an earlier split needs the point
             split, where = choice

@@ -77,13 +77,17 @@ class Curve:
     def green(self, ta: float, tb: float, pieces: int = 64) -> float:
         """½ ∫ (x dy − y dx) from ``ta`` to ``tb``: this piece's share of the
         area of any closed loop through it (Green's theorem, Gauss–Legendre)."""
-        grid = np.linspace(ta, tb, pieces + 1)
+        grid = self._breaks(ta, tb, pieces)
         a, b = grid[:-1], grid[1:]
         half, mid = 0.5 * (b - a), 0.5 * (a + b)
         t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
         p, d = self.evaluate(t), self.derivative(t)
         integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), len(_GAUSS_X))
         return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
+
+    def _breaks(self, ta: float, tb: float, pieces: int) -> np.ndarray:
+        """Quadrature break points from ``ta`` to ``tb`` (in that order)."""
+        return np.linspace(ta, tb, pieces + 1)
 
     @property
     def length(self) -> float:
@@ -153,6 +157,9 @@ class Reversed(Curve):
 
     def length_between(self, ta, tb):
         return self.base.length_between(self._flip(tb), self._flip(ta))
+
+    def _breaks(self, ta, tb, pieces):
+        return self._flip(self.base._breaks(float(self._flip(ta)[0]), float(self._flip(tb)[0]), pieces))
 
     @property
     def length(self):
@@ -364,6 +371,16 @@ class Nurbs(Curve):
 
     def second_derivative(self, t):
         return self._eval(t, 2)
+
+    def _breaks(self, ta, tb, pieces):
+        """Knot spans inside [ta, tb] (the integrand is smooth only within a
+        span), each cut into pieces enough for the 8-point rule."""
+        lo, hi = min(ta, tb), max(ta, tb)
+        knots = np.unique(np.asarray(self.knots, float))
+        edges = np.concatenate([[lo], knots[(knots > lo) & (knots < hi)], [hi]])
+        per = max(2, -(-pieces // max(len(edges) - 1, 1)))
+        grid = np.unique(np.concatenate([np.linspace(a, b, per + 1) for a, b in zip(edges[:-1], edges[1:])]))
+        return grid if ta <= tb else grid[::-1]
 
     @property
     def length(self):

@@ -79,11 +79,17 @@ def _perpendicular_hit(b, origin, d, splits, past=0.0):
     else:
         seg = splits[where[1]].points[where[2]:where[2] + 2]
         tangent = (seg[1] - seg[0]) / max(np.linalg.norm(seg[1] - seg[0]), 1e-300)
-        if np.linalg.norm(seg - p, axis=1).min() <= 1e-3 * dist:
-            return None  # onto a split's node: not a T
+        at = np.linalg.norm(seg - p, axis=1)
+        if at.min() <= 1e-3 * dist:  # onto a node of the split: end there, nothing to insert
+            node = where[2] + int(np.argmin(at))
+            host = splits[where[1]]
+            if (node == 0 and host.start is not None) or (node == len(host.points) - 1 and host.end is not None):
+                return None  # the split's end on the boundary: a corner, not a T
+            p = host.points[node].copy()
+            where = ("node", where[1], node)
         end = None
     deviation = math.asin(min(1.0, abs(float(tangent @ d))))
-    if deviation > _PERPENDICULAR:
+    if deviation > _PERPENDICULAR + 1e-9:
         return None
     return p, end, where, deviation
 
