@@ -41,9 +41,10 @@ import math
 import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
-from .crossfield import QUARTER, CrossAngles
+from .crossfield import CrossAngles
 from .graphs import components
 from .isolate import convexify, isolate
+from .ogrid import half_o_grids, o_grids
 from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair, ray_hit
 from .singularities import Singularities
 
@@ -165,33 +166,6 @@ def _hole_cuts(sing, splits):
                             (int(e.right.curve[i]), float(e.right.param[i])), "disc"))
 
 
-def _o_grid_cores(sing, splits, node_quads, resolved, core=0.5):
-    """A disc's centre (an isolated finite contact, k = −4): a central square
-    whose corners, at ``core`` × r from the centre, are four valence-3 nodes,
-    joined radially to the circle: five 4-sided blocks (the O-grid)."""
-    axis = sing.medial_axis
-    b = axis.boundary
-    for si in np.nonzero(sing.host == 0)[0]:
-        v = axis.vertices[sing.host_index[si]]
-        if sing.types[si] != -4 or axis.degree()[sing.host_index[si]] != 0:
-            continue
-        c, r = np.asarray(v.position, float), v.radius
-        angles = math.pi / 4 + QUARTER * np.arange(4)
-        dirs = np.column_stack([np.cos(angles), np.sin(angles)])
-        inner = c + core * r * dirs
-        rims = []
-        for d in dirs:
-            near = int(np.argmin(np.linalg.norm(b.points - (c + r * d), axis=1)))
-            foot, curve, param, _ = b.closest_among(c + r * d, [b.curve[near]], [b.param[near]])
-            rims.append((foot, (curve, param)))
-        splits.append(Split(np.array([rims[0][0], inner[0], inner[1], rims[1][0]]), rims[0][1], rims[1][1], "core"))
-        splits.append(Split(np.array([rims[2][0], inner[2], inner[3], rims[3][0]]), rims[2][1], rims[3][1], "core"))
-        splits.append(Split(np.array([inner[1], inner[2]]), None, None, "core"))
-        splits.append(Split(np.array([inner[3], inner[0]]), None, None, "core"))
-        node_quads.update({tuple(q): 1 for q in inner})
-        resolved.add(int(si))
-
-
 def _clusters(sing, fraction, resolved) -> list:
     """Groups of singularities closer than ``fraction`` × their local medial
     radius (distance to the boundary), as lists of indices."""
@@ -275,10 +249,11 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     _concave_splits(singularities, splits)
     _ring_cuts(singularities, splits)
     _hole_cuts(singularities, splits)
-    _o_grid_cores(singularities, splits, node_quads, resolved)
+    o_grids(singularities, splits, node_quads, resolved)
     clusters = _clusters(singularities, b.options.singularity_merge, resolved)
     cross = CrossAngles.of(b)
     isolate(singularities, splits, clusters, node_quads, resolved, cross)
+    half_o_grids(singularities, splits, node_quads, resolved)
     convexify(singularities, splits, node_quads, resolved)
     blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)

@@ -1,4 +1,4 @@
-"""Decomposition (issue 4, in progress): what is implemented is checked exactly."""
+"""Decomposition (issue 4): every answer computed from the geometry."""
 
 import math
 
@@ -39,6 +39,11 @@ def test_blocks_tile_the_face_exactly(shape):
     (shapes.annulus(), [4, 4, 4, 4]),
     (shapes.disc(), [4, 4, 4, 4, 4]),
     (shapes.indents(), [4, 4, 4, 4, 4]),
+    (shapes.dipped_rectangle(60.0), [4, 4, 4, 4, 5, 5]),
+    (shapes.ellipse(), [3, 3, 4, 4, 4, 4]),
+    (shapes.stadium(), [4] * 8),
+    (shapes.two_element_aerofoil(), [5, 5, 5, 5]),
+    (shapes.plate_with_holes(), [5] * 8),
 ], ids=lambda x: getattr(x, "name", ""))
 def test_known_decompositions(shape, sides):
     dec = _decompose(shape)
@@ -177,8 +182,56 @@ def test_pinched_rectangle_isolates_every_singularity():
         assert d[j] < 0.5 * b.polygon.boundary.distance(shapely.Point(minus[j]))
 
 
-def test_problems_are_reported_and_raised_in_strict_mode():
+@pytest.mark.parametrize("shape", [shapes.two_element_aerofoil(), shapes.plate_with_holes()],
+                         ids=lambda s: s.name)
+def test_every_block_balances_and_n_c_4_corners_take_the_central_arm(shape):
+    """Fig. 12 right: an n_c = 4 corner (a trailing edge) is split once,
+    along its central cross arm, the bisector of its interior angle."""
+    from medial_cad.core.isolate import block_index
+
+    dec = _decompose(shape)
+    assert dec.valid, dec.problems
+    sing = dec.singularities
+    for blk in dec.blocks:
+        inside = [j for j in blk.singularities if j not in dec.resolved]
+        assert block_index(blk) == sing.types[inside].sum()
+    b = sing.medial_axis.boundary
+    for k in np.nonzero(b.corners.n_c == 4)[0]:
+        v = b.corners.position[k]
+        s = b.corners.sample[k]
+        t_out = b.tangents[s]
+        # the corner's inward bisector, from the exact tangents of its curves
+        prev_c, _ = b._curve_neighbours
+        incoming = b.curves[prev_c[b.curve[s]]]
+        t_in = incoming.tangent(incoming.t1)[0]
+        a_in, a_out = math.atan2(-t_in[1], -t_in[0]), math.atan2(t_out[1], t_out[0])
+        bisector = a_out + ((a_in - a_out) % (2 * math.pi)) / 2
+        starts = [sp for sp in dec.splits
+                  if min(np.linalg.norm(sp.points[0] - v), np.linalg.norm(sp.points[-1] - v)) < 1e-9]
+        assert len(starts) == 1
+        pts = starts[0].points if np.linalg.norm(starts[0].points[0] - v) < 1e-9 else starts[0].points[::-1]
+        d = pts[1] - pts[0]
+        assert abs(math.remainder(math.atan2(d[1], d[0]) - bisector, 2 * math.pi)) < 1e-6
+
+
+def test_stadium_ends_are_half_o_grids():
+    """Fig. 9: each semicircular end's k = −2 becomes two valence-3 nodes."""
     dec = _decompose(shapes.stadium())
+    assert dec.valid, dec.problems
+    sing = dec.singularities
+    assert sorted(sing.types[list(dec.resolved)].tolist()) == [-2, -2]
+    nodes = {}
+    for blk in dec.blocks:
+        for q, n in zip(blk.corner_points, blk.corner_quads):
+            nodes.setdefault(tuple(np.round(q, 6)), []).append(int(n))
+    b = sing.medial_axis.boundary
+    inner = {q: sum(n) for q, n in nodes.items() if b.polygon.boundary.distance(shapely.Point(q)) > 1e-3}
+    assert sorted(v for v in inner.values() if v != 4) == [3, 3, 3, 3]
+
+
+def test_problems_are_reported_and_raised_in_strict_mode():
+    tight = partition(shapes.dipped_rectangle(30.0), options=Options(strict=True, singularity_merge=0.05))
+    dec = decompose(tight.singularities, strict=False)
     assert not dec.valid and dec.problems
     from medial_cad.core.blocks import DecompositionError
 
