@@ -24,6 +24,8 @@ from .options import DEFAULT_OPTIONS, Options, TriangulationBackend
 __version__ = "0.1.0"
 
 from .pipeline import Partition, partition  # noqa: E402  (needs as_boundary below at call time)
+from .meshing import (IntervalAssignmentError, MeshingError, MeshQuality, QuadMesh,  # noqa: E402
+                      SubBlock, mesh, quality)
 
 __all__ = [
     "Boundary", "Corners", "Frame",
@@ -33,6 +35,7 @@ __all__ = [
     "Singularities", "FlowField", "Host", "SingularityError", "locate_singularities",
     "Partition", "partition",
     "Decomposition", "decompose", "Block", "Split", "DecompositionError",
+    "mesh", "quality", "QuadMesh", "SubBlock", "MeshQuality", "MeshingError", "IntervalAssignmentError",
     "Options", "TriangulationBackend", "DEFAULT_OPTIONS",
     "MedialCadError", "InvalidFaceError", "UnsupportedInputError", "MedialAxisError",
     "ReadError", "WriteError",

@@ -73,6 +73,18 @@ class Partition:
         """The decomposition's blocks (:class:`~medial_cad.core.blocks.Block`)."""
         return self.decomposition.blocks
 
+    def mesh(self, size: float | None = None, counts: dict | None = None, **kwargs):
+        """Stages 5–6: the block-structured :class:`~medial_cad.QuadMesh` of
+        :attr:`decomposition` (see :func:`medial_cad.mesh`; its time joins
+        ``timings_ms`` as ``"mesh"``)."""
+        from .meshing.quad_mesh import mesh_decomposition
+
+        decomposition = self.decomposition
+        t = time.perf_counter()
+        result = mesh_decomposition(decomposition, size=size, counts=counts, **kwargs)
+        self.timings_ms["mesh"] = 1e3 * (time.perf_counter() - t)
+        return result
+
     @functools.cached_property
     def cad(self):
         """The write-back in OCC (:class:`medial_cad.cad.writeback.WriteBack`, TopoDS shapes)."""

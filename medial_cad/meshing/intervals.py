@@ -1,0 +1,208 @@
+"""Interval assignment: integer division numbers for every edge (stage 5).
+
+A small integer program solved by :func:`scipy.optimize.milp` (HiGHS), after
+Mitchell's interval assignment (min-max of relative deviation from goals):
+
+* one integer x_e >= 1 per edge of the :class:`~.sides.EdgeGraph` (a block
+  side is a chain of edges; a side shared by two blocks is the same edges,
+  so both neighbours see one count);
+* a grid block: Σ side 0 = Σ side 2 and Σ side 1 = Σ side 3;
+* a midpoint block (m sides): integer spokes s_i >= 1 with the half of
+  side i from its first corner to the spoke end M_i summing to s_(i−1) and
+  the other half to s_(i+1) (so side i has s_(i−1) + s_(i+1));
+* counts fixed by the caller: Σ x_e over the edges on a boundary curve
+  equals the count given for that curve;
+* goal g = L / h for every edge (L its length, h the target size), or
+  ∫ ρ ds on a boundary edge with curvature sizing (:mod:`.sizing`), whose
+  curvature rule is then also a hard lower bound on the count; |M_i C| / h
+  for spoke i of a midpoint template;
+  the objective is  max_j d_j + (1/J) Σ_j d_j  with
+  d_j >= |x_j − g_j| / max(g_j, 1): the worst relative deviation first,
+  then the total.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .errors import IntervalAssignmentError, MeshingError
+from .templates import TemplateKind, side_halves
+
+__all__ = ["IntervalAssignment", "assign_intervals"]
+
+
+@dataclasses.dataclass(frozen=True)
+class IntervalAssignment:
+    """Division numbers.
+
+    Attributes
+    ----------
+    edges : (E,) int64 — intervals on every edge of the edge graph
+    spokes : dict — block index -> (m,) int64 spokes s_i of a midpoint template
+    max_deviation : float — the largest |x − g| / max(g, 1) over edges and spokes
+    """
+
+    edges: np.ndarray
+    spokes: dict
+    max_deviation: float
+
+    def side_counts(self, sides) -> np.ndarray:
+        """(m,) intervals along each logical side of a :class:`~.sides.BlockSides`."""
+        return np.array([sum(int(self.edges[e]) for e, _ in side) for side in sides.sides], dtype=np.int64)
+
+
+def assign_intervals(boundary, graph, templates, size: float, counts: dict | None = None,
+                     sizing=None) -> IntervalAssignment:
+    """Solve the interval assignment (see the module docstring).
+
+    Parameters
+    ----------
+    boundary : Boundary
+    graph : EdgeGraph
+    templates : tuple of Template — one per block of ``graph``
+    size : float — target element size h (absolute)
+    counts : dict, optional — boundary curve index -> intervals on that curve
+    sizing : Sizing, optional — curvature sizing of boundary edges: their
+        goal becomes ∫ ρ ds and the curvature rule a lower bound on their
+        count (default: goal L / h, no bound)
+
+    Raises
+    ------
+    IntervalAssignmentError
+        when the fixed counts cannot all hold, naming the curves in conflict.
+    """
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    if not (np.isfinite(size) and size > 0):
+        raise MeshingError(f"the target size must be a positive finite length, got {size!r}")
+    counts = dict(counts or {})
+    for c, n in counts.items():
+        if not (isinstance(c, (int, np.integer)) and 0 <= c < len(boundary.curves)):
+            raise IntervalAssignmentError(f"curve {c!r} does not exist: the face has curves 0 to "
+                                          f"{len(boundary.curves) - 1}")
+        if not (isinstance(n, (int, np.integer)) and n >= 1):
+            raise IntervalAssignmentError(f"curve {c}: an interval count must be a positive integer, got {n!r}")
+    n_edges = len(graph.edges)
+    # integer unknowns: edges, then the spokes of every midpoint template;
+    # goals: (unknown, goal) pairs, one deviation variable d_j each
+    targets = [(i, e.length / size) for i, e in enumerate(graph.edges)]
+    least = {}
+    if sizing is not None:
+        for i, e in enumerate(graph.edges):
+            if e.on_boundary:
+                goal, least[i] = sizing.goal_and_least(boundary.curves[e.curve], e.t0, e.t1)
+                targets[i] = (i, max(goal, least[i]))
+    spoke_at = {}
+    n_int = n_edges
+    for sides, tpl in zip(graph.blocks, templates):
+        if tpl.kind is TemplateKind.MIDPOINT:
+            spoke_at[sides.block] = n_int + np.arange(sides.m)
+            targets.extend((n_int + i, float(np.linalg.norm(tpl.spoke_ends[i] - tpl.centre)) / size)
+                           for i in range(sides.m))
+            n_int += sides.m
+    unknown = np.array([t[0] for t in targets], dtype=np.int64)
+    goals = np.array([t[1] for t in targets], float)
+    scale = np.maximum(goals, 1.0)
+    n_goals = len(targets)
+    n_var = n_int + n_goals + 1  # x, d, z
+    rows, lo, hi = [], [], []
+
+    def row():
+        r = np.zeros(n_var)
+        rows.append(r)
+        return r
+
+    for sides, tpl in zip(graph.blocks, templates):
+        side_rows = []
+        for side in sides.sides:
+            r = np.zeros(n_var)
+            for e, _ in side:
+                r[e] += 1.0
+            side_rows.append(r)
+        if tpl.kind is TemplateKind.GRID:
+            for a, b in ((0, 2), (1, 3)):
+                rows.append(side_rows[a] - side_rows[b])
+                lo.append(0.0)
+                hi.append(0.0)
+        else:
+            s = spoke_at[sides.block]
+            m = sides.m
+            for i, halves in enumerate(side_halves(graph, sides, tpl)):
+                for half, spoke in zip(halves, (s[(i - 1) % m], s[(i + 1) % m])):
+                    r = np.zeros(n_var)
+                    for e, _ in half:
+                        r[e] += 1.0
+                    r[spoke] -= 1.0
+                    rows.append(r)
+                    lo.append(0.0)
+                    hi.append(0.0)
+    for j, (x, g, sc) in enumerate(zip(unknown, goals, scale)):  # d_j >= ±(x - g)/scale ; z >= d_j
+        r = row()
+        r[x], r[n_int + j] = -1.0 / sc, 1.0
+        lo.append(-g / sc)
+        hi.append(np.inf)
+        r = row()
+        r[x], r[n_int + j] = 1.0 / sc, 1.0
+        lo.append(g / sc)
+        hi.append(np.inf)
+        r = row()
+        r[n_int + j], r[-1] = -1.0, 1.0
+        lo.append(0.0)
+        hi.append(np.inf)
+    base = (np.array(rows), np.array(lo), np.array(hi))
+    fixed_rows = {}
+    for c, n in counts.items():
+        r = np.zeros(n_var)
+        on = graph.edges_on_curve(c)
+        if not on:  # pragma: no cover - every curve carries at least one edge
+            raise IntervalAssignmentError(f"curve {c} is in no block side")
+        r[on] = 1.0
+        fixed_rows[c] = (r, float(n))
+    cost = np.zeros(n_var)
+    cost[n_int:n_int + n_goals] = 1.0 / n_goals
+    cost[-1] = 1.0
+    integrality = np.zeros(n_var)
+    integrality[:n_int] = 1
+    lower = np.ones(n_int)
+    for e, n in least.items():
+        lower[e] = max(1, int(n))
+    bounds = Bounds(np.concatenate([lower, np.zeros(n_goals + 1)]), np.full(n_var, np.inf))
+
+    def solve(fixed):
+        a, lo_, hi_ = base
+        if fixed:
+            a = np.vstack([a] + [fixed_rows[c][0] for c in fixed])
+            vals = np.array([fixed_rows[c][1] for c in fixed])
+            lo_, hi_ = np.concatenate([lo_, vals]), np.concatenate([hi_, vals])
+        return milp(cost, constraints=LinearConstraint(a, lo_, hi_), integrality=integrality, bounds=bounds)
+
+    result = solve(list(fixed_rows))
+    if result.status == 2 or result.x is None:
+        if not fixed_rows:
+            raise MeshingError(f"the interval assignment has no solution ({result.message})")
+        raise IntervalAssignmentError(_explain(graph, templates, counts, fixed_rows, solve))
+    x = np.rint(result.x[:n_int]).astype(np.int64)
+    spokes = {blk: x[idx] for blk, idx in spoke_at.items()}
+    deviation = float(np.max(np.abs(x[unknown] - goals) / scale)) if n_goals else 0.0
+    return IntervalAssignment(x[:n_edges], spokes, deviation)
+
+
+def _explain(graph, templates, counts, fixed_rows, solve) -> str:
+    """Name the fixed curves in conflict: those whose release alone makes the
+    problem feasible (or all of them), and the blocks that join them."""
+    fixed = list(fixed_rows)
+    culprits = [c for c in fixed if solve([d for d in fixed if d != c]).status == 0] or fixed
+    kinds = {t.block: t for t in templates}
+    blocks = sorted({s.block for s in graph.blocks for side in s.sides for e, _ in side
+                     if graph.edges[e].curve in culprits})
+    described = []
+    for b in blocks:
+        t = kinds[b]
+        rule = ("opposite sides equal" if t.kind is TemplateKind.GRID
+                else f"{t.m}-sided midpoint template: side i = s(i-1) + s(i+1)")
+        described.append(f"block {b} ({rule})")
+    fixed_txt = ", ".join(f"curve {c} = {counts[c]}" for c in culprits)
+    return (f"the interval counts fixed on curves {culprits} cannot all hold ({fixed_txt}); "
+            f"they are tied together by {'; '.join(described)}. Free or change one of these counts.")

@@ -1,0 +1,231 @@
+"""Stage 6: the block-structured quad mesh of a decomposition.
+
+:func:`mesh_decomposition` chains the meshing steps: the edge graph
+(:mod:`.sides`), one template per block (:mod:`.templates`), the interval
+assignment (:mod:`.intervals`), node placement on the exact boundary curves,
+transfinite interpolation of every sub-block (:mod:`.tfi`) and guarded
+smoothing (:mod:`.smoothing`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from .errors import MeshingError
+from .intervals import IntervalAssignment, assign_intervals
+from .sides import edge_graph, edge_nodes
+from .sizing import Sizing
+from .smoothing import corner_jacobians, smooth
+from .templates import TemplateKind, choose_templates, place_spoke_ends
+from .tfi import transfinite
+
+__all__ = ["QuadMesh", "SubBlock", "mesh_decomposition", "DEFAULT_RELATIVE_SIZE", "DEFAULT_SAGITTA"]
+
+DEFAULT_RELATIVE_SIZE = 1.0 / 40.0
+"""Default target element size h, relative to the face's bounding-box diagonal."""
+
+DEFAULT_SAGITTA = 0.01
+"""Default curvature sizing (:mod:`.sizing`): a boundary interval's chord
+strays from the curve by at most this fraction of h (a chord c on radius R
+strays c²/(8R)). At the default size a circle then loses well under 1e-3 of
+its area to the chords."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SubBlock:
+    """One structured sub-block: ``nodes[i, j]`` is the mesh node at grid
+    position (i, j), 0 <= i <= ni, 0 <= j <= nj; the quad (i, j) is
+    ``nodes[i, j], nodes[i+1, j], nodes[i+1, j+1], nodes[i, j+1]`` (CCW).
+
+    Attributes
+    ----------
+    block : int — index into ``Decomposition.blocks``
+    part : int — which quad of the block's template (0 for a grid; the
+        corner index i of a midpoint template)
+    nodes : (ni + 1, nj + 1) int64
+    """
+
+    block: int
+    part: int
+    nodes: np.ndarray
+
+    @property
+    def shape(self) -> tuple:
+        """(ni, nj): intervals in each direction."""
+        return self.nodes.shape[0] - 1, self.nodes.shape[1] - 1
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class QuadMesh:
+    """A conforming, block-structured quad mesh of a face.
+
+    Attributes
+    ----------
+    points : (n, 2) float64 — in the face's local frame
+    quads : (q, 4) int64 — node indices, counter-clockwise
+    sub_blocks : tuple of SubBlock — the structured grids, which together
+        hold every quad exactly once
+    node_curve : (n,) int64 — boundary curve of each node on the boundary,
+        -1 inside; ``node_param`` (n,) float64 its parameter there (nan inside)
+    centre_nodes : dict — node index -> singularity indices realised by a
+        midpoint template's centre
+    intervals : IntervalAssignment
+    templates : tuple of Template
+    size : float — the target size h used
+    """
+
+    points: np.ndarray
+    quads: np.ndarray
+    sub_blocks: tuple
+    node_curve: np.ndarray
+    node_param: np.ndarray
+    centre_nodes: dict
+    intervals: IntervalAssignment
+    templates: tuple
+    size: float
+
+    @property
+    def n_points(self) -> int:
+        return len(self.points)
+
+    @property
+    def n_quads(self) -> int:
+        return len(self.quads)
+
+    def write(self, path, file_format: str | None = None) -> None:
+        """Write the mesh with meshio (see :func:`medial_cad.meshing.export.write_mesh`)."""
+        from .export import write_mesh
+
+        write_mesh(self, path, file_format)
+
+
+class _Nodes:
+    def __init__(self):
+        self.xy, self.curve, self.param = [], [], []
+
+    def add(self, xy, curve=-1, param=np.nan) -> int:
+        self.xy.append(np.asarray(xy, float))
+        self.curve.append(int(curve))
+        self.param.append(float(param))
+        return len(self.xy) - 1
+
+    def add_many(self, xy) -> np.ndarray:
+        start = len(self.xy)
+        for p in np.asarray(xy, float).reshape(-1, 2):
+            self.add(p)
+        return np.arange(start, len(self.xy))
+
+
+def mesh_decomposition(decomposition, size: float | None = None, counts: dict | None = None,
+                       smoothing: int = 30, sagitta: float = DEFAULT_SAGITTA) -> QuadMesh:
+    """The quad mesh of a decomposition.
+
+    Parameters
+    ----------
+    decomposition : Decomposition — every block 3- to 6-sided, logically
+        convex, a disc (``decomposition.valid``)
+    size : float, optional — target element size h (absolute); default
+        ``DEFAULT_RELATIVE_SIZE`` × the bounding-box diagonal
+    counts : dict, optional — boundary curve index -> number of intervals
+        along that curve (honoured exactly, or
+        :class:`~.errors.IntervalAssignmentError`)
+    smoothing : int — guarded smoothing sweeps (0: plain transfinite interpolation)
+    sagitta : float — curvature sizing: every boundary interval's chord
+        stays within ``sagitta`` × h of its curve, so curves are resolved
+        (a ``counts`` request below that is infeasible)
+
+    Raises
+    ------
+    MeshingError
+        for a decomposition with blocks no template meshes.
+    """
+    boundary = decomposition.singularities.medial_axis.boundary
+    if decomposition.problems:
+        raise MeshingError("the decomposition has blocks no template can mesh: " + "; ".join(decomposition.problems))
+    if size is None:
+        size = DEFAULT_RELATIVE_SIZE * boundary.diagonal
+    if not (isinstance(size, (int, float, np.floating)) and math.isfinite(size) and size > 0):
+        raise MeshingError(f"the target size must be a positive finite length, got {size!r}")
+    if not (math.isfinite(sagitta) and sagitta > 0):
+        raise MeshingError(f"sagitta must be a positive fraction of the size, got {sagitta!r}")
+    graph = edge_graph(decomposition)
+    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
+    if cuts:
+        graph = edge_graph(decomposition, cuts)
+    sizing = Sizing(float(size), float(sagitta))
+    assignment = assign_intervals(boundary, graph, templates, float(size), counts, sizing)
+    nodes = _Nodes()
+    vertex_node = {}
+
+    def vnode(v):
+        if v not in vertex_node:
+            vertex_node[v] = nodes.add(graph.vertices[v])
+        return vertex_node[v]
+
+    edge_ids = []
+    for e, n in zip(graph.edges, assignment.edges):
+        xy, curve, param = edge_nodes(boundary, e, int(n), sizing)
+        ids = [vnode(e.start)] + [nodes.add(p, c, t) for p, c, t in zip(xy[1:-1], curve[1:-1], param[1:-1])] \
+            + [vnode(e.end)]
+        if e.on_boundary:
+            for k, at in ((0, ids[0]), (-1, ids[-1])):
+                nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
+                nodes.xy[at] = xy[k]
+        edge_ids.append(np.asarray(ids, dtype=np.int64))
+    sub_blocks, grids, centre_nodes = [], [], {}
+    for sides, tpl in zip(graph.blocks, templates):
+        chains = []
+        for side in sides.sides:
+            ids = [vnode(sides.corners[len(chains)])]
+            for e, forward in side:
+                run = edge_ids[e] if forward else edge_ids[e][::-1]
+                ids.extend(run[1:].tolist())
+            chains.append(np.asarray(ids, dtype=np.int64))
+        xy = lambda ids: np.asarray([nodes.xy[i] for i in ids])  # noqa: E731
+        if tpl.kind is TemplateKind.GRID:
+            parts = [(0, chains[0], chains[1], chains[2][::-1], chains[3][::-1])]
+        else:
+            m, s = tpl.m, assignment.spokes[sides.block]
+            centre = nodes.add(tpl.centre)
+            centre_nodes[centre] = tpl.singularities
+            mids = [chains[i][s[(i - 1) % m]] for i in range(m)]
+            spokes = []
+            for i in range(m):
+                a, c = nodes.xy[mids[i]], np.asarray(tpl.centre, float)
+                inner = a + np.linspace(0, 1, int(s[i]) + 1)[1:-1, None] * (c - a)
+                spokes.append(np.concatenate([[mids[i]], nodes.add_many(inner), [centre]]).astype(np.int64))
+            parts = []
+            for i in range(m):
+                prev = (i - 1) % m
+                parts.append((i, chains[i][: s[prev] + 1], spokes[i], spokes[prev],
+                              chains[prev][s[(i - 2) % m]:][::-1]))
+        for part, bottom, right, top, left in parts:
+            if len(bottom) != len(top) or len(left) != len(right):
+                raise MeshingError(f"block {sides.block}: opposite sides of sub-block {part} have "
+                                   f"{len(bottom) - 1}/{len(top) - 1} and {len(left) - 1}/{len(right) - 1} intervals")
+            grid_xy = transfinite(xy(bottom), xy(right), xy(top), xy(left))
+            ids = np.empty(grid_xy.shape[:2], dtype=np.int64)
+            ids[:, 0], ids[:, -1], ids[0, :], ids[-1, :] = bottom, top, left, right
+            ids[1:-1, 1:-1] = nodes.add_many(grid_xy[1:-1, 1:-1].reshape(-1, 2)).reshape(
+                ids.shape[0] - 2, ids.shape[1] - 2)
+            sub_blocks.append(SubBlock(sides.block, part, ids))
+            grids.append(ids)
+    points = np.asarray(nodes.xy, float)
+    quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
+                            for g in grids])
+    node_curve = np.asarray(nodes.curve, dtype=np.int64)
+    # boundary nodes stay on their curves, template centres on the
+    # singularities the flux balance placed; split nodes (an O-grid's
+    # valence-3 corners too) may move
+    fixed = node_curve >= 0
+    fixed[list(centre_nodes)] = True
+    points = smooth(points, quads, fixed, sweeps=smoothing)
+    if boundary.options.strict:
+        inverted = int(np.sum(corner_jacobians(points, quads).min(axis=1) <= 0))
+        if inverted:
+            raise MeshingError(f"{inverted} quads are inverted after meshing")
+    return QuadMesh(points, quads, tuple(sub_blocks), node_curve, np.asarray(nodes.param, float),
+                    centre_nodes, assignment, templates, float(size))

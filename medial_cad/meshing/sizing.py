@@ -1,0 +1,55 @@
+"""Element size along the boundary: a target size h, refined where the
+boundary curves.
+
+A chord c on a curve of curvature κ strays from it by about κ c² / 8; keeping
+that under ``sagitta`` × h allows c <= sqrt(8 sagitta h / |κ|). Nodes along a
+boundary edge equidistribute the density
+
+    ρ(s) = sqrt(1 / h² + |κ(s)| / (8 sagitta h))
+
+(intervals per unit length): spacing h on straight parts, finer at an
+aerofoil's nose, and ∫ ρ ds is the edge's goal in the interval assignment;
+∫ sqrt(|κ| / (8 sagitta h)) ds, rounded up, is a hard lower bound on its count.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+__all__ = ["Sizing"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Sizing:
+    """Target size ``size`` (h, absolute) and curvature rule ``sagitta`` (fraction of h)."""
+
+    size: float
+    sagitta: float
+
+    def _samples(self, curve, t0: float, t1: float, k: int = 256):
+        grid = np.linspace(t0, t1, k + 1)
+        ds = curve.length_between(grid[:-1], grid[1:])
+        kappa = np.abs(curve.curvature(0.5 * (grid[:-1] + grid[1:])))
+        return grid, ds, kappa
+
+    def density(self, kappa) -> np.ndarray:
+        """ρ: intervals per unit length at curvature ``kappa``."""
+        return np.sqrt(1.0 / self.size ** 2 + np.abs(kappa) / (8.0 * self.sagitta * self.size))
+
+    def goal_and_least(self, curve, t0: float, t1: float) -> tuple:
+        """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
+        _, ds, kappa = self._samples(curve, t0, t1)
+        goal = float(np.sum(self.density(kappa) * ds))
+        least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
+        return goal, max(1, int(math.ceil(least - 1e-9)))
+
+    def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:
+        """(n + 1,) parameters in ``[t0, t1]`` equidistributing ρ."""
+        grid, ds, kappa = self._samples(curve, t0, t1)
+        cum = np.concatenate([[0.0], np.cumsum(self.density(kappa) * ds)])
+        t = np.interp(np.linspace(0.0, cum[-1], n + 1), cum, grid)
+        t[0], t[-1] = t0, t1
+        return t

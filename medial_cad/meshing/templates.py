@@ -1,0 +1,176 @@
+"""Block templates (paper §4, Fig. 13 right).
+
+A 4-sided block is meshed as one structured grid. An m-sided block
+(m = 3, 5, 6) is cut by *midpoint subdivision*: a centre point C is joined
+by m spokes to one point M_i on each side i, giving m quads, the i-th at
+corner V_i with corners V_i, M_i, C, M_(i−1). With s_i intervals on spoke i,
+opposite sides of every sub-quad are equal when side i has
+
+    n_i = s_(i−1) + s_(i+1)
+
+intervals, split at M_i into s_(i−1) (from V_i) and s_(i+1) (to V_(i+1)).
+M_i is the point of side i nearest to C (spokes perpendicular to the sides,
+as the cross field is there), kept off the corners; it becomes a vertex of
+the edge graph, so the counts on its two halves are free integers whatever
+its position, and a neighbour sharing the side sees the same nodes.
+The centre becomes an interior vertex of valence m, i.e. a singularity of
+type k = m − 4: C is the position of the block's singularity (the
+decomposition put exactly one, of type m − 4, in each such block), or the
+block's area centroid when it holds none (then the block's own corners
+carry the index, as at a 120° corner). A 4-sided block holding a merged
+± pair is a plain grid: the pair cancels.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+
+import numpy as np
+
+from .errors import MeshingError
+
+__all__ = ["TemplateKind", "Template", "choose_templates", "place_spoke_ends", "side_halves"]
+
+
+class TemplateKind(str, enum.Enum):
+    """How one block is subdivided."""
+
+    GRID = "grid"
+    MIDPOINT = "midpoint"
+
+
+@dataclasses.dataclass(frozen=True)
+class Template:
+    """The template of one block.
+
+    Attributes
+    ----------
+    block : int — index into ``Decomposition.blocks``
+    kind : TemplateKind
+    m : int — logical sides
+    centre : (2,) float64 or None — C of a midpoint template
+    singularities : tuple of int — singularities (indices into
+        ``Decomposition.singularities``) the centre realises
+    spoke_ends : (m, 2) float64 or None — M_i on each side of a midpoint
+        template (see :func:`place_spoke_ends`)
+    """
+
+    block: int
+    kind: TemplateKind
+    m: int
+    centre: np.ndarray | None
+    singularities: tuple = ()
+    spoke_ends: np.ndarray | None = None
+
+    @property
+    def sub_blocks(self) -> int:
+        """Number of structured sub-blocks: 1 for a grid, m for a midpoint template."""
+        return 1 if self.kind is TemplateKind.GRID else self.m
+
+
+def choose_templates(decomposition, graph) -> tuple:
+    """One :class:`Template` per block of ``decomposition`` (its ``EdgeGraph``
+    is ``graph``). Raises :class:`MeshingError` for a block no template fits."""
+    import shapely
+
+    sing = decomposition.singularities
+    resolved = set(decomposition.resolved)
+    out = []
+    for sides, blk in zip(graph.blocks, decomposition.blocks):
+        i, m = sides.block, sides.m
+        if np.any(blk.corner_quads > 2):
+            raise MeshingError(f"block {i} has a logically concave corner (n = "
+                               f"{int(blk.corner_quads.max())}): split it first")
+        if not 3 <= m <= 6:
+            raise MeshingError(f"block {i} has {m} logical sides: templates take 3 to 6")
+        inside = tuple(int(j) for j in blk.singularities if int(j) not in resolved)
+        k = int(sing.types[list(inside)].sum()) if inside else 0
+        if m == 4:
+            if k != 0:
+                raise MeshingError(f"block {i} is 4-sided but its singularities sum to {k}")
+            out.append(Template(i, TemplateKind.GRID, 4, None, ()))
+            continue
+        if inside and k != m - 4:
+            raise MeshingError(f"block {i} is {m}-sided but its singularities sum to {k} (needs {m - 4})")
+        if inside:
+            centre = np.mean(sing.positions[list(inside)], axis=0)
+        else:
+            centre = np.asarray(blk.polygon.centroid.coords[0], float)
+        if not blk.polygon.contains(shapely.Point(centre)):
+            centre = np.asarray(blk.polygon.point_on_surface().coords[0], float)
+        out.append(Template(i, TemplateKind.MIDPOINT, m, centre, inside))
+    return tuple(out)
+
+
+def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:
+    """M_i for every midpoint template: the point of side i closest to the
+    centre, at least ``keep_off`` of the side's length from its corners, and
+    moved onto an existing vertex of the side within ``snap`` of its length.
+
+    Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
+    the new vertices for :func:`~.sides.edge_graph` (``cuts``).
+    """
+    from .sides import edge_nodes
+
+    out, cuts = [], []
+    for sides, tpl in zip(graph.blocks, templates):
+        if tpl.kind is not TemplateKind.MIDPOINT:
+            out.append(tpl)
+            continue
+        ends = []
+        for side in sides.sides:
+            lengths = np.array([graph.edges[e].length for e, _ in side])
+            starts = np.concatenate([[0.0], np.cumsum(lengths)])
+            total = starts[-1]
+            best = None  # (distance, arc position)
+            for (e, forward), s0, length in zip(side, starts, lengths):
+                xy, _, _ = edge_nodes(boundary, graph.edges[e], 64)
+                xy = xy if forward else xy[::-1]
+                arc = s0 + np.linspace(0.0, length, len(xy))
+                k = int(np.argmin(np.linalg.norm(xy - tpl.centre, axis=1)))
+                if best is None or np.linalg.norm(xy[k] - tpl.centre) < best[0]:
+                    best = (np.linalg.norm(xy[k] - tpl.centre), arc[k])
+            at = float(np.clip(best[1], keep_off * total, (1 - keep_off) * total))
+            near = np.abs(starts[1:-1] - at)
+            if len(near) and near.min() <= snap * total:  # an existing vertex of the side
+                j = int(np.argmin(near)) + 1
+                e, forward = side[j]
+                ends.append(graph.vertices[graph.edges[e].start if forward else graph.edges[e].end])
+                continue
+            j = int(np.clip(np.searchsorted(starts, at, side="right") - 1, 0, len(side) - 1))
+            e, forward = side[j]
+            edge = graph.edges[e]
+            local = (at - starts[j]) / lengths[j]
+            local = local if forward else 1.0 - local
+            if edge.on_boundary:
+                crv = boundary.curves[edge.curve]
+                grid = np.linspace(edge.t0, edge.t1, 129)
+                cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
+                t = float(np.interp(local * cum[-1], cum, grid))
+                point = crv.evaluate(t)[0]
+                cuts.append(("b", edge.curve, t, point))
+            else:
+                seg = np.linalg.norm(np.diff(edge.points, axis=0), axis=1)
+                cum = np.concatenate([[0.0], np.cumsum(seg)])
+                point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
+                                  np.interp(local * cum[-1], cum, edge.points[:, 1])])
+                cuts.append(("s", edge.split, float("nan"), point))
+            ends.append(point)
+        out.append(dataclasses.replace(tpl, spoke_ends=np.asarray(ends, float)))
+    return tuple(out), cuts
+
+
+def side_halves(graph, sides, template) -> list:
+    """For each side i of a midpoint template, ``(first, second)``: the
+    ``(edge, forward)`` runs V_i → M_i and M_i → V_(i+1) of the edge graph
+    (built with the template's spoke ends as cuts)."""
+    out = []
+    for side, end in zip(sides.sides, template.spoke_ends):
+        starts = [graph.edges[e].start if fw else graph.edges[e].end for e, fw in side]
+        d = np.linalg.norm(graph.vertices[starts] - end, axis=1)
+        k = int(np.argmin(d))
+        if k == 0 or d[k] > 1e-6 * max(graph.edges[side[0][0]].length, 1e-300):
+            raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")
+        out.append((side[:k], side[k:]))
+    return out
