@@ -1,36 +1,40 @@
-"""Stage 4 (in progress): splits chosen from the medial axis and the
-singularities, cut into blocks by :mod:`.blocks`.
+"""Stage 4: splits chosen from the medial axis and the singularities, cut
+into blocks by :mod:`.blocks` — the paper's Algorithm 2 (§4).
 
-Implemented so far, after the paper's Algorithm 2 (§4):
+Every step keeps one invariant: each block (a disc whose corners take n_i
+quads) holds singularities summing to Σ (2 − n_i) − 4, the index theorem
+on the block (:func:`.isolate.block_index`). Among a step's candidates, best
+ranked first, the first that keeps every new block balanced is taken.
 
 1. *Splits from concavities.* Every corner with n_c >= 3 gets one split
-   along one of its cross arms (n_c = 3: either arm into the face; n_c = 4:
-   the central arm first). Candidates, best first: a pair of medial radii
-   from the vertex whose kink is logically straight (θ_m >= 3π/4, an
-   n_c = 2 type split, Fig. 12); a straight projection along the arm that
-   meets the boundary (away from its corners) or an earlier split within
-   20° of perpendicular; a pair of medial radii with an n_c = 1 type kink.
-   A split ending on another concave vertex (two facing vertices sharing an
-   inscribed circle, Fig. 3) is never used.
-3. *Discs.* A closed medial edge (an annulus) is cut by medial-radius pairs
-   at four positions evenly spaced along it (placed on the exact axis);
-   then, while a block still has a hole, the hole is joined to another loop
-   by the most nearly straight pair of medial radii between them.
+   along one of its cross arms (n_c = 3: either arm; n_c = 4: the central
+   arm). Candidates: a pair of medial radii from the vertex whose kink is
+   logically straight (θ_m >= 3π/4, an n_c = 2 type split, Fig. 12); a
+   straight projection along the arm onto the boundary (away from its
+   corners) or an earlier split within 20° of perpendicular (35° as a last
+   resort); a pair of medial radii with an n_c = 1 type kink. A split ending
+   on another concave vertex (two facing vertices sharing an inscribed
+   circle, Fig. 3) is never used.
+3. *Discs* (made before step 2, whose balance needs disc blocks). A closed
+   medial edge (an annulus) is cut by medial-radius pairs at four positions
+   evenly spaced along it; then, while a block still has a hole, the hole
+   is joined to another loop by the most nearly straight pair of medial
+   radii between them.
+2. *Isolating singularities* (:mod:`.isolate`): singularities closer than
+   ``Options.singularity_merge`` × r_m form one cluster; a block holding
+   several clusters is cut on the medial path between two of them.
+   A disc's centre (k = −4) becomes an O-grid and a semicircular end
+   (k = −2) half of one (:mod:`.ogrid`).
+4. *Logically concave corners* (:mod:`.isolate`): a projection from each
+   concave split node to a perpendicular side; along the bisector it makes
+   a valence-3 node that realises a k = −1.
 
-2. *Isolating singularities* (so far where they lie on one medial edge):
-   singularities closer than ``Options.singularity_merge`` × r_m form one
-   cluster; a block holding several clusters is cut between them with the
-   straightest pair of medial radii (θ_m >= 3π/4).
-
-A disc's centre (k = −4) becomes an O-grid: a central square whose four
-corners are valence-3 nodes, joined radially to the circle.
-
-Blocks are then checked for the templates (3 <= m <= 6 sides, logically
-convex, a disc, m = 4 + Σk of the singularities inside); what fails is
-reported in ``Decomposition.problems`` (and raised in strict mode).
-Still to come: separating singularities on different edges, building the
-3- and 5-sided blocks round single ±1 singularities, and removing logically
-non-convex corners (step 4).
+Blocks are then checked for the templates (a disc, logically convex,
+3 <= m <= 6 sides, m = 4 + Σk of the singularities inside, one cluster per
+block) and where they meet (boundary nodes take the quads n_c their angle
+asks for; irregular split nodes sum to the singularities they resolve);
+what fails is reported in ``Decomposition.problems`` (and raised in strict
+mode).
 """
 
 from __future__ import annotations
@@ -43,9 +47,9 @@ import numpy as np
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import CrossAngles
 from .graphs import components
-from .isolate import convexify, isolate
+from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolate, with_cut
 from .ogrid import half_o_grids, o_grids
-from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair, ray_hit
+from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair
 from .singularities import Singularities
 
 __all__ = ["Decomposition", "decompose"]
@@ -88,36 +92,39 @@ def _concave_splits(sing, splits):
             if pair is not None and not pair[3] and not crosses_any(splits, pair[0]):
                 kind = 0 if pair[2] >= 3 * math.pi / 4 else 2
                 options.append((kind, rank, Split(pair[0], (int(b.curve[s]), float(b.param[s])), pair[1], "concave")))
-            hit = ray_hit(b, v, d, splits)
+            # a straight projection along the arm, ending on a boundary curve away
+            # from its corners (a projection onto the facing concave vertex is the
+            # split Fig. 3 argues against) or on an earlier split; within 20° of
+            # perpendicular preferred, up to 35° (still two one-quad corners) after
+            hit = _perpendicular_hit(b, v, d, splits, limit=math.radians(35))
             if hit is not None:
-                dist, p, where = hit
-                normal_ok = True
-                if where[0] == "boundary":
-                    tan = b.curves[where[1]].tangent(where[2])[0]
-                    normal_ok = abs(float(tan @ d)) <= math.sin(math.radians(20)) + 1e-9
-                    # never end on a corner: a projection onto the facing
-                    # concave vertex is the split Fig. 3 argues against
-                    near = np.linalg.norm(b.corners.position - p, axis=1).min() if len(b.corners) else np.inf
-                    normal_ok = normal_ok and near > 1e-6 * b.diagonal
-                    end = (where[1], where[2])
-                else:
-                    end = None
-                if normal_ok:
-                    options.append((1, rank, (Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
-                                                    "concave"), where)))
+                p, end, where, dev = hit
+                kind = 1 if dev <= math.radians(20) + 1e-9 else 3
+                options.append((kind, rank, (Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
+                                                   "concave"), where)))
         if not options:
             continue
         # n_c = 4 takes the central arm (Fig. 12 right) whatever its kind
         options.sort(key=lambda o: (o[1], o[0]) if b.corners.n_c[k] == 4 else (o[0], o[1]))
-        choice = options[0][2]
-        if isinstance(choice, tuple):  # a projection: a T-junction on an earlier split needs the point
-            split, where = choice
-            if where[0] == "split":
-                host = splits[where[1]]
-                pts = np.insert(host.points, where[2] + 1, split.points[-1], axis=0)
-                splits[where[1]] = dataclasses.replace(host, points=pts)
-            choice = split
-        splits.append(choice)
+        # the best-ranked option whose blocks balance the index theorem, else the best
+        made = []
+        for _, _, choice in options:
+            split, where = choice if isinstance(choice, tuple) else (choice, None)
+            made.append(with_cut(splits, split, where))
+            if _keeps_balance(sing, splits, made[-1]):
+                break
+        else:
+            made = made[:1]
+        splits[:] = made[-1]
+
+
+def _keeps_balance(sing, before, after) -> bool:
+    b = sing.medial_axis.boundary
+    try:
+        new = blocks_from_splits(b, after, sing)
+    except DecompositionError:
+        return False
+    return _new_blocks_balanced(blocks_from_splits(b, before, sing), new, sing, set())
 
 
 def _ring_cuts(sing, splits, cuts=4):

@@ -41,14 +41,21 @@ __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
 _PERPENDICULAR = math.radians(20)
 
 
-def block_index(blk) -> int:
-    """Σ (2 − n_i) − 4χ over the block's corners: the Σ k its singularities need."""
-    return int(np.sum(2 - blk.corner_quads)) - 4 * (1 - len(blk.holes))
+def block_index(blk, boundary=None) -> int:
+    """Σ (2 − n_i) − 4χ over the block's corners: the Σ k its singularities
+    need. A block with holes (whole loops of the face no split touches)
+    also counts the face's corners on them (``boundary`` gives those)."""
+    index = int(np.sum(2 - blk.corner_quads)) - 4 * (1 - len(blk.holes))
+    if blk.holes and boundary is not None and len(boundary.corners):
+        loops = {int(boundary.curve_loop[pc.intervals[0][0]]) for hole in blk.holes for pc in hole if pc.intervals}
+        on = np.isin(boundary.loop[boundary.corners.sample], list(loops))
+        index += int(np.sum(2 - boundary.corners.n_c[on]))
+    return index
 
 
 def balanced(blk, sing, resolved) -> bool:
     inside = [j for j in blk.singularities if j not in resolved]
-    return block_index(blk) == int(np.sum(sing.types[inside])) if inside else block_index(blk) == 0
+    return block_index(blk, sing.medial_axis.boundary) == int(np.sum(sing.types[inside]))
 
 
 def with_cut(splits, split, where=None) -> list:
@@ -63,10 +70,10 @@ def with_cut(splits, split, where=None) -> list:
     return out
 
 
-def _perpendicular_hit(b, origin, d, splits, past=0.0):
+def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR):
     """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
     if it first meets a boundary curve (away from corners) or a split within
-    20° of perpendicular, beyond the distance ``past``; else None."""
+    ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None."""
     hit = ray_hit(b, origin, d, splits)
     if hit is None or hit[0] <= past:
         return None
@@ -89,7 +96,7 @@ def _perpendicular_hit(b, origin, d, splits, past=0.0):
             where = ("node", where[1], node)
         end = None
     deviation = math.asin(min(1.0, abs(float(tangent @ d))))
-    if deviation > _PERPENDICULAR + 1e-9:
+    if deviation > limit + 1e-9:
         return None
     return p, end, where, deviation
 
@@ -171,7 +178,7 @@ def _rank(kind, deviation, balance, stretch=0.0):
     return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
 
 
-def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner):
+def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False):
     import shapely
 
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
@@ -181,8 +188,11 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner)
         da, db = np.linalg.norm(q - pa), np.linalg.norm(q - pb)
         return abs(da - db) / max(da + db, 1e-300)
 
+    # the second, loose pass lets cuts come closer to singularities and splits
+    near, margin, limit = (0.1, 0.05, math.radians(35)) if loose else (0.3, 0.1, _PERPENDICULAR)
+
     def far_from_singularities(q, r):
-        return not len(own) or np.linalg.norm(own - q, axis=1).min() >= 0.3 * r
+        return not len(own) or np.linalg.norm(own - q, axis=1).min() >= near * r
 
     out = []
 
@@ -192,13 +202,13 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner)
             if np.linalg.norm(d) <= 1e-9 * b.diagonal:
                 continue
             d = d / np.linalg.norm(d)
-            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + 0.3 * r)
+            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit)
             if hit is None:
                 continue
             point, end, where, dev = hit
             line = shapely.LineString([p, point])
             host = where[1] if where[0] == "split" else -1
-            if any(shapely.distance(line, shapely.LineString(sp.points)) < 0.2 * r
+            if any(shapely.distance(line, shapely.LineString(sp.points)) < 2 * margin * r
                    for si, sp in enumerate(splits) if si != host):
                 continue  # would leave a sliver beside an earlier split
             sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
@@ -210,7 +220,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner)
             continue
         for i in np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)):
             q, r = e.points[i], float(e.radius[i])
-            if not clear_of(splits, e, i, margin=0.1) or not far_from_singularities(q, r):
+            if not clear_of(splits, e, i, margin=margin) or not far_from_singularities(q, r):
                 continue
             if not blk.polygon.contains(shapely.Point(*q)):
                 continue
@@ -250,7 +260,27 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
 
     old = {key(blk) for blk in before}
     fresh = [blk for blk in after if key(blk) not in old]
-    return bool(fresh) and all(blk.is_disc and balanced(blk, sing, resolved) for blk in fresh)
+    return bool(fresh) and all(balanced(blk, sing, resolved) for blk in fresh)
+
+
+def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved):
+    """Apply the first candidate that separates its two clusters into
+    balanced blocks; the new blocks, or None."""
+    for _, sp, where, pair in candidates:
+        if isinstance(sp, tuple):
+            sp = straightest_cut(b, cross, *sp, "singularity")
+        trial = with_cut(splits, sp, where)
+        try:
+            after = blocks_from_splits(b, trial, sing, node_quads)
+        except DecompositionError:  # a candidate that does not make a planar subdivision
+            continue
+        holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
+        if pair[0] not in holder or holder.get(pair[0]) == holder.get(pair[1]):
+            continue  # the cut must separate the two clusters it was made for
+        if _new_blocks_balanced(blocks, after, sing, resolved):
+            splits[:] = trial
+            return after
+    return None
 
 
 def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> list:
@@ -272,26 +302,17 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         if target is None:
             break
         _, blk, members, key = target
-        candidates = []
-        for x in range(len(members)):
-            for y in range(x + 1, len(members)):
-                pair = (members[x][0], members[y][0])
-                intervals, inner = paths.between(sing, *pair)
-                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner)
-        candidates.sort(key=lambda c: c[0])
-        for _, sp, where, pair in candidates[:tries]:
-            if isinstance(sp, tuple):
-                sp = straightest_cut(b, cross, *sp, "singularity")
-            trial = with_cut(splits, sp, where)
-            try:
-                after = blocks_from_splits(b, trial, sing, node_quads)
-            except DecompositionError:  # a candidate that does not make a planar subdivision
-                continue
-            holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
-            if pair[0] not in holder or holder.get(pair[0]) == holder.get(pair[1]):
-                continue  # the cut must separate the two clusters it was made for
-            if _new_blocks_balanced(blocks, after, sing, resolved):
-                splits[:] = trial
+        for loose in (False, True):
+            candidates = []
+            for x in range(len(members)):
+                for y in range(x + 1, len(members)):
+                    pair = (members[x][0], members[y][0])
+                    intervals, inner = paths.between(sing, *pair)
+                    candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
+                                                    loose)
+            candidates.sort(key=lambda c: c[0])
+            after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved)
+            if after is not None:
                 blocks = after
                 break
         else:
@@ -352,7 +373,8 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
         for d, bisects in arms:
             if bisects and absorbed is None:
                 continue
-            hit = _perpendicular_hit(b, q, d, splits)
+            # up to 35° off perpendicular the hit still makes two one-quad corners
+            hit = _perpendicular_hit(b, q, d, splits, limit=math.radians(35))
             if hit is not None:
                 point, end, where, dev = hit
                 options.append((dev, Split(np.array([q, point]), None, end, "convex"), where, bisects))
