@@ -3,7 +3,8 @@
 A logically convex m-sided block (m = 3, 5 or 6) becomes m four-sided
 sub-blocks by joining a centre to the midpoints of its sides (the paper's
 Fig. 14): the centre is the block's singularity when it holds exactly one,
-otherwise the centroid of the block. A side runs between two consecutive
+otherwise the centroid of the block (then of its logical corners, then its
+pole of inaccessibility, when lines from the former leave the block). A side runs between two consecutive
 logical corners (n = 1); its midpoint is at half its exact arc length, on a
 boundary curve or on a split. Four-sided blocks need no lines.
 """
@@ -88,6 +89,18 @@ def side_midpoints(block, boundary):
     return out
 
 
+def _centres(block, singularities):
+    """Centres to try, best first: the block's one singularity, the centroid
+    of the block, of its logical corners, and the point farthest inside."""
+    from shapely.ops import polylabel
+
+    if len(block.singularities) == 1:
+        yield np.asarray(singularities.positions[block.singularities[0]], float)
+    yield np.asarray(block.polygon.centroid.coords[0], float)
+    yield block.corner_points[block.corner_quads == 1].mean(axis=0)
+    yield np.asarray(polylabel(block.polygon, block.polygon.length * 1e-4).coords[0], float)
+
+
 def subdivision_lines(decomposition):
     """Subdivision lines of every block a template subdivides.
 
@@ -110,14 +123,12 @@ def subdivision_lines(decomposition):
         if not (3 <= blk.sides <= 6 and blk.is_disc and blk.logically_convex):
             problems.append(f"block {i} ({blk.sides} sides) has no four-sided template subdivision")
             continue
-        if len(blk.singularities) == 1:
-            centre = np.asarray(sing.positions[blk.singularities[0]], float)
-        else:
-            centre = np.asarray(blk.polygon.centroid.coords[0], float)
         mids = side_midpoints(blk, boundary)
         region = blk.polygon.buffer(tol)
-        if not all(region.contains(shapely.LineString([centre, m])) for m, _ in mids):
-            problems.append(f"block {i}: a line from its centre to a side midpoint leaves the block")
-            continue
-        lines.extend(SubdivisionLine(i, centre, np.asarray(m, float), where) for m, where in mids)
+        for centre in _centres(blk, sing):
+            if all(region.contains(shapely.LineString([centre, m])) for m, _ in mids):
+                lines.extend(SubdivisionLine(i, centre, np.asarray(m, float), where) for m, where in mids)
+                break
+        else:
+            problems.append(f"block {i}: every line from a centre to the side midpoints leaves the block")
     return lines, problems

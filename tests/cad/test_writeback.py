@@ -95,11 +95,11 @@ def test_native_cadquery_face_comes_back_as_cadquery():
     assert_tiles(result.faces, face, result.boundary.frame)
 
 
-def test_tilted_build123d_plate_keeps_its_plane():
+def test_tilted_build123d_face_keeps_its_plane():
     with bd.BuildSketch(bd.Plane.XY.rotated((30, 20, 10)).offset(5)) as sk:
-        bd.Rectangle(200, 100)
-        with bd.Locations((-50, 0), (50, 0)):
-            bd.Circle(20, mode=bd.Mode.SUBTRACT)
+        bd.Polygon((0, 0), (100, 0), (100, 40), (40, 40), (40, 100), (0, 100), align=None)
+        with bd.Locations((20, 20)):
+            bd.Circle(8, mode=bd.Mode.SUBTRACT)
     face = sk.sketch.face()
     result = medial_cad.partition(face)
     assert len(result.faces) == len(result.blocks) > 1

@@ -1,0 +1,241 @@
+"""STEP in, STEP out, and partitioning the planar faces of a shape in place.
+
+Faces are numbered from 1 in ``TopExp::MapShapes`` order (FreeCAD's
+``Face1``, ``Face2``, ...). A partitioned face's blocks are named
+``face<i>_block<j>`` (``face<i>_block<j>_<k>`` for the four-sided pieces of
+block j) on their ``ADVANCED_FACE`` entities in the STEP file.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import os
+import tempfile
+import time
+
+from ..errors import InvalidFaceError, ReadError, WriteError
+from .occ import _ocp
+
+__all__ = ["read_step", "write_step", "shape_faces", "is_planar", "partition_shape", "ShapePartition"]
+
+
+@contextlib.contextmanager
+def _quiet():
+    """Silence OCCT's transfer statistics on stdout."""
+    from OCP.Message import Message, Message_Gravity
+
+    printers = list(Message.DefaultMessenger_s().Printers())
+    levels = [p.GetTraceLevel() for p in printers]
+    for p in printers:
+        p.SetTraceLevel(Message_Gravity.Message_Fail)
+    try:
+        yield
+    finally:
+        for p, level in zip(printers, levels):
+            p.SetTraceLevel(level)
+
+
+def shape_faces(shape) -> list:
+    """The faces of a shape, in ``TopExp::MapShapes`` order (face i is ``[i - 1]``)."""
+    from OCP.TopAbs import TopAbs_FACE
+    from OCP.TopExp import TopExp
+    from OCP.TopTools import TopTools_IndexedMapOfShape
+    from OCP.TopoDS import TopoDS
+
+    face_map = TopTools_IndexedMapOfShape()
+    TopExp.MapShapes_s(getattr(shape, "wrapped", shape), TopAbs_FACE, face_map)
+    return [TopoDS.Face_s(face_map.FindKey(i)) for i in range(1, face_map.Extent() + 1)]
+
+
+def is_planar(face) -> bool:
+    from .occ import _plane_frame
+
+    try:
+        _plane_frame(face)
+    except InvalidFaceError:
+        return False
+    return True
+
+
+def _check_step_text(path: str) -> None:
+    try:
+        size = os.path.getsize(path)
+        with open(path, "rb") as fh:
+            head = fh.read(256)
+            fh.seek(max(0, size - 4096))
+            tail = fh.read()
+    except FileNotFoundError:
+        raise ReadError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise ReadError(f"{path} is a folder, not a STEP file") from None
+    except OSError as exc:
+        raise ReadError(f"cannot read {path}: {exc.strerror or exc}") from None
+    if size == 0:
+        raise ReadError(f"{path} is empty")
+    if b"ISO-10303-21" not in head.lstrip()[:32]:
+        raise ReadError(f"{path} is not a STEP file (no ISO-10303-21 header)")
+    if b"END-ISO-10303-21" not in tail:
+        raise ReadError(f"{path} is truncated (no END-ISO-10303-21 line)")
+
+
+def read_step(path, with_names: bool = False):
+    """Read a STEP file.
+
+    Returns the shape (a ``TopoDS_Shape``), or ``(shape, names)`` with
+    ``with_names``, ``names[i]`` being the STEP name of face ``i + 1`` (``''``
+    when unnamed). Raises :class:`~medial_cad.errors.ReadError` for a file
+    that is missing, empty, not STEP, truncated, unreadable or without faces.
+    """
+    _ocp()
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPControl import STEPControl_Reader
+
+    path = os.fspath(path)
+    _check_step_text(path)
+    reader = STEPControl_Reader()
+    with _quiet():
+        status = reader.ReadFile(path)
+        if status != IFSelect_RetDone:
+            raise ReadError(f"{path} is not a readable STEP file ({status.name})")
+        if reader.TransferRoots() == 0 or reader.OneShape().IsNull():
+            raise ReadError(f"{path} holds no shape OCC can read")
+    shape = reader.OneShape()
+    faces = shape_faces(shape)
+    if not faces:
+        raise ReadError(f"{path} holds no faces (only edges or points?)")
+    if not with_names:
+        return shape
+    tr = reader.WS().TransferReader()
+    names = []
+    for f in faces:
+        entity = tr.EntityFromShapeResult(f, -1)  # -1: any match (faces of a compound too)
+        name = entity.Name() if entity is not None and hasattr(entity, "Name") else None
+        names.append(name.ToCString() if name is not None else "")
+    return shape, names
+
+
+def write_step(shape, path, names=()) -> None:
+    """Write ``shape`` to a STEP file atomically (a temporary file in the same
+    folder renamed over ``path``). ``names`` holds ``(face, name)`` pairs
+    given to the faces' ``ADVANCED_FACE`` entities."""
+    _ocp()
+    from OCP.IFSelect import IFSelect_RetDone
+    from OCP.STEPConstruct import STEPConstruct
+    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+    from OCP.TCollection import TCollection_HAsciiString
+    from OCP.TopLoc import TopLoc_Location
+
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    writer = STEPControl_Writer()
+    with _quiet():
+        if writer.Transfer(getattr(shape, "wrapped", shape), STEPControl_AsIs) != IFSelect_RetDone:
+            raise WriteError(f"OCC could not translate the shape to STEP for {path}")
+        finder = writer.WS().TransferWriter().FinderProcess()
+        for face, name in names:
+            entity = STEPConstruct.FindEntity_s(finder, face, TopLoc_Location())
+            if entity is not None:
+                entity.SetName(TCollection_HAsciiString(name))
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=".medial_cad-", suffix=".step", dir=folder)
+        except OSError as exc:
+            raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from None
+        os.close(fd)
+        try:
+            if writer.Write(tmp) != IFSelect_RetDone:
+                raise WriteError(f"OCC could not write {path}")
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 would outlive the rename
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from None
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ShapePartition:
+    """A shape whose planar faces were partitioned in place.
+
+    Attributes
+    ----------
+    shape : TopoDS_Shape — the new shape (one solid stays one solid)
+    partitions : dict — face number (from 1) → its :class:`~medial_cad.Partition`
+    block_faces : dict — face number → list of (block index, TopoDS_Face)
+    names : list of (TopoDS_Face, str) — for :func:`write_step`
+    problems : list of str — four-sided subdivisions that could not be made
+    writeback_ms : float — time to make the edges and imprint them
+    """
+
+    shape: object
+    partitions: dict
+    block_faces: dict
+    names: list
+    problems: list
+    writeback_ms: float
+
+
+def select_faces(shape, faces=None) -> list:
+    """Face numbers to partition: ``faces`` checked (in range, planar), or every planar face."""
+    all_faces = shape_faces(shape)
+    if faces is None:
+        chosen = [i for i, f in enumerate(all_faces, 1) if is_planar(f)]
+        if not chosen:
+            raise InvalidFaceError("the shape has no planar face to partition")
+        return chosen
+    chosen = []
+    for i in faces:
+        if not 1 <= int(i) <= len(all_faces):
+            raise InvalidFaceError(f"face {i} is out of range: the shape has faces 1 to {len(all_faces)}")
+        if not is_planar(all_faces[int(i) - 1]):
+            raise InvalidFaceError(f"face {i} is not planar; medial_cad partitions planar faces only")
+        if int(i) not in chosen:
+            chosen.append(int(i))
+    return chosen
+
+
+def partition_shape(shape, faces=None, spacing=None, four_sided: bool = False, options=None) -> ShapePartition:
+    """Partition planar faces of a shape in place.
+
+    ``faces``: face numbers (from 1), default every planar face. All split
+    edges are imprinted at once with ``BRepAlgoAPI_Splitter``, so faces of a
+    solid stay sewn together and the solid stays one valid solid; faces with
+    no split are kept (their edges may gain vertices where a neighbour's
+    split ends on them).
+    """
+    from ..pipeline import partition
+    from .writeback import block_edges, imprint, ordered_by_block
+
+    shape = getattr(shape, "wrapped", shape)
+    all_faces = shape_faces(shape)
+    chosen = select_faces(shape, faces)
+    partitions, edges, problems, spent = {}, [], [], {}
+    for i in chosen:
+        result = partition(all_faces[i - 1], spacing=spacing, options=options, four_sided=four_sided)
+        decomposition = result.decomposition
+        t = time.perf_counter()
+        splits, subs, bad = block_edges(decomposition, all_faces[i - 1], four_sided)
+        spent[i] = time.perf_counter() - t
+        edges += splits + subs
+        problems += [f"face {i}: {p}" for p in bad]
+        partitions[i] = result
+    t = time.perf_counter()
+    new_shape, faces_of = imprint(shape, edges)
+    shared = (time.perf_counter() - t) / len(chosen)
+    block_faces, names = {}, []
+    for i in chosen:
+        t = time.perf_counter()
+        result = partitions[i]
+        pieces, owners = ordered_by_block(faces_of(all_faces[i - 1]), result.decomposition,
+                                          result.boundary.frame)
+        block_faces[i] = list(zip(owners, pieces))
+        for k, (b, f) in enumerate(block_faces[i]):
+            count = owners.count(b)
+            suffix = f"_{owners[:k].count(b) + 1}" if count > 1 else ""
+            names.append((f, f"face{i}_block{b + 1}{suffix}"))
+        spent[i] += shared + time.perf_counter() - t
+        result.timings_ms["writeback"] = 1e3 * spent[i]
+    return ShapePartition(new_shape, partitions, block_faces, names, problems, 1e3 * sum(spent.values()))
