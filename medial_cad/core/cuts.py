@@ -13,7 +13,7 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .singularities import _medial_point
 
-__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "cut_at",
+__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "cut_at", "sample_cut",
            "straightest_cut"]
 
 
@@ -221,6 +221,15 @@ def clear_of(splits, e, i, margin=0.5) -> bool:
         if shapely.distance(cut, shapely.LineString(sp.points)) < margin * e.radius[i]:
             return False
     return True
+
+
+def sample_cut(e, i, kind):
+    """The pair of medial radii at edge point i as it stands (the edge's
+    points and touching points are already refined on the exact curves),
+    and its medial angle."""
+    return (Split(np.array([e.left.points[i], e.points[i], e.right.points[i]]),
+                  (int(e.left.curve[i]), float(e.left.param[i])),
+                  (int(e.right.curve[i]), float(e.right.param[i])), kind), float(e.medial_angle[i]))
 
 
 def cut_at(b, cross, e, i, f, kind):

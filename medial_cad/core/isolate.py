@@ -33,7 +33,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
-from .cuts import clear_of, cut_at, ray_hit, straightest_cut
+from .cuts import clear_of, ray_hit, sample_cut, straightest_cut
 from .singularities import Host
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
@@ -214,6 +214,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
             out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
 
+    n_rays = 0
     for ei, lo, hi in intervals:
         e = axis.edges[ei]
         if hi < lo:
@@ -224,13 +225,15 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 continue
             if not blk.polygon.contains(shapely.Point(*q)):
                 continue
-            sp, theta = cut_at(b, cross, e, i, 0.0, "singularity")
+            sp, theta = sample_cut(e, i, "singularity")
             if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
                 out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
             else:
                 out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
-            rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
-                     (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
+            if n_rays % 3 == 0:  # straight rays from every third path point (and every junction)
+                rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
+                         (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
+            n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
         q, r = np.asarray(vert.position, float), float(vert.radius)
@@ -261,6 +264,20 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     old = {key(blk) for blk in before}
     fresh = [blk for blk in after if key(blk) not in old]
     return bool(fresh) and all(balanced(blk, sing, resolved) for blk in fresh)
+
+
+def _neighbour_pairs(sing, members, k=2):
+    """Pairs of clusters (by their first members) to cut between: each
+    cluster with its ``k`` nearest others — cuts between far clusters are
+    found again once the near ones are separated."""
+    lead = [c[0] for c in members]
+    pos = sing.positions[lead]
+    pairs = set()
+    for x in range(len(lead)):
+        d = np.linalg.norm(pos - pos[x], axis=1)
+        for y in np.argsort(d)[1:k + 1]:
+            pairs.add((lead[min(x, y)], lead[max(x, y)]))
+    return sorted(pairs)
 
 
 def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved):
@@ -304,12 +321,9 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         _, blk, members, key = target
         for loose in (False, True):
             candidates = []
-            for x in range(len(members)):
-                for y in range(x + 1, len(members)):
-                    pair = (members[x][0], members[y][0])
-                    intervals, inner = paths.between(sing, *pair)
-                    candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
-                                                    loose)
+            for pair in _neighbour_pairs(sing, members):
+                intervals, inner = paths.between(sing, *pair)
+                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose)
             candidates.sort(key=lambda c: c[0])
             after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved)
             if after is not None:
