@@ -247,31 +247,55 @@ def cut_at(b, cross, e, i, f, kind):
 
 
 def straightest_cut(b, cross, e, i, kind):
-    """Refine a cut near edge point i to where θ_m is largest (golden section
-    over the two neighbouring segments of the exact axis)."""
+    """Refine a cut near edge point i to where θ_m is largest over the two
+    neighbouring segments of the exact axis: successive parabolic
+    interpolation started from the edge's own samples (where θ_m is already
+    exact), a golden-section step whenever the parabola is no help."""
     lo_i = max(i - 1, 1)  # stay off the edge's end points (vertices, flare tips)
     span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
     if span < 1:
         return cut_at(b, cross, e, i, 0.0, kind)[0]
 
-    def theta(x):  # x in [0, span]: segment lo_i + floor(x), fraction
-        seg = min(int(x), span - 1)
-        return cut_at(b, cross, e, lo_i + seg, x - seg, kind)
+    cache = {}
 
-    golden = (math.sqrt(5) - 1) / 2
-    a, c = 0.0, float(span)
-    x1, x2 = c - golden * (c - a), a + golden * (c - a)
-    t1, t2 = theta(x1)[1], theta(x2)[1]
-    for _ in range(40):
-        if t1 > t2:
-            c, x2, t2 = x2, x1, t1
-            x1 = c - golden * (c - a)
-            t1 = theta(x1)[1]
+    def theta(x):  # x in [0, span]: segment lo_i + floor(x), fraction
+        if x not in cache:
+            seg = min(int(x), span - 1)
+            cache[x] = cut_at(b, cross, e, lo_i + seg, x - seg, kind)
+        return cache[x][1]
+
+    # bracket (a, m, c) with θ(m) >= θ(a), θ(c), from the samples
+    xs = np.arange(span + 1, dtype=float)
+    ts = e.medial_angle[lo_i:lo_i + span + 1]
+    k = int(np.argmax(ts))
+    if k == 0 or k == span:  # the largest sample at an end of the window: that sample
+        return sample_cut(e, lo_i + k, kind)[0]
+    a, m, c = xs[k - 1], xs[k], xs[k + 1]
+    ta, tm, tc = theta(a), theta(m), theta(c)
+    golden = (3 - math.sqrt(5)) / 2
+    for _ in range(30):
+        if c - a < 1e-9:
+            break
+        num = (m - a) ** 2 * (tm - tc) - (m - c) ** 2 * (tm - ta)
+        den = (m - a) * (tm - tc) - (m - c) * (tm - ta)
+        x = m - 0.5 * num / den if abs(den) > 1e-300 else None
+        if x is None or not a < x < c or abs(x - m) < 1e-12:
+            x = m + golden * (c - m) if c - m > m - a else m - golden * (m - a)
+        tx = theta(x)
+        if tx >= tm:
+            if x > m:
+                a, ta = m, tm
+            else:
+                c, tc = m, tm
+            m, tm = x, tx
+        elif x > m:
+            c, tc = x, tx
         else:
-            a, x1, t1 = x1, x2, t2
-            x2 = a + golden * (c - a)
-            t2 = theta(x2)[1]
-    best = theta(0.5 * (a + c))[0]
+            a, ta = x, tx
+        if abs(tx - tm) < 1e-15 and abs(x - m) < 1e-9:
+            break
+    best = cache.get(m) or cut_at(b, cross, e, lo_i + min(int(m), span - 1), m - min(int(m), span - 1), kind)
+    best = best[0]
     if np.linalg.norm(best.points[0] - best.points[-1]) <= 1e-3 * np.linalg.norm(best.points[1] - best.points[0]):
         return cut_at(b, cross, e, i, 0.0, kind)[0]  # refined onto a collapsing pair: keep the sample
     return best

@@ -94,6 +94,10 @@ class Curve:
         grid = np.linspace(self.t0, self.t1, 33)
         return float(self.length_between(grid[:-1], grid[1:]).sum())
 
+    def derivatives(self, t) -> tuple:
+        """(point, first, second derivative) at ``t`` in one call."""
+        return self.evaluate(t), self.derivative(t), self.second_derivative(t)
+
     def closest(self, points, t_hint) -> np.ndarray:
         """Parameters of the closest points, clamped to ``[t0, t1]``.
 
@@ -104,9 +108,7 @@ class Curve:
         points = np.atleast_2d(np.asarray(points, dtype=float))
         t = np.clip(_as_t(t_hint).copy(), self.t0, self.t1)
         for _ in range(12):
-            c = self.evaluate(t)
-            d1 = self.derivative(t)
-            d2 = self.second_derivative(t)
+            c, d1, d2 = self.derivatives(t)
             diff = c - points
             f = np.einsum("ij,ij->i", d1, diff)
             fp = np.einsum("ij,ij->i", d2, diff) + np.einsum("ij,ij->i", d1, d1)
@@ -151,6 +153,10 @@ class Reversed(Curve):
 
     def second_derivative(self, t):
         return self.base.second_derivative(self._flip(t))
+
+    def derivatives(self, t):
+        p, d1, d2 = self.base.derivatives(self._flip(t))
+        return p, -d1, d2
 
     def closest(self, points, t_hint):
         return self._flip(self.base.closest(points, self._flip(t_hint)))
@@ -348,7 +354,7 @@ class Nurbs(Curve):
         object.__setattr__(self, "t0", float(knots[self.degree]))
         object.__setattr__(self, "t1", float(knots[-self.degree - 1]))
 
-    def _eval(self, t, order):
+    def _eval(self, t, order, every=False):
         t = np.clip(_as_t(t), self.t0, self.t1)
         # evaluating derivatives directly also works across repeated knots
         h = [self._spline(t, nu) for nu in range(order + 1)]
@@ -361,7 +367,11 @@ class Nurbs(Curve):
         if order == 1:
             return d1
         w2 = h[2][:, 2:3]
-        return (h[2][:, :2] - 2 * w1 * d1 - w2 * p) / w0
+        d2 = (h[2][:, :2] - 2 * w1 * d1 - w2 * p) / w0
+        return (p, d1, d2) if every else d2
+
+    def derivatives(self, t):
+        return self._eval(t, 2, every=True)
 
     def evaluate(self, t):
         return self._eval(t, 0)

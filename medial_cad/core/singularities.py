@@ -273,14 +273,49 @@ def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
 
 
 def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngles) -> np.ndarray:
-    """Where ρ jumps between edge points i and i + 1, by bisection on the exact axis."""
+    """Where ρ jumps between edge points i and i + 1, on the exact axis.
+
+    ρ is the difference of the cross angles at the two touching points
+    wrapped to [−π/4, π/4); unwrapped, that difference D varies continuously
+    along the edge, and ρ jumps where D crosses π/4 + jπ/2. The crossing is a
+    root of a continuous function (regula falsi, a few Newton projections
+    onto the axis); bisection on ρ itself is the fallback."""
     b = axis.boundary
-    lo, hi = 0.0, 1.0
     p0, p1 = e.points[i], e.points[i + 1]
     hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
     hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
-    if np.linalg.norm(p1 - p0) <= 1e-12 * b.diagonal:
+    length = float(np.linalg.norm(p1 - p0))
+    if length <= 1e-12 * b.diagonal:
         return p0.copy()
+    tol = 1e-10 * b.diagonal / length
+
+    def raw(x):
+        return _medial_point(b, cross, (1 - x) * p0 + x * p1, hint_l, hint_r, raw=True)
+
+    (q0, d0), (_, d1) = raw(0.0), raw(1.0)
+    if d0 is not None and d1 is not None:
+        j = np.floor((max(d0, d1) - QUARTER / 2) / QUARTER)
+        target = QUARTER / 2 + j * QUARTER
+        if min(d0, d1) <= target <= max(d0, d1) and abs(d1 - d0) < QUARTER:
+            lo, hi, f_lo, f_hi, side = 0.0, 1.0, d0 - target, d1 - target, 0
+            point = q0
+            for _ in range(60):
+                x = lo if f_hi == f_lo else (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+                point, d = raw(x)
+                if d is None:
+                    break
+                f = d - target
+                if np.sign(f) == np.sign(f_lo):
+                    lo, f_lo = x, f
+                    f_hi = f_hi * 0.5 if side == -1 else f_hi
+                    side = -1
+                else:
+                    hi, f_hi = x, f
+                    f_lo = f_lo * 0.5 if side == 1 else f_lo
+                    side = 1
+                if hi - lo < tol or abs(f) < 1e-14:
+                    return point
+    lo, hi = 0.0, 1.0
     point = 0.5 * (p0 + p1)
     for _ in range(48):
         mid = 0.5 * (lo + hi)
@@ -291,13 +326,14 @@ def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngl
             lo = mid
         else:
             hi = mid
-        if (hi - lo) * np.linalg.norm(p1 - p0) < 1e-10 * b.diagonal:
+        if hi - lo < tol:
             break
     return point
 
 
-def _medial_point(b, cross, guess, hint_l, hint_r):
-    """Newton onto the exact medial axis from ``guess``; returns (point, ρ)."""
+def _medial_point(b, cross, guess, hint_l, hint_r, raw=False):
+    """Newton onto the exact medial axis from ``guess``; returns (point, ρ),
+    or (point, ψ_l − ψ_r unwrapped) with ``raw``."""
     c = np.asarray(guess, float)[None]
 
     def side(hint):
@@ -321,4 +357,5 @@ def _medial_point(b, cross, guess, hint_l, hint_r):
     dr, fr, cr, tr = side(hint_r)
     psi_l, _ = cross.at([cl], [tl], b.corner_at([cl], [tl]))
     psi_r, _ = cross.at([cr], [tr], b.corner_at([cr], [tr]))
-    return c[0], float(wrap_quarter(psi_l - psi_r)[0])
+    diff = float(psi_l[0] - psi_r[0])
+    return c[0], diff if raw else float(wrap_quarter(diff))
