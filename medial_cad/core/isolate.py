@@ -178,7 +178,7 @@ def _rank(kind, deviation, balance, stretch=0.0):
     return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
 
 
-def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False):
+def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True):
     import shapely
 
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
@@ -197,6 +197,8 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     out = []
 
     def rays(q, touching, r):
+        if not with_rays:
+            return
         for p, curve, param in touching:
             d = q - p
             if np.linalg.norm(d) <= 1e-9 * b.diagonal:
@@ -319,12 +321,17 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         if target is None:
             break
         _, blk, members, key = target
-        for loose in (False, True):
+        # passes: nearly straight pairs of medial radii alone (cheap, and best
+        # when they balance), then every candidate, then every candidate loosely
+        for loose, with_rays in ((False, False), (False, True), (True, True)):
             candidates = []
             for pair in _neighbour_pairs(sing, members):
                 intervals, inner = paths.between(sing, *pair)
-                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose)
+                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
+                                                with_rays)
             candidates.sort(key=lambda c: c[0])
+            if not with_rays:
+                candidates = [c for c in candidates if c[0][0] == 0 and c[0][1] <= 0.05]
             after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved)
             if after is not None:
                 blocks = after
