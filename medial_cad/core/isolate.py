@@ -259,9 +259,11 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     area = sing.medial_axis.boundary.area
     if abs(sum(blk.area for blk in after) - area) > 1e-9 * abs(area):
         return False
-    def key(blk):
+    scale = sing.medial_axis.boundary.diagonal
+
+    def key(blk):  # relative to the face's size: the same at 1e-3 and 1e4 scale
         c = blk.polygon.centroid
-        return round(blk.area, 9), round(c.x, 6), round(c.y, 6)
+        return round(blk.area / scale**2, 9), round(c.x / scale, 7), round(c.y / scale, 7)
 
     old = {key(blk) for blk in before}
     fresh = [blk for blk in after if key(blk) not in old]
@@ -375,7 +377,7 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
         work = None
         for blk in blocks:
             for _, q, arms in _concave_nodes(blk, b):
-                if (round(q[0], 9), round(q[1], 9)) not in done:
+                if (round(q[0] / b.diagonal, 9), round(q[1] / b.diagonal, 9)) not in done:
                     work = (blk, q, arms)
                     break
             if work:
@@ -383,7 +385,7 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
         if work is None:
             break
         blk, q, arms = work
-        done.add((round(q[0], 9), round(q[1], 9)))
+        done.add((round(q[0] / b.diagonal, 9), round(q[1] / b.diagonal, 9)))
         import shapely
 
         near = blk.polygon.buffer(1e-6 * b.diagonal)  # a −1 on the projection line counts

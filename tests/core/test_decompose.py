@@ -237,3 +237,16 @@ def test_problems_are_reported_and_raised_in_strict_mode():
 
     with pytest.raises(DecompositionError):
         decompose(dec.singularities, strict=True)
+
+
+@pytest.mark.parametrize("scale", [1e-3, 1e4])
+def test_same_blocks_at_any_scale(scale):
+    from shapely import affinity
+
+    poly = shapes.dipped_rectangle(60.0).boundary().polygon
+    ref = partition(poly, options=Options(strict=True)).decompose()
+    dec = partition(affinity.scale(poly, scale, scale, origin=(0, 0)), options=Options(strict=True)).decompose()
+    assert dec.valid and ref.valid
+    assert [blk.sides for blk in dec.blocks] == [blk.sides for blk in ref.blocks]
+    np.testing.assert_allclose([blk.area for blk in dec.blocks], [blk.area * scale**2 for blk in ref.blocks],
+                               rtol=1e-6)
