@@ -306,8 +306,11 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
                                                     singularities.positions[:, 1]))[0]
         blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
                             float(area + sum(h[2] for h in holes)), polygon, inside))
-    # deterministic order: by the lowest-leftmost point of each block
-    keys = [tuple(np.round(min(map(tuple, np.concatenate([pc.points for pc in blk.pieces]))), 9))
+    # deterministic order, the same at any scale: by the lowest-leftmost point
+    # of each block, then by its centroid (blocks can share that point)
+    scale = b.diagonal
+    keys = [tuple(np.round(np.array(min(map(tuple, np.concatenate([pc.points for pc in blk.pieces])))) / scale, 9))
+            + (round(blk.polygon.centroid.x / scale, 9), round(blk.polygon.centroid.y / scale, 9))
             for blk in blocks]
     return tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
 
