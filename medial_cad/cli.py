@@ -50,23 +50,36 @@ def _parser() -> argparse.ArgumentParser:
                       help="face numbers to partition, from 1 as 'medial-cad info' lists them "
                            "(default: every planar face)")
     part.add_argument("--size", type=_size, metavar="H",
-                      help="largest boundary sample spacing in model units (default: 1%% of each "
-                           "face's diagonal)")
+                      help="target quad size in model units, for --mesh and for the interval counts "
+                           "--four-sided reports (default: 1/40 of each face's bounding-box diagonal)")
+    part.add_argument("--spacing", type=_size, metavar="S",
+                      help="largest boundary sample spacing for the medial axis, in model units "
+                           "(default: 1%% of each face's diagonal; narrow gaps are sampled finer anyway)")
     part.add_argument("--four-sided", action="store_true",
-                      help="also cut 3-, 5- and 6-sided blocks by their midpoint-subdivision lines, "
-                           "so every face is four-sided for mapped / transfinite meshing")
+                      help="also cut 3-, 5- and 6-sided blocks along their meshing templates (centre to "
+                           "spoke ends), so every face is four-sided for mapped / transfinite meshing; "
+                           "--report then lists each face's four corners and each curve's interval count")
+    part.add_argument("--mesh", metavar="OUT.vtu|OUT.msh|OUT.inp",
+                      help="also write the block-structured quad mesh of the faces, in model coordinates "
+                           "(one file; quads tagged by face and block)")
     part.add_argument("--plot", metavar="OUT.png|OUT.svg", help="draw the decompositions")
     part.add_argument("--report", metavar="OUT.json",
-                      help="write per-face corners, singularities, blocks and timings as JSON")
+                      help="write per-face corners, singularities, blocks, mesh quality and timings as JSON")
+    part.add_argument("--reproducible", action="store_true",
+                      help="byte-identical outputs for the same input: the STEP header's time stamp is "
+                           "SOURCE_DATE_EPOCH (default 1970-01-01T00:00:00) and the report leaves timings out")
     info = sub.add_parser("info", help="list the faces of a STEP file",
                           description="One line per face: number, planar or not, area, holes, and "
                                       "the corners with their angles and corner patterns n_c.")
     info.add_argument("input", metavar="IN.step", help="the STEP file to read")
     demo = sub.add_parser("demo", help="run the pipeline on a built-in two-element aerofoil in a box",
                           description="Run the pipeline on a built-in two-element aerofoil in a box: "
-                                      "write the partitioned STEP, pictures and the report.")
+                                      "write the partitioned STEP, pictures, the quad mesh (.vtu) and the "
+                                      "report.")
     demo.add_argument("-o", "--output", default="medial_cad_demo", metavar="DIR",
                       help="folder for the outputs (created if missing; default: ./medial_cad_demo)")
+    demo.add_argument("--size", type=_size, metavar="H",
+                      help="target quad size (default: 1/40 of the face's bounding-box diagonal)")
     return p
 
 
@@ -137,15 +150,48 @@ def _plot(shape_partition, path, title=None) -> None:
     save(fig, path)
 
 
-def _report(shape_partition, source, output) -> dict:
-    from .report import face_report
+def _face_size(result, size):
+    from .meshing.quad_mesh import DEFAULT_RELATIVE_SIZE
 
-    faces = [face_report(i, result, [b for b, _ in shape_partition.block_faces[i]])
-             for i, result in sorted(shape_partition.partitions.items())]
+    return float(size) if size is not None else DEFAULT_RELATIVE_SIZE * result.boundary.diagonal
+
+
+def _meshes(shape_partition, size) -> dict:
+    """Face number -> its QuadMesh at ``size`` (or each face's default)."""
+    out = {}
+    for i, result in sorted(shape_partition.partitions.items()):
+        try:
+            out[i] = result.mesh(size=_face_size(result, size))
+        except MedialCadError as exc:
+            raise type(exc)(f"face {i} cannot be meshed: {exc}") from exc
+    return out
+
+
+def _write_mesh(shape_partition, meshes, path, target) -> None:
+    from .meshing.export import FORMATS, write_meshes
+
+    parts = [(meshes[i], shape_partition.partitions[i].boundary.frame, i) for i in sorted(meshes)]
+    write_meshes(parts, path, FORMATS[os.path.splitext(target)[1].lower()])
+
+
+def _report(shape_partition, source, output, meshes=None, size=None, timings=True) -> dict:
+    from .report import face_report, four_sided_report, mesh_summary
+
+    faces = []
+    for i, result in sorted(shape_partition.partitions.items()):
+        quality = mesh_summary(meshes[i], result.boundary) if meshes else None
+        four = None
+        if i in shape_partition.layouts:
+            four = four_sided_report(i, result, shape_partition.sub_blocks[i], shape_partition.layouts[i],
+                                     _face_size(result, size))
+        faces.append(face_report(i, result, [b for b, _ in shape_partition.block_faces[i]], quality, four,
+                                 timings=timings))
     return {"input": source, "output": output, "faces": faces, "problems": list(shape_partition.problems)}
 
 
-def _summary(shape_partition) -> list:
+def _summary(shape_partition, meshes=None) -> list:
+    from .meshing.mesh_quality import quality
+
     lines = []
     for i, result in sorted(shape_partition.partitions.items()):
         d, sing = result.decomposition, result.singularities
@@ -154,6 +200,11 @@ def _summary(shape_partition) -> list:
         lines.append(f"face {i}: {len(d.blocks)} blocks, {len(shape_partition.block_faces[i])} faces, "
                      f"singularities {kinds} (sum {sing.index_sum}; index theorem {sing.expected_index_sum}); "
                      f"{state}")
+        if meshes:
+            q = quality(meshes[i], result.boundary)
+            lines.append(f"face {i} mesh: {q.quads} quads, {len(q.irregular)} irregular interior vertices, "
+                         f"scaled Jacobian min {q.min_scaled_jacobian:.3f} mean {q.mean_scaled_jacobian:.3f}, "
+                         f"{q.inverted} inverted, {'conforming' if q.conforming else 'NOT conforming'}")
     return lines
 
 
@@ -166,21 +217,40 @@ def _partition(args) -> int:
         outputs.append(_check_output(args.plot, (".png", ".svg"), "the plot", args.input))
     if args.report:
         outputs.append(_check_output(args.report, (".json",), "the report", args.input))
+    if args.mesh:
+        outputs.append(_check_output(args.mesh, (".vtu", ".msh", ".inp"), "the mesh", args.input))
     if len({os.path.abspath(p) for p in outputs}) < len(outputs):
         raise _UsageError("two outputs have the same name")
     shape = read_step(args.input)
-    result = partition_shape(shape, faces=args.face, spacing=args.size, four_sided=args.four_sided)
+    result = partition_shape(shape, faces=args.face, spacing=args.spacing, four_sided=args.four_sided)
+    meshes = _meshes(result, args.size) if args.mesh else None
     with _Staged(outputs) as staged:
-        write_step(result.shape, staged[args.output], result.names)
+        write_step(result.shape, staged[args.output], result.names,
+                   timestamp=_source_date() if args.reproducible else None)
+        if args.mesh:
+            _write_mesh(result, meshes, staged[args.mesh], args.mesh)
         if args.plot:
             _plot(result, staged[args.plot])
         if args.report:
-            write_report(_report(result, args.input, args.output), staged[args.report])
-    for line in _summary(result) + list(result.problems):
+            write_report(_report(result, args.input, args.output, meshes, args.size,
+                                 timings=not args.reproducible), staged[args.report])
+    for line in _summary(result, meshes) + list(result.problems):
         print(line)
     for p in outputs:
         print(f"wrote {p}")
     return 0
+
+
+def _source_date() -> str:
+    """SOURCE_DATE_EPOCH (the reproducible-builds convention) as ISO 8601, UTC."""
+    import datetime
+
+    text = os.environ.get("SOURCE_DATE_EPOCH", "0")
+    try:
+        seconds = int(text)
+    except ValueError:
+        raise _UsageError(f"SOURCE_DATE_EPOCH must be whole seconds since 1970, got {text!r}") from None
+    return datetime.datetime.fromtimestamp(seconds, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S")
 
 
 def _info(args) -> int:
@@ -223,8 +293,9 @@ def _demo(args) -> int:
     result = partition_shape(face)
     part = result.partitions[1]
     axis, sing = part.medial_axis, part.singularities
+    meshes = _meshes(result, args.size)
     names = ["medial_axis.png", "singularities.png", "decomposition.png", "two_element_aerofoil.step",
-             "two_element_aerofoil_blocks.step", "report.json"]
+             "two_element_aerofoil_blocks.step", "two_element_aerofoil.vtu", "report.json"]
     paths = [os.path.join(out, n) for n in names]
     with _Staged(paths) as staged:
         plot_medial_axis(axis, staged[paths[0]], title="two-element aerofoil in a box: medial axis")
@@ -232,12 +303,13 @@ def _demo(args) -> int:
         _plot(result, staged[paths[2]])
         write_step(face, staged[paths[3]])
         write_step(result.shape, staged[paths[4]], result.names)
-        write_report(_report(result, paths[3], paths[4]), staged[paths[5]])
+        _write_mesh(result, meshes, staged[paths[5]], paths[5])
+        write_report(_report(result, paths[3], paths[4], meshes, args.size), staged[paths[6]])
     print(f"medial axis of the two-element aerofoil: {len(axis.vertices)} vertices, "
           f"{len(axis.edges)} edges, {len(axis.boundary)} boundary samples")
     kinds = ", ".join(f"{k:+d} at ({x:.1f}, {y:.1f})" for k, (x, y) in zip(sing.types, sing.positions))
     print(f"singularities: {kinds or 'none'} (sum {sing.index_sum}; index theorem {sing.expected_index_sum})")
-    for line in _summary(result):
+    for line in _summary(result, meshes):
         print(line)
     for p in paths:
         print(f"wrote {p}")

@@ -5,13 +5,18 @@ def test_demo_in_process(tmp_path, capsys):
     assert main(["demo", "-o", str(tmp_path / "out")]) == 0
     assert (tmp_path / "out" / "medial_axis.png").exists()
     out = capsys.readouterr().out
-    for name in ("decomposition.png", "two_element_aerofoil_blocks.step", "report.json"):
+    for name in ("decomposition.png", "two_element_aerofoil_blocks.step", "two_element_aerofoil.vtu",
+                 "report.json"):
         assert (tmp_path / "out" / name).stat().st_size > 0
         assert f"wrote {tmp_path / 'out' / name}" in out
     import json
 
     (face,) = json.loads((tmp_path / "out" / "report.json").read_text())["faces"]
     assert face["euler_characteristic"] == -1 and face["index_theorem_holds"]
+    meshio = pytest.importorskip("meshio")
+    back = meshio.read(tmp_path / "out" / "two_element_aerofoil.vtu")
+    assert len(back.get_cells_type("quad")) == face["mesh"]["quads"] > 0
+    assert face["mesh"]["conforming"] and face["timings_ms"]["mesh"] > 0
 
 
 def test_bad_options_exit_2(tmp_path, capsys):
@@ -181,6 +186,12 @@ def test_bad_inputs_exit_2_and_leave_nothing(paper_step, tmp_path, capsys):
         [str(good), "-o", str(out_dir / "x.step"), "--report", str(out_dir / "nowhere" / "r.json")],
         [str(good), "-o", str(good)],                                             # overwrites the input
         [str(good), "-o", str(out_dir / "x.step"), "--size", "-1"],
+        [str(good), "-o", str(out_dir / "x.step"), "--size", "0", "--mesh", str(out_dir / "m.vtu")],
+        [str(good), "-o", str(out_dir / "x.step"), "--size", "nan", "--mesh", str(out_dir / "m.vtu")],
+        [str(good), "-o", str(out_dir / "x.step"), "--spacing", "-2"],
+        [str(good), "-o", str(out_dir / "x.step"), "--mesh", str(out_dir / "m.stl")],        # unknown format
+        [str(good), "-o", str(out_dir / "x.step"), "--mesh", str(out_dir / "m")],
+        [str(good), "-o", str(out_dir / "x.step"), "--mesh", str(out_dir / "nowhere" / "m.vtu")],
         [str(good), "-o", str(out_dir / "x.step"), "--face", "two"],
         [str(good)],                                                              # no output
     ]
@@ -222,3 +233,170 @@ def test_info_lists_every_face(paper_step, tmp_path, capsys):
         assert f"{b.n_holes} holes, {len(b.corners)} corners" in line
     assert main(["info", str(tmp_path / "missing.step")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+# -- meshes (issues 5 and 6) ---------------------------------------------------
+
+
+def _gmsh_transfinite(gmsh, step_path, report):
+    """Mesh a --four-sided STEP file in gmsh as the report says: every curve
+    transfinite with its interval count, every four-sided face transfinite
+    with its four corners given, recombined. Returns quads and triangles
+    per report face (by index)."""
+    import numpy as np
+
+    gmsh.model.occ.importShapes(str(step_path))
+    gmsh.model.occ.synchronize()
+    tags = [t for _, t in gmsh.model.getEntities(0)]
+    xyz = np.array([gmsh.model.getValue(0, t, []) for t in tags])
+
+    def point(p):
+        d = np.linalg.norm(xyz - np.asarray(p), axis=1)
+        k = int(np.argmin(d))
+        assert d[k] < 1e-6, d[k]
+        return tags[k]
+
+    curves = [c for f in report["faces"] for c in f["four_sided"]["curves"]]
+    for c in curves:
+        c["ends"] = sorted([point(c["from"]), point(c["to"])])
+    used = set()
+    for _, tag in gmsh.model.getEntities(1):
+        ends = sorted(abs(t) for _, t in gmsh.model.getBoundary([(1, tag)], oriented=False))
+        near = [(np.linalg.norm(np.subtract(gmsh.model.getClosestPoint(1, tag, c["mid"])[0], c["mid"])), k)
+                for k, c in enumerate(curves) if c["ends"] == ends]
+        dist, k = min(near)
+        assert dist < 1e-6 and k not in used
+        used.add(k)
+        gmsh.model.mesh.setTransfiniteCurve(tag, curves[k]["intervals"] + 1)
+    assert len(used) == len(curves)  # every reported curve is one edge of the STEP file
+    points_of = {s: {abs(t) for _, t in gmsh.model.getBoundary([(2, s)], combined=False, recursive=True)}
+                 for _, s in gmsh.model.getEntities(2)}
+    owner = {}
+    for f in report["faces"]:
+        for piece in f["four_sided"]["faces"]:
+            corners = [point(p) for p in piece["corners_xyz"]]
+            (surface,) = [s for s, pts in points_of.items() if set(corners) <= pts]
+            assert surface not in owner
+            owner[surface] = f["index"]
+            gmsh.model.mesh.setTransfiniteSurface(surface, cornerTags=corners)
+            gmsh.model.mesh.setRecombine(2, surface)
+    assert set(owner) == set(points_of)  # every surface is a reported four-sided face
+    gmsh.model.mesh.generate(2)
+    counts = {}
+    for surface, index in owner.items():
+        kinds, elements, _ = gmsh.model.mesh.getElements(2, surface)
+        got = dict(zip((int(k) for k in kinds), (len(e) for e in elements)))
+        quads, tris = counts.get(index, (0, 0))
+        counts[index] = (quads + got.get(3, 0), tris + got.get(2, 0))
+    return counts
+
+
+def test_four_sided_paper_faces_mesh_transfinite_in_gmsh_with_their_corners(paper_step, tmp_path, capsys):
+    # every paper face, including faces with more than four vertices (a
+    # neighbour's spoke or split ending mid-side, a circle's seam vertex)
+    gmsh = pytest.importorskip("gmsh")
+    src, faces = paper_step
+    out, report_path = tmp_path / "four.step", tmp_path / "four.json"
+    assert main(["partition", str(src), "-o", str(out), "--four-sided", "--mesh", str(tmp_path / "m.vtu"),
+                 "--report", str(report_path)]) == 0
+    report = json.loads(report_path.read_text())
+    _, read_step, shape_faces, _ = _cad()
+    from tests.cad.occ_checks import vertex_points
+
+    extra = [len(vertex_points(f)) for f in shape_faces(read_step(out))]
+    assert max(extra) > 4  # the corners matter: some faces have 5 to 8 vertices
+    assert sum(len(f["four_sided"]["faces"]) for f in report["faces"]) == len(extra)
+    gmsh.initialize(["-noenv"], readConfigFiles=False)
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        counts = _gmsh_transfinite(gmsh, out, report)
+    finally:
+        gmsh.finalize()
+    assert len(counts) == len(faces)
+    for f in report["faces"]:
+        # quads only, and as many as medial_cad's own mesh at the same counts
+        assert counts[f["index"]] == (f["mesh"]["quads"], 0), f["index"]
+
+
+@pytest.fixture(scope="module")
+def l_solid_step(tmp_path_factory):
+    """An L-shaped plate extruded 10 high: 8 planar faces facing 6 ways."""
+    _, _, _, write_step = _cad()
+    from medial_cad.core import shapes
+    from tests.cad.test_step import plate_solid
+
+    path = tmp_path_factory.mktemp("l_solid") / "l.step"
+    write_step(plate_solid(10.0, shapes.l_shape()), path)
+    return path
+
+
+@pytest.mark.parametrize("ext", [".vtu", ".msh", ".inp"])
+def test_mesh_is_written_in_model_coordinates(l_solid_step, tmp_path, ext, capsys):
+    import numpy as np
+
+    meshio = pytest.importorskip("meshio")
+    import medial_cad
+
+    _, read_step, shape_faces, _ = _cad()
+    from tests.cad.occ_checks import area
+
+    mesh_path, report_path = tmp_path / f"l{ext}", tmp_path / "l.json"
+    assert main(["partition", str(l_solid_step), "-o", str(tmp_path / "l_blocks.step"), "--size", "4",
+                 "--mesh", str(mesh_path), "--report", str(report_path)]) == 0
+    assert f"wrote {mesh_path}" in capsys.readouterr().out
+    report = json.loads(report_path.read_text())
+    faces = shape_faces(read_step(l_solid_step))
+    assert [f["index"] for f in report["faces"]] == list(range(1, len(faces) + 1)) and len(faces) == 8
+    ours = [medial_cad.partition(f).mesh(size=4.0) for f in faces]
+    back = meshio.read(mesh_path)
+    quads = back.get_cells_type("quad")
+    assert len(back.points) == sum(m.n_points for m in ours)
+    assert len(quads) == sum(m.n_quads for m in ours)
+    # which face each quad belongs to: the cell data, the physical names or the element sets
+    if ext == ".vtu":
+        face_of = back.get_cell_data("face", "quad")
+        block_of = back.get_cell_data("block", "quad")
+    else:
+        if ext == ".msh":
+            names = {tag: name for name, (tag, _) in back.field_data.items()}
+            groups = [names[t] for t in back.get_cell_data("gmsh:physical", "quad")]
+        else:
+            groups = [None] * len(quads)
+            for name, (cells,) in back.cell_sets.items():
+                for c in cells:
+                    groups[c] = name
+        face_of = np.array([int(g.split("_")[0][4:]) for g in groups])
+        block_of = np.array([int(g.split("_")[1][5:]) for g in groups])
+    start = 0
+    for entry, mesh in zip(report["faces"], ours):
+        i = entry["index"]
+        mine = face_of == i
+        assert mine.sum() == mesh.n_quads == entry["mesh"]["quads"]
+        assert np.array_equal(np.nonzero(mine)[0], np.arange(start, start + mesh.n_quads))  # faces in order
+        start += mesh.n_quads
+        assert set(block_of[mine].tolist()) == set(range(1, len(entry["blocks"]) + 1))
+        frame = entry["frame"]
+        normal = np.cross(frame["x_axis"], frame["y_axis"])
+        p = back.points[quads[mine]]
+        assert np.abs((p.reshape(-1, 3) - frame["origin"]) @ normal).max() < 1e-9  # on the face's plane
+        cross = sum(np.cross(p[:, k], p[:, (k + 1) % 4]) for k in range(4))
+        signed = 0.5 * cross @ normal  # > 0: counter-clockwise about the face's normal
+        assert signed.min() > 0
+        assert signed.sum() == pytest.approx(area(faces[i - 1]), rel=1e-3)
+        assert entry["mesh"]["conforming"] and entry["mesh"]["inverted"] == 0
+        assert entry["mesh"]["size"] == 4.0 and entry["timings_ms"]["mesh"] > 0
+
+
+def test_size_is_the_mesh_size(l_solid_step, tmp_path):
+    meshio = pytest.importorskip("meshio")
+    _, read_step, shape_faces, _ = _cad()
+    from tests.cad.occ_checks import area
+
+    faces = shape_faces(read_step(l_solid_step))
+    top = max(range(len(faces)), key=lambda k: area(faces[k])) + 1
+    for size in (8.0, 4.0):
+        path = tmp_path / f"m{size:g}.vtu"
+        assert main(["partition", str(l_solid_step), "-o", str(tmp_path / f"o{size:g}.step"), "--face", str(top),
+                     "--size", f"{size:g}", "--spacing", "2", "--mesh", str(path)]) == 0
+        quads = len(meshio.read(path).get_cells_type("quad"))
+        assert quads == pytest.approx(area(faces[top - 1]) / size ** 2, rel=0.15)  # quads of about H x H

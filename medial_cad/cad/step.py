@@ -3,7 +3,8 @@
 Faces are numbered from 1 in ``TopExp::MapShapes`` order (FreeCAD's
 ``Face1``, ``Face2``, ...). A partitioned face's blocks are named
 ``face<i>_block<j>`` (``face<i>_block<j>_<k>`` for the four-sided pieces of
-block j) on their ``ADVANCED_FACE`` entities in the STEP file.
+block j: sub-block k − 1 of its meshing template, ``SubBlock.part``) on
+their ``ADVANCED_FACE`` entities in the STEP file.
 """
 
 from __future__ import annotations
@@ -115,11 +116,14 @@ def read_step(path, with_names: bool = False):
     return shape, names
 
 
-def write_step(shape, path, names=()) -> None:
+def write_step(shape, path, names=(), timestamp: str | None = None) -> None:
     """Write ``shape`` to a STEP file atomically (a temporary file in the same
     folder renamed over ``path``). ``names`` holds ``(face, name)`` pairs
-    given to the faces' ``ADVANCED_FACE`` entities."""
+    given to the faces' ``ADVANCED_FACE`` entities. ``timestamp`` (ISO 8601)
+    goes in the header's ``FILE_NAME``, default the time of writing: with a
+    fixed one the same shape always gives the same bytes."""
     _ocp()
+    from OCP.APIHeaderSection import APIHeaderSection_MakeHeader
     from OCP.IFSelect import IFSelect_RetDone
     from OCP.STEPConstruct import STEPConstruct
     from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
@@ -137,6 +141,8 @@ def write_step(shape, path, names=()) -> None:
             entity = STEPConstruct.FindEntity_s(finder, face, TopLoc_Location())
             if entity is not None:
                 entity.SetName(TCollection_HAsciiString(name))
+        if timestamp is not None:
+            APIHeaderSection_MakeHeader(writer.Model()).SetTimeStamp(TCollection_HAsciiString(str(timestamp)))
         try:
             fd, tmp = tempfile.mkstemp(prefix=".medial_cad-", suffix=".step", dir=folder)
         except OSError as exc:
@@ -168,6 +174,13 @@ class ShapePartition:
     names : list of (TopoDS_Face, str) — for :func:`write_step`
     problems : list of str — four-sided subdivisions that could not be made
     writeback_ms : float — time to make the edges and imprint them
+    sub_blocks : dict — ``four_sided`` only: face number → list of
+        (block, part, corners) aligned with ``block_faces``: the mesh
+        sub-block each face is (``part`` as ``SubBlock.part``, -1 for a block
+        left whole) and its four logical corners ((4, 2) in the face's frame,
+        counter-clockwise; None when part is -1)
+    layouts : dict — ``four_sided`` only: face number → the mesh's template
+        :class:`~medial_cad.meshing.templates.Layout` the faces follow
     """
 
     shape: object
@@ -176,6 +189,8 @@ class ShapePartition:
     names: list
     problems: list
     writeback_ms: float
+    sub_blocks: dict = dataclasses.field(default_factory=dict)
+    layouts: dict = dataclasses.field(default_factory=dict)
 
 
 def select_faces(shape, faces=None) -> list:
@@ -207,17 +222,18 @@ def partition_shape(shape, faces=None, spacing=None, four_sided: bool = False, o
     split ends on them).
     """
     from ..pipeline import partition
+    from .subdivide import identify_pieces
     from .writeback import block_edges, imprint, ordered_by_block
 
     shape = getattr(shape, "wrapped", shape)
     all_faces = shape_faces(shape)
     chosen = select_faces(shape, faces)
-    partitions, edges, problems, spent = {}, [], [], {}
+    partitions, edges, problems, spent, layouts = {}, [], [], {}, {}
     for i in chosen:
         result = partition(all_faces[i - 1], spacing=spacing, options=options, four_sided=four_sided)
         decomposition = result.decomposition
         t = time.perf_counter()
-        splits, subs, bad = block_edges(decomposition, all_faces[i - 1], four_sided)
+        splits, subs, bad, layouts[i] = block_edges(decomposition, all_faces[i - 1], four_sided)
         spent[i] = time.perf_counter() - t
         edges += splits + subs
         problems += [f"face {i}: {p}" for p in bad]
@@ -225,17 +241,27 @@ def partition_shape(shape, faces=None, spacing=None, four_sided: bool = False, o
     t = time.perf_counter()
     new_shape, faces_of = imprint(shape, edges)
     shared = (time.perf_counter() - t) / len(chosen)
-    block_faces, names = {}, []
+    block_faces, names, sub_blocks = {}, [], {}
     for i in chosen:
         t = time.perf_counter()
         result = partitions[i]
-        pieces, owners = ordered_by_block(faces_of(all_faces[i - 1]), result.decomposition,
-                                          result.boundary.frame)
+        b = result.boundary
+        pieces, owners = ordered_by_block(faces_of(all_faces[i - 1]), result.decomposition, b.frame)
+        if layouts[i] is not None:
+            found = identify_pieces(pieces, owners, layouts[i].layout, b.frame, b.diagonal)
+            order = sorted(range(len(pieces)), key=lambda k: (owners[k], found[k][0]))
+            pieces, owners, found = [pieces[k] for k in order], [owners[k] for k in order], [found[k] for k in order]
+            sub_blocks[i] = [(blk, part, corners) for blk, (part, corners) in zip(owners, found)]
+            problems += [f"face {i}: block {blk}: a face matches no sub-block of its template"
+                         for blk, (part, _) in zip(owners, found) if part < 0 and blk in layouts[i].subdivided]
         block_faces[i] = list(zip(owners, pieces))
-        for k, (b, f) in enumerate(block_faces[i]):
-            count = owners.count(b)
-            suffix = f"_{owners[:k].count(b) + 1}" if count > 1 else ""
-            names.append((f, f"face{i}_block{b + 1}{suffix}"))
+        for k, (blk, f) in enumerate(block_faces[i]):
+            if layouts[i] is not None and blk in layouts[i].subdivided and sub_blocks[i][k][1] >= 0:
+                suffix = f"_{sub_blocks[i][k][1] + 1}"
+            else:
+                suffix = f"_{owners[:k].count(blk) + 1}" if owners.count(blk) > 1 else ""
+            names.append((f, f"face{i}_block{blk + 1}{suffix}"))
         spent[i] += shared + time.perf_counter() - t
         result.timings_ms["writeback"] = 1e3 * spent[i]
-    return ShapePartition(new_shape, partitions, block_faces, names, problems, 1e3 * sum(spent.values()))
+    return ShapePartition(new_shape, partitions, block_faces, names, problems, 1e3 * sum(spent.values()),
+                          sub_blocks, {i: f.layout for i, f in layouts.items() if f is not None})

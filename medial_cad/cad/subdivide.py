@@ -1,12 +1,21 @@
-"""Midpoint-subdivision lines of m-sided blocks (numpy and shapely only).
+"""Four-sided CAD faces (``four_sided=True``) from the meshing templates.
 
-A logically convex m-sided block (m = 3, 5 or 6) becomes m four-sided
-sub-blocks by joining a centre to the midpoints of its sides (the paper's
-Fig. 14): the centre is the block's singularity when it holds exactly one,
-otherwise the centroid of the block (then of its logical corners, then its
-pole of inaccessibility, when lines from the former leave the block). A side runs between two consecutive
-logical corners (n = 1); its midpoint is at half its exact arc length, on a
-boundary curve or on a split. Four-sided blocks need no lines.
+The CAD subdivision is the mesh's own structure, not a second rule:
+:func:`medial_cad.meshing.templates.template_layout` gives the edge graph
+(every block side cut at its template's spoke ends) and the templates
+(centre C, spoke ends M_i at the point of each side nearest C). The CAD
+lines are
+
+* every split edge of that graph, between graph vertices, as one OCC edge
+  (a line where it is straight, a degree-1 B-spline through its medial
+  radii where it bends), so CAD vertices are graph vertices and a CAD edge
+  gets exactly one interval count of the mesh;
+* one line per spoke, from C to M_i.
+
+Every face the splitter makes is then one structured sub-block of the mesh
+(:meth:`~medial_cad.meshing.templates.Layout.sub_block_corners`): four
+logical corners, maybe more vertices (a neighbour's spoke or split ending
+mid-side, a circle's seam vertex) lying on its sides at 180°.
 """
 
 from __future__ import annotations
@@ -15,120 +24,147 @@ import dataclasses
 
 import numpy as np
 
-__all__ = ["SubdivisionLine", "subdivision_lines"]
+__all__ = ["FourSided", "four_sided_edges", "graph_vertex_curves", "identify_pieces"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class SubdivisionLine:
-    """A straight line from a block's centre to one side's midpoint.
+class FourSided:
+    """The four-sided CAD structure of one face.
 
     Attributes
     ----------
-    block : int — index of the block in the decomposition
-    centre, midpoint : (2,) float64 — local frame
-    on_boundary : (curve, param) of the midpoint on the exact boundary, or
-        None when the midpoint lies on a split
+    layout : Layout — the mesh's template structure
+    split_edges : list of TopoDS_Edge — one per split edge of ``layout.graph``
+        (``split_graph_edges`` gives their graph edge indices)
+    spoke_edges : list of TopoDS_Edge — one per spoke of every subdivided
+        midpoint template (``spokes`` gives (block, i))
+    problems : list of str — midpoint templates whose spokes leave their block
+        (not subdivided)
     """
 
-    block: int
-    centre: np.ndarray
-    midpoint: np.ndarray
-    on_boundary: tuple | None
+    layout: object
+    split_edges: list
+    split_graph_edges: list
+    spoke_edges: list
+    spokes: list
+    problems: list
+
+    @property
+    def subdivided(self) -> set:
+        """Blocks cut by their spokes."""
+        return {b for b, _ in self.spokes}
 
 
-def _elements(block, boundary):
-    """The outer cycle as (start xy, length, where) elements, ``where`` being
-    ('curve', c, t0, t1) or ('segment', p0, p1)."""
-    out = []
-    for piece in block.pieces:
-        if piece.on_boundary:
-            for c, t0, t1 in piece.intervals:
-                crv = boundary.curves[c]
-                out.append((crv.evaluate(t0)[0], float(crv.length_between(t0, t1)[0]), ("curve", c, t0, t1)))
-        else:
-            p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
-            out.append((p0, float(np.hypot(*(p1 - p0))), ("segment", p0, p1)))
+def graph_vertex_curves(graph) -> dict:
+    """Vertex -> (curve, param) for every edge-graph vertex on the boundary."""
+    out = {}
+    for e in graph.edges:
+        if e.on_boundary:
+            out.setdefault(e.start, (int(e.curve), float(e.t0)))
+            out.setdefault(e.end, (int(e.curve), float(e.t1)))
     return out
 
 
-def _point_at(boundary, where, length, target):
-    """The point at arc length ``target`` into one element."""
-    if where[0] == "segment":
-        _, p0, p1 = where
-        f = target / length if length > 0 else 0.0
-        return p0 + f * (p1 - p0), None
-    _, c, t0, t1 = where
-    crv = boundary.curves[c]
-    lo, hi = t0, t1
-    for _ in range(80):  # bisection on the exact arc length
-        mid = 0.5 * (lo + hi)
-        if float(crv.length_between(t0, mid)[0]) < target:
-            lo = mid
-        else:
-            hi = mid
-    t = 0.5 * (lo + hi)
-    return crv.evaluate(t)[0], (int(c), float(t))
+def _polyline_edge(points, v0, v1):
+    """One OCC edge from vertex ``v0`` to ``v1`` along 3-D ``points``: a line
+    for two points, else a degree-1 B-spline (parameter = arc length)."""
+    from OCP.BRep import BRep_Tool
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge
+    from OCP.Geom import Geom_BSplineCurve
+    from OCP.gp import gp_Pnt
+    from OCP.TColgp import TColgp_Array1OfPnt
+    from OCP.TColStd import TColStd_Array1OfInteger, TColStd_Array1OfReal
+
+    if len(points) == 2:
+        return BRepBuilderAPI_MakeEdge(v0, v1).Edge()
+    pts = np.asarray(points, float).copy()
+    for k, v in ((0, v0), (-1, v1)):
+        p = BRep_Tool.Pnt_s(v)
+        pts[k] = (p.X(), p.Y(), p.Z())
+    poles = TColgp_Array1OfPnt(1, len(pts))
+    for i, p in enumerate(pts, 1):
+        poles.SetValue(i, gp_Pnt(*map(float, p)))
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    knots = TColStd_Array1OfReal(1, len(pts))
+    mults = TColStd_Array1OfInteger(1, len(pts))
+    for i, v in enumerate(s, 1):
+        knots.SetValue(i, float(v))
+        mults.SetValue(i, 2 if i in (1, len(pts)) else 1)
+    return BRepBuilderAPI_MakeEdge(Geom_BSplineCurve(poles, knots, mults, 1), v0, v1).Edge()
 
 
-def side_midpoints(block, boundary):
-    """Midpoints of a block's logical sides, in order: list of (xy, (curve, param) or None)."""
-    elements = _elements(block, boundary)
-    starts = np.array([e[0] for e in elements])
-    corners = block.corner_points[block.corner_quads == 1]
-    at = sorted({int(np.argmin(np.linalg.norm(starts - c, axis=1))) for c in corners})
-    n = len(elements)
-    out = []
-    for a, b in zip(at, at[1:] + [at[0] + n]):
-        run = [elements[k % n] for k in range(a, b)]
-        half = 0.5 * sum(e[1] for e in run)
-        for _, length, where in run:
-            if half <= length:
-                out.append(_point_at(boundary, where, length, half))
-                break
-            half -= length
-    return out
-
-
-def _centres(block, singularities):
-    """Centres to try, best first: the block's one singularity, the centroid
-    of the block, of its logical corners, and the point farthest inside."""
-    from shapely.ops import polylabel
-
-    if len(block.singularities) == 1:
-        yield np.asarray(singularities.positions[block.singularities[0]], float)
-    yield np.asarray(block.polygon.centroid.coords[0], float)
-    yield block.corner_points[block.corner_quads == 1].mean(axis=0)
-    yield np.asarray(polylabel(block.polygon, block.polygon.length * 1e-4).coords[0], float)
-
-
-def subdivision_lines(decomposition):
-    """Subdivision lines of every block a template subdivides.
-
-    Returns
-    -------
-    lines : list of SubdivisionLine
-    problems : list of str — one per block that cannot be cut into
-        four-sided pieces this way (not a disc, logically concave, fewer than
-        3 or more than 6 sides, or a line leaving the block)
-    """
+def _spokes_inside(block, template, diagonal) -> bool:
+    """Every spoke C–M_i stays in the block (its last 1 % may cross the
+    block polygon's chords of a curved side)."""
     import shapely
 
-    sing = decomposition.singularities
-    boundary = sing.medial_axis.boundary
-    tol = 1e-7 * boundary.diagonal
-    lines, problems = [], []
-    for i, blk in enumerate(decomposition.blocks):
-        if blk.sides == 4 and blk.is_disc and blk.logically_convex:
+    region = block.polygon.buffer(1e-7 * diagonal)
+    c = np.asarray(template.centre, float)
+    return all(region.contains(shapely.LineString([c, c + 0.99 * (np.asarray(m) - c)]))
+               for m in template.spoke_ends)
+
+
+def four_sided_edges(decomposition, occ_face) -> FourSided:
+    """The OCC edges that cut ``occ_face`` into the mesh's sub-blocks.
+
+    Raises :class:`~medial_cad.meshing.errors.MeshingError` when no template
+    fits some block (see :func:`~medial_cad.meshing.templates.template_layout`).
+    """
+    from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeVertex
+
+    from ..meshing.templates import TemplateKind, template_layout
+    from .build import _pnt
+    from .writeback import _Snapper, _straight_runs
+
+    boundary = decomposition.singularities.medial_axis.boundary
+    layout = template_layout(decomposition)
+    graph = layout.graph
+    on_curve = graph_vertex_curves(graph)
+    snap = _Snapper(boundary, occ_face)
+    vertices = {}
+
+    def vertex(v):
+        if v not in vertices:
+            pnt = snap.point(*on_curve[v]) if v in on_curve else _pnt(boundary.frame, graph.vertices[v])
+            vertices[v] = BRepBuilderAPI_MakeVertex(pnt).Vertex()
+        return vertices[v]
+
+    split_edges, split_ids = [], []
+    for k, e in enumerate(graph.edges):
+        if e.on_boundary:
             continue
-        if not (3 <= blk.sides <= 6 and blk.is_disc and blk.logically_convex):
-            problems.append(f"block {i} ({blk.sides} sides) has no four-sided template subdivision")
+        pts = boundary.frame.to_3d(_straight_runs(np.asarray(e.points, float)))
+        split_edges.append(_polyline_edge(pts, vertex(e.start), vertex(e.end)))
+        split_ids.append(k)
+    spoke_edges, spokes, problems = [], [], []
+    for tpl in layout.templates:
+        if tpl.kind is not TemplateKind.MIDPOINT:
             continue
-        mids = side_midpoints(blk, boundary)
-        region = blk.polygon.buffer(tol)
-        for centre in _centres(blk, sing):
-            if all(region.contains(shapely.LineString([centre, m])) for m, _ in mids):
-                lines.extend(SubdivisionLine(i, centre, np.asarray(m, float), where) for m, where in mids)
-                break
-        else:
-            problems.append(f"block {i}: every line from a centre to the side midpoints leaves the block")
-    return lines, problems
+        if not _spokes_inside(decomposition.blocks[tpl.block], tpl, boundary.diagonal):
+            problems.append(f"block {tpl.block}: a template spoke leaves the block")
+            continue
+        centre = BRepBuilderAPI_MakeVertex(_pnt(boundary.frame, tpl.centre)).Vertex()
+        for i, v in enumerate(layout.spoke_vertices(tpl)):
+            spoke_edges.append(BRepBuilderAPI_MakeEdge(centre, vertex(int(v))).Edge())
+            spokes.append((tpl.block, i))
+    return FourSided(layout, split_edges, split_ids, spoke_edges, spokes, problems)
+
+
+def identify_pieces(faces, owners, layout, frame, diagonal) -> list:
+    """For each face (lying in block ``owners[k]``), ``(part, corners)``: the
+    sub-block of :meth:`Layout.sub_block_corners` whose four corners are all
+    vertices of the face, and those corners ((4, 2), counter-clockwise) —
+    ``(-1, None)`` when none is."""
+    from .writeback import _vertex_points
+
+    by_block = {}
+    for block, part, corners in layout.sub_block_corners():
+        by_block.setdefault(block, []).append((part, corners))
+    tol = 1e-6 * diagonal
+    out = []
+    for face, block in zip(faces, owners):
+        pts = frame.to_2d(_vertex_points(face))
+        found = [(part, corners) for part, corners in by_block.get(block, [])
+                 if np.all(np.min(np.linalg.norm(corners[:, None] - pts[None], axis=2), axis=1) <= tol)]
+        out.append(found[0] if len(found) == 1 else (-1, None))
+    return out

@@ -6,7 +6,8 @@ ends on the face's boundary are projected onto the face's own edges, so they
 lie on them to rounding. ``BRepAlgoAPI_Splitter`` then cuts the face (or the
 whole solid the face belongs to, see :func:`imprint`) with those edges: every
 block face keeps the face's own curves on its boundary, and the faces of a
-solid stay sewn to their neighbours.
+solid stay sewn to their neighbours. With ``four_sided`` the edges come from
+the mesh's template structure instead (:mod:`.subdivide`).
 """
 
 from __future__ import annotations
@@ -30,13 +31,20 @@ class WriteBack:
     Attributes
     ----------
     face : TopoDS_Face — the face that was partitioned
-    split_edges : tuple of TopoDS_Edge — the splits, in split order
-    subdivision_edges : tuple of TopoDS_Edge — template subdivision lines
+    split_edges : tuple of TopoDS_Edge — the splits, in split order (with
+        ``four_sided``: one edge per split edge of the mesh's edge graph)
+    subdivision_edges : tuple of TopoDS_Edge — the template spokes
         (``four_sided=True`` only)
     faces : tuple of TopoDS_Face — the partitioned faces, ordered by block
     face_blocks : tuple of int — the block each face belongs to (one face
         per block, or one per sub-block with ``four_sided=True``)
     problems : tuple of str — blocks ``four_sided`` could not subdivide
+    face_parts : tuple of int — ``four_sided`` only: the sub-block (part of
+        the block's template, as ``SubBlock.part``) of each face, -1 for a
+        face of a block left whole
+    face_corners : tuple — ``four_sided`` only: each face's four logical
+        corners ((4, 2) in the face's frame, counter-clockwise, as the
+        mesh's sub-block corners) or None
     """
 
     face: object
@@ -45,6 +53,8 @@ class WriteBack:
     faces: tuple
     face_blocks: tuple
     problems: tuple = ()
+    face_parts: tuple = ()
+    face_corners: tuple = ()
 
 
 def flavour_of(obj) -> str:
@@ -230,19 +240,42 @@ def block_of_faces(faces, decomposition, frame) -> list:
 def block_edges(decomposition, occ_face, four_sided: bool = False):
     """The OCC edges of a decomposition of ``occ_face``'s boundary.
 
-    Returns ``(split_edges, subdivision_edges, problems)``: lists of
-    ``TopoDS_Edge`` and, with ``four_sided``, the blocks the midpoint
-    subdivision could not cut (see :func:`medial_cad.cad.subdivide.subdivision_lines`).
+    Returns ``(split_edges, subdivision_edges, problems, four)``: lists of
+    ``TopoDS_Edge``; with ``four_sided``, the problems of the subdivision
+    and its :class:`~medial_cad.cad.subdivide.FourSided` structure (the
+    mesh's templates: the splits come as one edge per edge of its graph,
+    the subdivision edges are its spokes), else ``[]`` and None. A
+    decomposition no template fits gets its plain splits and a problem.
     """
-    from .subdivide import subdivision_lines
+    from ..meshing.errors import MeshingError
+    from .subdivide import four_sided_edges
 
+    if four_sided:
+        try:
+            four = four_sided_edges(decomposition, occ_face)
+        except MeshingError as exc:
+            problems = [f"no four-sided subdivision: {exc}"]
+        else:
+            return four.split_edges, four.spoke_edges, four.problems, four
+    else:
+        problems = []
     boundary = decomposition.singularities.medial_axis.boundary
-    lines, problems = subdivision_lines(decomposition) if four_sided else ([], [])
-    polylines = [(sp.points, sp.start, sp.end) for sp in decomposition.splits]
-    polylines += [(np.array([ln.centre, ln.midpoint]), None, ln.on_boundary) for ln in lines]
-    per = make_edges(boundary, occ_face, polylines)
-    n = len(decomposition.splits)
-    return [e for es in per[:n] for e in es], [e for es in per[n:] for e in es], problems
+    per = make_edges(boundary, occ_face, [(sp.points, sp.start, sp.end) for sp in decomposition.splits])
+    return [e for es in per for e in es], [], problems, None
+
+
+def _vertex_points(shape) -> np.ndarray:
+    """(k, 3) points of the vertices of an OCC shape."""
+    from OCP.BRep import BRep_Tool
+    from OCP.TopAbs import TopAbs_VERTEX
+    from OCP.TopExp import TopExp
+    from OCP.TopTools import TopTools_IndexedMapOfShape
+    from OCP.TopoDS import TopoDS
+
+    found = TopTools_IndexedMapOfShape()
+    TopExp.MapShapes_s(shape, TopAbs_VERTEX, found)
+    pts = [BRep_Tool.Pnt_s(TopoDS.Vertex_s(found.FindKey(i))) for i in range(1, found.Extent() + 1)]
+    return np.array([[p.X(), p.Y(), p.Z()] for p in pts]).reshape(-1, 3)
 
 
 def ordered_by_block(faces, decomposition, frame):
@@ -260,13 +293,22 @@ def write_back(decomposition, face=None, four_sided: bool = False) -> WriteBack:
     decomposition : Decomposition — of the face's boundary
     face : the OCC face (any flavour) the boundary was read from; None
         rebuilds a face from the boundary's exact curves
-    four_sided : bool — also cut every 3-, 5- and 6-sided block into
-        four-sided faces by its midpoint-subdivision lines
+    four_sided : bool — also cut every 3-, 5- and 6-sided block into the
+        four-sided sub-blocks of its meshing template
     """
+    from .subdivide import identify_pieces
+
     boundary = decomposition.singularities.medial_axis.boundary
     occ_face = as_occ_face(boundary if face is None else face)
-    split_edges, sub_edges, problems = block_edges(decomposition, occ_face, four_sided)
+    split_edges, sub_edges, problems, four = block_edges(decomposition, occ_face, four_sided)
     _, faces_of = imprint(occ_face, split_edges + sub_edges)
     faces, owners = ordered_by_block(faces_of(occ_face), decomposition, boundary.frame)
+    if four is None:
+        parts, corners = (), ()
+    else:
+        pieces = identify_pieces(faces, owners, four.layout, boundary.frame, boundary.diagonal)
+        order = sorted(range(len(faces)), key=lambda k: (owners[k], pieces[k][0]))
+        faces, owners, pieces = [faces[k] for k in order], [owners[k] for k in order], [pieces[k] for k in order]
+        parts, corners = tuple(p for p, _ in pieces), tuple(c for _, c in pieces)
     return WriteBack(occ_face, tuple(split_edges), tuple(sub_edges), tuple(faces), tuple(owners),
-                     tuple(problems))
+                     tuple(problems), parts, corners)

@@ -16,10 +16,10 @@ import numpy as np
 
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
-from .sides import edge_graph, edge_nodes
+from .sides import edge_nodes
 from .sizing import Sizing
 from .smoothing import corner_jacobians, smooth
-from .templates import TemplateKind, choose_templates, place_spoke_ends
+from .templates import TemplateKind, template_layout
 from .tfi import transfinite
 
 __all__ = ["QuadMesh", "SubBlock", "mesh_decomposition", "DEFAULT_RELATIVE_SIZE", "DEFAULT_SAGITTA"]
@@ -151,10 +151,8 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
         raise MeshingError(f"the target size must be a positive finite length, got {size!r}")
     if not (math.isfinite(sagitta) and sagitta > 0):
         raise MeshingError(f"sagitta must be a positive fraction of the size, got {sagitta!r}")
-    graph = edge_graph(decomposition)
-    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
-    if cuts:
-        graph = edge_graph(decomposition, cuts)
+    layout = template_layout(decomposition)
+    graph, templates = layout.graph, layout.templates
     sizing = Sizing(float(size), float(sagitta))
     assignment = assign_intervals(boundary, graph, templates, float(size), counts, sizing)
     nodes = _Nodes()

@@ -30,7 +30,8 @@ import numpy as np
 
 from .errors import MeshingError
 
-__all__ = ["TemplateKind", "Template", "choose_templates", "place_spoke_ends", "side_halves"]
+__all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
+           "side_halves"]
 
 
 class TemplateKind(str, enum.Enum):
@@ -174,3 +175,61 @@ def side_halves(graph, sides, template) -> list:
             raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")
         out.append((side[:k], side[k:]))
     return out
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Layout:
+    """The template structure of a decomposition, shared by the mesh and the
+    four-sided CAD faces (:mod:`medial_cad.cad.subdivide`).
+
+    Attributes
+    ----------
+    graph : EdgeGraph — cut at every spoke end, so each spoke end is a vertex
+    templates : tuple of Template — one per block, spoke ends placed
+    """
+
+    graph: object
+    templates: tuple
+
+    def spoke_vertices(self, template) -> np.ndarray:
+        """(m,) int64: the graph vertex at each spoke end M_i of a midpoint template."""
+        from scipy.spatial import cKDTree
+
+        dist, at = cKDTree(self.graph.vertices).query(template.spoke_ends)
+        scale = max(float(np.ptp(self.graph.vertices, axis=0).max()), 1e-300)
+        if np.any(dist > 1e-9 * scale):
+            raise MeshingError(f"block {template.block}: a spoke end is not a vertex of the edge graph")
+        return np.asarray(at, dtype=np.int64)
+
+    def sub_block_corners(self) -> list:
+        """``(block, part, corners (4, 2))`` of every structured sub-block, in
+        the order and orientation of :attr:`QuadMesh.sub_blocks
+        <medial_cad.meshing.quad_mesh.QuadMesh.sub_blocks>`: a grid block's
+        logical corners, or V_i, M_i, C, M_(i−1) for part i of a midpoint
+        template (``SubBlock.nodes`` corners [0, 0], [-1, 0], [-1, -1], [0, -1])."""
+        out = []
+        vertices = self.graph.vertices
+        for sides, tpl in zip(self.graph.blocks, self.templates):
+            if tpl.kind is TemplateKind.GRID:
+                out.append((tpl.block, 0, vertices[sides.corners].copy()))
+                continue
+            mids = vertices[self.spoke_vertices(tpl)]
+            for i in range(tpl.m):
+                out.append((tpl.block, i, np.array([vertices[sides.corners[i]], mids[i], tpl.centre,
+                                                    mids[(i - 1) % tpl.m]], float)))
+        return out
+
+
+def template_layout(decomposition) -> Layout:
+    """The edge graph and the templates of a decomposition with their spoke
+    ends placed (:func:`choose_templates`, :func:`place_spoke_ends`): the one
+    template rule both the quad mesh and the four-sided CAD faces follow.
+    Raises :class:`MeshingError` for a block no template fits."""
+    from .sides import edge_graph
+
+    boundary = decomposition.singularities.medial_axis.boundary
+    graph = edge_graph(decomposition)
+    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
+    if cuts:
+        graph = edge_graph(decomposition, cuts)
+    return Layout(graph, templates)

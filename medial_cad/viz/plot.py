@@ -170,29 +170,25 @@ def plot_singularities(sing, path=None, ax=None, title=None, crosses: bool = Tru
     return fig
 
 
-def _side_midpoints(block):
-    """Midpoints (along the boundary) of a block's logical sides."""
-    ring = np.asarray(block.polygon.exterior.coords)[:-1]
-    corners = block.corner_points[block.corner_quads == 1]
-    if len(corners) == 0:
-        return np.zeros((0, 2))
-    at = sorted({int(np.argmin(np.linalg.norm(ring - c, axis=1))) for c in corners})
-    seg = np.linalg.norm(np.diff(np.vstack([ring, ring[:1]]), axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    total = s[-1]
-    mids = []
-    for a, b in zip(at, at[1:] + [at[0]]):
-        sa, sb = s[a], s[b] if b > a else s[b] + total
-        target = (0.5 * (sa + sb)) % total
-        i = int(np.searchsorted(s, target, side="right") - 1)
-        f = (target - s[i]) / max(seg[i % len(seg)], 1e-300)
-        mids.append(ring[i % len(ring)] + f * (ring[(i + 1) % len(ring)] - ring[i % len(ring)]))
-    return np.asarray(mids)
+def _template_spokes(decomposition) -> list:
+    """(centre, spoke end) pairs of every midpoint template: the mesh's and
+    the four-sided CAD faces' subdivision lines (none while a block has no
+    template)."""
+    from ..meshing.errors import MeshingError
+    from ..meshing.templates import TemplateKind, template_layout
+
+    try:
+        layout = template_layout(decomposition)
+    except MeshingError:
+        return []
+    return [(t.centre, m) for t in layout.templates if t.kind is TemplateKind.MIDPOINT for m in t.spoke_ends]
 
 
 def plot_decomposition(decomposition, path=None, ax=None, title=None):
     """Blocks (each its own colour), the splits, and the midpoint-subdivision
-    lines of every non-quadrilateral block dotted (paper Fig. 14)."""
+    lines of every non-quadrilateral block dotted (paper Fig. 14): the spokes
+    of its meshing template, from its centre to the point of each side
+    nearest it."""
     import matplotlib.pyplot as plt
     from matplotlib.patches import Polygon as PolygonPatch
 
@@ -202,14 +198,10 @@ def plot_decomposition(decomposition, path=None, ax=None, title=None):
     for i, blk in enumerate(decomposition.blocks):
         ring = np.asarray(blk.polygon.exterior.coords)
         ax.add_patch(PolygonPatch(ring, closed=True, facecolor=colours(i % 20), alpha=0.45, lw=0))
-        if blk.sides != 4 and 3 <= blk.sides <= 6 and blk.is_disc and blk.logically_convex:
-            inside = sing.positions[blk.singularities] if len(blk.singularities) else None
-            centre = inside[0] if inside is not None and len(inside) == 1 else blk.corner_points[
-                blk.corner_quads == 1].mean(axis=0)
-            for m in _side_midpoints(blk):
-                ax.plot([centre[0], m[0]], [centre[1], m[1]], ls=":", color="0.2", lw=1.0)
         c = np.asarray(blk.polygon.representative_point().coords)[0]
         ax.annotate(f"{blk.sides}", c, fontsize=7, ha="center", color="0.25")
+    for centre, m in _template_spokes(decomposition):
+        ax.plot([centre[0], m[0]], [centre[1], m[1]], ls=":", color="0.2", lw=1.0)
     plot_boundary(sing.medial_axis.boundary, ax)
     for sp in decomposition.splits:
         ax.plot(sp.points[:, 0], sp.points[:, 1], color="k", lw=1.6)

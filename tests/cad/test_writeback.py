@@ -1,7 +1,5 @@
 """Split edges and partitioned faces back in OCC, in the input's flavour (issue 6)."""
 
-import math
-
 import numpy as np
 import pytest
 
@@ -10,8 +8,7 @@ bd = pytest.importorskip("build123d")
 cq = pytest.importorskip("cadquery")
 
 import medial_cad  # noqa: E402
-from medial_cad.cad.build import as_occ_face, face_from_loops  # noqa: E402
-from medial_cad.cad.subdivide import side_midpoints  # noqa: E402
+from medial_cad.cad.build import as_occ_face  # noqa: E402
 from medial_cad.cad.writeback import write_back  # noqa: E402
 from medial_cad.core import shapes  # noqa: E402
 
@@ -136,18 +133,77 @@ def test_four_sided_subdivides_polygons_into_quads():
         assert result.cad.face_blocks == (0,) * sides
 
 
-def test_side_midpoints_halve_the_exact_sides():
-    # a quarter disc: two straight sides of length 10 and an arc of length 5π
-    outer = (medial_cad.Line((0, 0), (10, 0)), medial_cad.Arc((0, 0), 10, 0.0, math.pi / 2),
-             medial_cad.Line((0, 10), (0, 0)))
-    result = medial_cad.partition(shapes.Shape("quarter", outer))
-    (blk,) = result.blocks
-    mids = sorted((tuple(np.round(m, 9)) for m, _ in side_midpoints(blk, result.boundary)))
-    r = 10 / math.sqrt(2)
-    assert len(mids) == 3
-    np.testing.assert_allclose(sorted(mids), sorted([(0, 5), (5, 0), (round(r, 9), round(r, 9))]), atol=1e-7)
+@pytest.fixture(scope="module")
+def four_sided_results():
+    """Every paper face partitioned with ``four_sided=True``, and its mesh
+    without smoothing (nodes exactly on the template structure)."""
+    out = {}
+    for name, s in PAPER.items():
+        result = medial_cad.partition(s, four_sided=True)
+        out[name] = (result, medial_cad.mesh(result.decomposition, smoothing=0))
+    return out
 
 
-def test_face_from_loops_rejects_open_loops():
-    with pytest.raises(medial_cad.InvalidFaceError):
-        face_from_loops((medial_cad.Line((0, 0), (1, 0)), medial_cad.Line((1, 0), (1, 1))))
+def _border(sb) -> np.ndarray:
+    """Node indices round a sub-block's grid."""
+    g = sb.nodes
+    return np.concatenate([g[:, 0], g[-1, :], g[::-1, -1], g[0, ::-1]])
+
+
+@pytest.mark.parametrize("name", list(PAPER))
+def test_four_sided_faces_are_the_mesh_sub_blocks(four_sided_results, name):
+    result, mesh = four_sided_results[name]
+    wb = result.cad
+    assert not wb.problems
+    frame, tol = result.boundary.frame, 1e-7 * result.boundary.diagonal
+    subs = {(sb.block, sb.part): sb for sb in mesh.sub_blocks}
+    keys = list(zip(wb.face_blocks, wb.face_parts))
+    assert sorted(keys) == sorted(subs)  # one CAD face per mesh sub-block, and back
+    assert_tiles(wb.faces, as_occ_face(PAPER[name]), frame)
+    for face, key, corners in zip(wb.faces, keys, wb.face_corners):
+        sb = subs[key]
+        g = sb.nodes
+        mesh_corners = mesh.points[[g[0, 0], g[-1, 0], g[-1, -1], g[0, -1]]]
+        np.testing.assert_allclose(corners, mesh_corners, atol=tol)
+        # every vertex of the face is a node on the sub-block's border, the
+        # four corners among them
+        ring = mesh.points[_border(sb)]
+        pts = frame.to_2d(vertex_points(face))
+        d = np.linalg.norm(pts[:, None] - ring[None], axis=2).min(axis=1)
+        assert d.max() < tol, (key, d.max())
+        assert np.all(np.linalg.norm(pts[:, None] - corners[None], axis=2).min(axis=0) < tol)
+        p = mesh.points[np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)]
+        x, y = p[..., 0], p[..., 1]
+        quads_area = 0.5 * np.sum(x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y)
+        # and the face has the sub-block's area, up to the chords of the mesh's
+        # border (within sagitta x h of curved sides; bends of a split cut)
+        perimeter = np.sum(np.linalg.norm(np.diff(ring, axis=0), axis=1))
+        assert quads_area == pytest.approx(area(face), abs=0.01 * perimeter * mesh.size)
+
+
+def test_four_sided_spokes_end_at_the_nearest_point_of_each_side(four_sided_results):
+    # the ellipse's 3-sided ends: the spoke to the curved side ends where that
+    # side is nearest the centre, which is not the side's arc-length midpoint
+    # (the ellipse's vertex on the x axis)
+    import shapely
+
+    from medial_cad.meshing.templates import template_layout
+
+    result, _ = four_sided_results["ellipse"]
+    b = result.boundary
+    (curve,) = b.curves
+    dense = curve.evaluate(np.linspace(curve.t0, curve.t1, 20_001))
+    ends = 0
+    for tpl in template_layout(result.decomposition).templates:
+        if tpl.m != 3:
+            continue
+        region = result.blocks[tpl.block].polygon.buffer(1e-3 * b.diagonal)
+        side = dense[[region.contains(shapely.Point(q)) for q in dense]]
+        on_curve = [m for m in tpl.spoke_ends if np.min(np.linalg.norm(dense - m, axis=1)) < 1e-3 * b.diagonal]
+        assert len(on_curve) == 1
+        end = on_curve[0]
+        assert np.linalg.norm(end - tpl.centre) == pytest.approx(np.linalg.norm(side - tpl.centre, axis=1).min(),
+                                                                 rel=1e-4)
+        assert abs(end[1]) > 0.05 * np.ptp(side[:, 1])
+        ends += 1
+    assert ends == 2

@@ -36,7 +36,7 @@ def test_blocks_are_tagged(mesh, tmp_path):
     path = tmp_path / "l.vtu"
     write_mesh(mesh, path)
     block = meshio.read(path).cell_data["block"][0]
-    assert sorted(set(block.tolist())) == sorted({sb.block for sb in mesh.sub_blocks})
+    assert sorted(set(block.tolist())) == sorted({sb.block + 1 for sb in mesh.sub_blocks})  # numbered from 1
 
 
 def test_unknown_extension(mesh, tmp_path):
