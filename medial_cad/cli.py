@@ -62,6 +62,12 @@ def _parser() -> argparse.ArgumentParser:
     part.add_argument("--mesh", metavar="OUT.vtu|OUT.msh|OUT.inp",
                       help="also write the block-structured quad mesh of the faces, in model coordinates "
                            "(one file; quads tagged by face and block)")
+    part.add_argument("--blocks", metavar="OUT.cgns|OUT.xyz|blockMeshDict|OUT.geo",
+                      help="also write the mesh's structured blocks for CFD: CGNS zones with 1-to-1 interfaces "
+                           "and a family per CAD edge, a Plot3D multiblock grid (Fortran unformatted, one cell "
+                           "thick), an OpenFOAM blockMeshDict (2-D, one cell thick) or a gmsh .geo of "
+                           "transfinite surfaces; coordinates in the face's plane (the report's frame); "
+                           "one face (choose it with --face)")
     part.add_argument("--plot", metavar="OUT.png|OUT.svg", help="draw the decompositions")
     part.add_argument("--report", metavar="OUT.json",
                       help="write per-face corners, singularities, blocks, mesh quality and timings as JSON")
@@ -174,6 +180,26 @@ def _write_mesh(shape_partition, meshes, path, target) -> None:
     write_meshes(parts, path, FORMATS[os.path.splitext(target)[1].lower()])
 
 
+def _check_blocks(path: str, source: str) -> str:
+    from .export import block_format
+
+    try:
+        block_format(path)
+    except WriteError as exc:
+        raise _UsageError(str(exc)) from None
+    return _check_output(path, (os.path.splitext(path)[1].lower(),), "the blocks file", source)
+
+
+def _write_blocks(shape_partition, meshes, path, target) -> list:
+    """Write the one face's block structure; its summary line."""
+    from .export import block_format, write_blocks
+
+    (i,) = shape_partition.partitions
+    blocks = write_blocks(meshes[i], shape_partition.partitions[i], path, block_format(target))
+    return [f"face {i} blocks: {len(blocks.zones)} zones, {len(blocks.interfaces) // 2} interfaces, "
+            f"{len(blocks.patches)} boundary patches on {len(blocks.families)} CAD edges"]
+
+
 def _report(shape_partition, source, output, meshes=None, size=None, timings=True) -> dict:
     from .report import face_report, four_sided_report, mesh_summary
 
@@ -219,22 +245,28 @@ def _partition(args) -> int:
         outputs.append(_check_output(args.report, (".json",), "the report", args.input))
     if args.mesh:
         outputs.append(_check_output(args.mesh, (".vtu", ".msh", ".inp"), "the mesh", args.input))
+    if args.blocks:
+        outputs.append(_check_blocks(args.blocks, args.input))
     if len({os.path.abspath(p) for p in outputs}) < len(outputs):
         raise _UsageError("two outputs have the same name")
     shape = read_step(args.input)
     result = partition_shape(shape, faces=args.face, spacing=args.spacing, four_sided=args.four_sided)
-    meshes = _meshes(result, args.size) if args.mesh else None
+    if args.blocks and len(result.partitions) != 1:
+        raise _UsageError(f"--blocks writes the blocks of one face; this file has {len(result.partitions)} "
+                          "planar faces: choose one with --face N")
+    meshes = _meshes(result, args.size) if args.mesh or args.blocks else None
     with _Staged(outputs) as staged:
         write_step(result.shape, staged[args.output], result.names,
                    timestamp=_source_date() if args.reproducible else None)
         if args.mesh:
             _write_mesh(result, meshes, staged[args.mesh], args.mesh)
+        blocks = _write_blocks(result, meshes, staged[args.blocks], args.blocks) if args.blocks else []
         if args.plot:
             _plot(result, staged[args.plot])
         if args.report:
             write_report(_report(result, args.input, args.output, meshes, args.size,
                                  timings=not args.reproducible), staged[args.report])
-    for line in _summary(result, meshes) + list(result.problems):
+    for line in _summary(result, meshes) + blocks + list(result.problems):
         print(line)
     for p in outputs:
         print(f"wrote {p}")
