@@ -3,16 +3,17 @@
 Run:  python examples/02_build123d_face.py [OUT_DIR]
 
 A bracket plate with two holes, drawn on a tilted plane: medial_cad works in
-the face's own plane and maps results back to model coordinates.
+the face's own plane and hands everything back in model coordinates. Replace
+``bracket()`` with your face (any planar build123d ``Face``).
 """
 
-import os
+import pathlib
 import sys
 
 import build123d as bd
 
 import medial_cad
-from medial_cad.viz import plot_singularities
+from medial_cad.viz.figures import plot_stages
 
 
 def bracket():
@@ -25,15 +26,36 @@ def bracket():
 
 
 def main(out_dir="build123d_face"):
-    os.makedirs(out_dir, exist_ok=True)
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     face = bracket()
+
+    # medial axis and singularities (k = valence - 4), in the face's plane
     result = medial_cad.partition(face)
     sing = result.singularities
-    frame = result.boundary.frame
+    frame = result.boundary.frame          # local (x, y) <-> model (x, y, z)
     for k, xyz in zip(sing.types, frame.to_3d(sing.positions)):
         print(f"k = {k:+d} at ({xyz[0]:8.3f}, {xyz[1]:8.3f}, {xyz[2]:8.3f})")
     print(f"sum {sing.index_sum}, index theorem {sing.expected_index_sum}")
-    plot_singularities(sing, os.path.join(out_dir, "bracket_singularities.png"))
+
+    # the blocks as build123d faces on the tilted plane, and as a STEP file
+    blocks = result.faces
+    bd.export_step(bd.Compound(blocks), str(out / "bracket_blocks.step"))
+    print(f"{len(blocks)} blocks, sides {[b.sides for b in result.blocks]}")
+
+    # a quad mesh at element size 5 (model units) and its quality
+    try:
+        mesh = result.mesh(size=5.0)
+    except medial_cad.MeshingError as exc:    # say why, and still draw the other stages
+        mesh = None
+        print(f"no mesh: {exc}")
+    else:
+        quality = medial_cad.quality(mesh, result.boundary)
+        print(f"{quality.quads} quads, {len(quality.irregular)} irregular vertices, "
+              f"min scaled Jacobian {quality.min_scaled_jacobian:.3f}")
+
+    # the picture: medial axis, singularities, blocks, mesh
+    plot_stages(result, mesh, [out / "bracket.png", out / "bracket.svg"], title="bracket")
     return result
 
 
