@@ -145,6 +145,13 @@ def main():
     report["plate_seconds"] = time.perf_counter() - t
     report["plate"] = measure(feature, plate.Shape.Faces, core_decompositions(plate.Shape.Faces))
     report["plate_step"] = step_round_trip(feature, os.path.join(tempfile.mkdtemp(), "plate.step"))
+    # four-sided: the faces are the quad mesh's structured sub-blocks (Debian's scipy runs the mesher too)
+    four = make_partition(doc, plate, ["Face1"], four_sided=True, name="FourSided")
+    decomposition = core_decompositions(plate.Shape.Faces)
+    report["four_sided"] = measure(four, plate.Shape.Faces, decomposition)
+    report["four_sided"]["sub_blocks"] = len(medial_cad.mesh(decomposition[0]).sub_blocks)
+    report["four_sided"]["sides"] = sorted({len([v for v in f.Vertexes]) for f in four.Shape.Faces})
+    doc.removeObject(four.Name)
     sketch.setDatum("Width", App.Units.Quantity("260 mm"))
     doc.recompute()
     report["resized_state"] = list(feature.State)

@@ -50,6 +50,15 @@ def test_plate_has_eight_blocks(headless):
     assert m["freecad_area"] == pytest.approx(m["freecad_original_area"], rel=1e-9)
 
 
+def test_four_sided_faces_are_the_mesh_sub_blocks(headless):
+    m = headless["four_sided"]
+    assert m["faces_valid"] and m["shape_valid"] and m["valid"]
+    assert m["faces"] == m["block_faces"] == m["sub_blocks"] > m["block_count"] == 8
+    assert m["area"] == pytest.approx(m["original_area"], rel=1e-9)
+    assert m["block_area_error"] < 1e-6  # each block's sub-blocks add up to it
+    assert min(m["sides"]) >= 4  # four logical corners (more vertices where a neighbour's line ends)
+
+
 def test_resizing_the_sketch_recomputes(headless):
     before, after = headless["plate"], headless["resized"]
     assert "Touched" not in headless["resized_state"] and "Invalid" not in headless["resized_state"]
