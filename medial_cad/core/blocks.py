@@ -242,10 +242,22 @@ class _Graph:
 
 
 def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
-    """Points along a piece of a curve, as dense as the boundary's samples."""
+    """Points along a piece of a curve, as dense as the boundary's samples:
+    at most half its spacing apart and never turning more than 2.5° between
+    points (placed by equal shares of length and turning, so a leading edge
+    or a flap's nose stays round)."""
     crv = b.curves[curve]
-    n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
-    return crv.evaluate(np.linspace(t0, t1, n))
+    if crv.kind == "line":
+        n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
+        return crv.evaluate(np.linspace(t0, t1, n))
+    grid = np.linspace(t0, t1, 513)
+    tangent = crv.derivative(grid)
+    heading = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    steps = np.linalg.norm(np.diff(crv.evaluate(grid), axis=0), axis=1) / (0.5 * b.spacing) \
+        + np.abs(np.diff(heading)) / math.radians(2.5)
+    weight = np.concatenate([[0.0], np.cumsum(steps)])
+    n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
+    return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))
 
 
 def _cycle_area(pieces) -> float:

@@ -18,7 +18,7 @@ from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .sides import edge_nodes
 from .sizing import Sizing
-from .smoothing import corner_jacobians, smooth
+from .smoothing import corner_jacobians, smooth, untangle
 from .templates import TemplateKind, template_layout
 from .tfi import transfinite
 
@@ -132,7 +132,8 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     counts : dict, optional — boundary curve index -> number of intervals
         along that curve (honoured exactly, or
         :class:`~.errors.IntervalAssignmentError`)
-    smoothing : int — guarded smoothing sweeps (0: plain transfinite interpolation)
+    smoothing : int — guarded smoothing sweeps, then untangling of any fold left (0: the plain
+        transfinite interpolation, for inspection: not checked for folds even in strict mode)
     sagitta : float — curvature sizing: every boundary interval's chord
         stays within ``sagitta`` × h of its curve, so curves are resolved
         (a ``counts`` request below that is infeasible)
@@ -221,7 +222,12 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     fixed = node_curve >= 0
     fixed[list(centre_nodes)] = True
     points = smooth(points, quads, fixed, sweeps=smoothing)
-    if boundary.options.strict:
+    # folds smoothing leaves (a template centre squeezed against a side) are
+    # repaired by moving the folded quads' inner nodes, centres included: the
+    # singularity keeps its block and valence, only its position gives
+    if smoothing > 0 and np.any(corner_jacobians(points, quads).min(axis=1) <= 0):
+        points = untangle(points, quads, node_curve < 0)
+    if boundary.options.strict and smoothing > 0:
         inverted = int(np.sum(corner_jacobians(points, quads).min(axis=1) <= 0))
         if inverted:
             raise MeshingError(f"{inverted} quads are inverted after meshing")

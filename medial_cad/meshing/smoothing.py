@@ -7,13 +7,18 @@ than ``min(before, floor)``; rejections repeat until no quad is hurt. So a
 sweep never inverts a quad (an inverted one can only get better) and never
 pushes a quad below ``floor`` that was above it. Boundary nodes are not
 free: they stay exactly where the boundary curves put them.
+
+:func:`untangle` then repairs what smoothing cannot: each node of a folded
+quad that may move is put where the worst corner of its quads is best (a
+small direct search over its neighbourhood), a few rounds, never making a
+quad worse than its worst neighbour was.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["smooth", "corner_jacobians"]
+__all__ = ["smooth", "untangle", "corner_jacobians"]
 
 
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
@@ -69,4 +74,49 @@ def smooth(points: np.ndarray, quads: np.ndarray, fixed: np.ndarray, sweeps: int
         points, quality = proposal, new_quality
         if step <= 1e-12 * (np.ptp(points, axis=0).max() or 1.0):
             break
+    return points
+
+
+def _node_quality(points, quads, incident, node, xy):
+    trial = points.copy()
+    trial[node] = xy
+    return float(corner_jacobians(trial, quads[incident]).min())
+
+
+def untangle(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, rounds: int = 8,
+             target: float = 0.2) -> np.ndarray:
+    """A copy of ``points`` with folded quads repaired where moving the
+    ``movable`` (n,) bool nodes of those quads can do it: each such node goes
+    to the best point of a shrinking pattern search round its start,
+    judged by the worst corner Jacobian of the quads round it. Quads that
+    end unfolded but below ``target`` get the same treatment."""
+    points = np.array(points, float)
+    movable = np.asarray(movable, bool)
+    by_node = [[] for _ in range(len(points))]
+    for qi, quad in enumerate(quads):
+        for v in quad:
+            by_node[v].append(qi)
+    directions = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 16, endpoint=False)])
+    for _ in range(rounds):
+        worst = corner_jacobians(points, quads).min(axis=1)
+        folded = np.nonzero(worst < target)[0]
+        if not len(folded):
+            break
+        for v in np.unique(quads[folded].ravel()):
+            if not movable[v]:
+                continue
+            incident = np.array(by_node[v])
+            edges = points[quads[incident]] - points[v]
+            step = 0.5 * float(np.median(np.linalg.norm(edges.reshape(-1, 2), axis=1)))
+            best_xy, best = points[v].copy(), _node_quality(points, quads, incident, v, points[v])
+            for _ in range(12):
+                improved = False
+                for d in directions:
+                    xy = best_xy + step * d
+                    q = _node_quality(points, quads, incident, v, xy)
+                    if q > best + 1e-12:
+                        best_xy, best, improved = xy, q, True
+                if not improved:
+                    step *= 0.5
+            points[v] = best_xy
     return points

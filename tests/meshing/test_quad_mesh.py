@@ -11,12 +11,7 @@ from medial_cad.meshing import mesh_quality as q_mod
 
 from .conftest import FACES, meshed
 
-KNOWN = {
-    # The singularity in the slot sits ~1 mm above the flap's nose (slot
-    # 3.5 mm, h = 16 mm): the spoke to the flap grazes the nose and two quads
-    # fold. Reported to the decomposition; strict, so it shows when fixed.
-    "two_element_aerofoil": pytest.mark.xfail(strict=True, reason="spoke grazes the flap nose: 2 folded quads"),
-}
+KNOWN = {}  # faces expected to fail, with the reason (none today)
 NAMES = [pytest.param(n, marks=KNOWN[n]) if n in KNOWN else n for n in sorted(FACES)]
 
 
@@ -51,7 +46,10 @@ def test_mesh_is_conforming_counter_clockwise_and_covers_the_face(name):
     be = edges[uses == 1]
     mid = 0.5 * (pts[be[:, 0]] + pts[be[:, 1]])
     dist = shapely.distance(b.polygon.boundary, shapely.points(mid))
-    assert np.all(dist < 0.05 * np.linalg.norm(pts[be[:, 0]] - pts[be[:, 1]], axis=1) + 1e-3 * b.spacing)
+    # (a chord's sag is 5 % of its length at most, or the mesher's sagitta rule
+    # — 1 % of h — where a coarse size meets a tight nose)
+    sag = np.maximum(0.05 * np.linalg.norm(pts[be[:, 0]] - pts[be[:, 1]], axis=1), 0.01 * mesh.size)
+    assert np.all(dist < sag + 1e-3 * b.spacing)
     # border length equals the boundary's length up to chords
     assert np.sum(np.linalg.norm(pts[be[:, 0]] - pts[be[:, 1]], axis=1)) == pytest.approx(
         b.loop_lengths.sum(), rel=1e-3)
@@ -67,7 +65,9 @@ def test_irregular_vertices_are_the_placed_singularities(name):
     interior[edges[uses == 1].ravel()] = False
     irregular = set(np.nonzero(interior & (valence != 4))[0].tolist())
     sing = dec.singularities
-    tree = cKDTree(mesh.points)
+    _, _, raw = meshed(name, smoothing=0)
+    assert np.array_equal(raw.quads, mesh.quads)
+    raw_tree = cKDTree(raw.points)
     expected_k = 0
     for blk in dec.blocks:
         inside = [j for j in blk.singularities if j not in dec.resolved]
@@ -76,7 +76,9 @@ def test_irregular_vertices_are_the_placed_singularities(name):
             assert k == 0  # a merged ± pair: the grid cancels it
             continue
         assert len(inside) == 1 and blk.sides == 4 + k
-        d, node = tree.query(sing.positions[inside[0]])
+        # before smoothing (same connectivity) the template centre sits on
+        # its singularity; untangling may move it, never change its valence
+        d, node = raw_tree.query(sing.positions[inside[0]])
         assert d < 1e-9 * result.boundary.diagonal, "a template centre sits on its singularity"
         assert valence[node] == 4 + k
         irregular.discard(int(node))
@@ -86,8 +88,6 @@ def test_irregular_vertices_are_the_placed_singularities(name):
     # sit exactly on a corner of a block holding one
     resolved_k = int(sing.types[list(dec.resolved)].sum()) if dec.resolved else 0
     assert sum(int(valence[v]) - 4 for v in irregular) == resolved_k
-    _, _, raw = meshed(name, smoothing=0)
-    assert np.array_equal(raw.quads, mesh.quads)
     hosts = [blk.corner_points for blk in dec.blocks if set(blk.singularities) & set(dec.resolved)]
     for v in irregular:
         assert min(np.linalg.norm(c - raw.points[v], axis=1).min() for c in hosts) < 1e-9 * result.boundary.diagonal
@@ -138,9 +138,16 @@ def _side_counts(block, points, tol):
 def test_opposite_sides_match_and_midpoint_sides_split(name):
     result, dec, mesh = meshed(name, smoothing=0)
     edges, _ = _edge_uses(mesh.quads)
-    tol = 0.05 * np.min(np.linalg.norm(mesh.points[edges[:, 0]] - mesh.points[edges[:, 1]], axis=1))
+    # the nodes of block outlines: on the face's curves or exactly on a split
+    # (unsmoothed); one counts for a block within half the shortest edge of
+    # its sampled outline (whose chords stand off a nose's exact curve)
+    splits = shapely.MultiLineString([sp.points for sp in dec.splits]) if dec.splits else None
+    on_split = (shapely.distance(splits, shapely.points(mesh.points)) < 1e-9 * result.boundary.diagonal
+                if splits is not None else np.zeros(len(mesh.points), bool))
+    outline_nodes = mesh.points[(mesh.node_curve >= 0) | on_split]
+    tol = 0.5 * np.min(np.linalg.norm(mesh.points[edges[:, 0]] - mesh.points[edges[:, 1]], axis=1))
     for blk in dec.blocks:
-        n = _side_counts(blk, mesh.points, tol)
+        n = _side_counts(blk, outline_nodes, tol)
         m = len(n)
         assert m == blk.sides
         if m == 4:
