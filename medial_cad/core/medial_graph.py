@@ -220,7 +220,11 @@ def _make_edge(bd, start, end, path, k_first, k_last, mean_c, vid, vertices):
             v = vertices[vid[vcluster]]
             from_cluster = vcluster if where == "start" else links_other(bd, k, vcluster)
             l, r = _link_sides(bd, k, from_cluster)
-            p, rr, aa, fl_v, fr_v = _vertex_end(bd, v, int(l), int(r))
+            # the inner touching points next to this end, if any (a finite
+            # contact's ends follow them)
+            j = 0 if where == "start" else -1
+            near = (fl[0][j], fr[0][j]) if len(c) else None
+            p, rr, aa, fl_v, fr_v = _vertex_end(bd, v, int(l), int(r), near)
             if where == "start":
                 pts.insert(0, p[None]); rad.insert(0, [rr]); ang.insert(0, [aa])
                 lefts.insert(0, fl_v); rights.insert(0, fr_v)
@@ -327,17 +331,54 @@ def _project_pair(bd, c, hints):
                  for x, y in zip(r1, r2))
 
 
-def _vertex_end(bd, v, left_sample, right_sample):
-    """Position, r_m, θ_m and touching points of an edge's end at vertex v."""
+def _vertex_end(bd, v, left_sample, right_sample, near=None):
+    """Position, r_m, θ_m and touching points of an edge's end at vertex v
+    (``near``: the edge's neighbouring left and right touching points)."""
     p = v.position
     if v.kind in (VertexKind.FLARE_END, VertexKind.CURVATURE_CONTACT) and len(v.contacts):
         cont = v.contacts
         one = (cont.points[:1], cont.curve[:1], cont.param[:1])
         return p, v.radius, v.max_medial_angle if v.kind == VertexKind.FLARE_END else 0.0, one, one
+    if v.kind == VertexKind.FINITE_CONTACT and len(v.contacts) > 1:
+        fl, fr = _contact_range_ends(bd.b, v, left_sample, right_sample, near)
+        ul, ur = fl[0][0] - p, fr[0][0] - p
+        cos = float(ul @ ur) / max(float(np.linalg.norm(ul) * np.linalg.norm(ur)), 1e-300)
+        return p, v.radius, float(np.arccos(np.clip(cos, -1.0, 1.0))), fl, fr
     fl = bd.project(p[None], np.array([left_sample]))
     fr = bd.project(p[None], np.array([right_sample]))
     angle = float(np.arccos(np.clip(fl[4][0] @ fr[4][0], -1.0, 1.0)))
     return p, float(0.5 * (fl[3][0] + fr[3][0])), angle, fl[:3], fr[:3]
+
+
+def _contact_range_ends(b, v, left_sample, right_sample, near=None):
+    """The touching points of an edge's end at a finite-contact vertex: the
+    two ends of the boundary range the circle touches (projecting the centre
+    is no use there: every point of the concentric arc is closest). The
+    sampled range is extended to the end of a concentric arc it lies on.
+    The edge's left and right touching points run into the ends on their
+    own sides: each side takes the end nearer its neighbouring touching point
+    (``near``), or else its link sample."""
+    _, s = b.locate(v.contacts.curve, v.contacts.param)
+    loop = int(b.curve_loop[v.contacts.curve[0]])
+    length = b.loop_lengths[loop]
+    order = np.argsort(s)
+    gaps = np.diff(np.concatenate([s[order], [s[order[0]] + length]]))
+    j = int(np.argmax(gaps))  # the range runs forward from order[j + 1] round to order[j]
+    ends = []
+    for k, forward in ((order[(j + 1) % len(order)], False), (order[j], True)):
+        c, t = int(v.contacts.curve[k]), float(v.contacts.param[k])
+        crv = b.curves[c]
+        if crv.kind == "arc" and np.linalg.norm(np.asarray(crv.centre) - v.position) <= 1e-6 * b.diagonal \
+                and abs(crv.radius - v.radius) <= 1e-6 * max(v.radius, 1e-300):
+            t = crv.t1 if forward else crv.t0
+        ends.append((crv.evaluate(t)[0], c, t))
+    if near is None:
+        near = (b.points[left_sample], b.points[right_sample])
+    straight = np.linalg.norm(ends[0][0] - near[0]) + np.linalg.norm(ends[1][0] - near[1])
+    crossed = np.linalg.norm(ends[1][0] - near[0]) + np.linalg.norm(ends[0][0] - near[1])
+    left, right = (ends[0], ends[1]) if straight <= crossed else (ends[1], ends[0])
+    pack = lambda e: (e[0][None], np.array([e[1]], np.int64), np.array([e[2]]))  # noqa: E731
+    return pack(left), pack(right)
 
 
 def _prune(vertices, edges, spurious):

@@ -18,7 +18,7 @@ from .geometry import Arc, EllipticArc, Line, Nurbs
 __all__ = [
     "Shape", "rectangle", "l_shape", "disc", "stadium", "annulus", "ellipse",
     "regular_polygon", "naca4", "two_element_aerofoil", "plate_with_holes",
-    "dipped_rectangle", "indents", "paper_set",
+    "dipped_rectangle", "indents", "rounded_rectangle", "d_shape", "paper_set",
 ]
 
 
@@ -62,6 +62,33 @@ def stadium(length: float = 100.0, width: float = 30.0) -> Shape:
         Arc((length, 0), r, -math.pi / 2, math.pi),
         Line((length, r), (0, r)),
         Arc((0, 0), r, math.pi / 2, math.pi),
+    ))
+
+
+def rounded_rectangle(width: float = 100.0, height: float = 60.0, fillet: float = 10.0,
+                      hole: float = 0.0) -> Shape:
+    """A ``width`` x ``height`` rectangle centred on the origin with its corners
+    filleted (quarter arcs tangent to the sides), optionally with a central
+    round hole of radius ``hole``: the commonest CAD plate."""
+    w, h, f = width / 2, height / 2, fillet
+    outer = (
+        Line((-w + f, -h), (w - f, -h)), Arc((w - f, -h + f), f, -math.pi / 2, math.pi / 2),
+        Line((w, -h + f), (w, h - f)), Arc((w - f, h - f), f, 0.0, math.pi / 2),
+        Line((w - f, h), (-w + f, h)), Arc((-w + f, h - f), f, math.pi / 2, math.pi / 2),
+        Line((-w, h - f), (-w, -h + f)), Arc((-w + f, -h + f), f, math.pi, math.pi / 2),
+    )
+    holes = ((Arc((0, 0), hole, 0.0, -2 * math.pi),),) if hole > 0 else ()
+    return Shape("rounded_rectangle", outer, holes)
+
+
+def d_shape(length: float = 100.0, width: float = 30.0) -> Shape:
+    """A rectangle with one semicircular end (Fig. 9's end on a square-ended strip)."""
+    r = width / 2
+    return Shape("d_shape", (
+        Line((0, -r), (length, -r)),
+        Arc((length, 0), r, -math.pi / 2, math.pi),
+        Line((length, r), (0, r)),
+        Line((0, r), (0, -r)),
     ))
 
 

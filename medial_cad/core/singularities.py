@@ -184,14 +184,16 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         for ei, e in enumerate(axis.edges):
             (left, right) = states[ei]
             rho = flows[ei].rho
-            if e.start == vi:  # the region is behind position 0: cross α from R to L
+            # round the region counter-clockwise: in from the medial point
+            # along one radius, forward along the boundary, out along the other
+            if e.start == vi:  # behind position 0: q → L, boundary L → R, R → q (α crossed R to L)
                 turn += rho[0]
-                arrivals.append(tuple(x[0] for x in right))
-                starts.append(tuple(x[0] for x in left))
-            if e.end == vi:  # ahead of the last position: cross α from L to R
+                arrivals.append(tuple(x[0] for x in left))
+                starts.append(tuple(x[0] for x in right))
+            if e.end == vi:  # ahead of the last position: q → R, boundary R → L, L → q
                 turn -= rho[-1]
-                arrivals.append(tuple(x[-1] for x in left))
-                starts.append(tuple(x[-1] for x in right))
+                arrivals.append(tuple(x[-1] for x in right))
+                starts.append(tuple(x[-1] for x in left))
         if arrivals:
             turn += _boundary_between(cross, arrivals, starts, tol)
         else:  # an isolated vertex (a disc's centre): its region is all the loops it touches

@@ -163,3 +163,34 @@ def test_flow_fields_cover_every_edge_point(strict):
         assert len(f.rho) == len(f.flow) == len(e.points)
         assert np.all((f.rho >= -math.pi / 4 - 1e-12) & (f.rho < math.pi / 4 + 1e-12))
         assert set(np.unique(f.flow)) <= {0, 1, 2}
+
+
+def test_filleted_corners_are_minus_one_each(strict):
+    """A fillet is a finite contact at the end of one medial edge: the circle
+    touches the whole quarter arc, its region turns by π/2, so k = −1 at the
+    fillet's centre (found in the wild: the touching points at such an end
+    were taken anywhere on the arc, giving −3). With a hole the theorem's
+    Σk is 0: the four −1 and four +1 round the hole."""
+    sing = _sing(shapes.rounded_rectangle(100.0, 60.0, 10.0), strict)
+    at_fillets = [(40, -20), (40, 20), (-40, 20), (-40, -20)]
+    assert sorted(sing.types.tolist()) == [-1] * 4
+    from scipy.spatial import cKDTree
+
+    assert cKDTree(sing.positions).query(at_fillets)[0].max() < 1e-9
+    holed = _sing(shapes.rounded_rectangle(100.0, 60.0, 10.0, hole=12.0), strict)
+    assert holed.index_sum == holed.expected_index_sum == 0
+    assert sorted(holed.types[holed.types < 0].tolist()) == [-1] * 4
+
+
+def test_one_semicircular_end_is_minus_two(strict):
+    """Fig. 9 on a strip whose other end is square: k = −2 at the arc's centre."""
+    sing = _sing(shapes.d_shape(100.0, 30.0), strict)
+    assert sing.types.tolist() == [-2]
+    np.testing.assert_allclose(sing.positions[0], [100.0, 0.0], atol=1e-9)
+    # the end's touching points are the arc's ends, not points anywhere on it
+    axis = sing.medial_axis
+    v = [i for i, vx in enumerate(axis.vertices) if vx.kind.name == "FINITE_CONTACT"][0]
+    e = next(e for e in axis.edges if v in (e.start, e.end))
+    j = 0 if e.start == v else -1
+    ends = sorted(map(tuple, np.round([e.left.points[j], e.right.points[j]], 9)))
+    assert ends == [(100.0, -15.0), (100.0, 15.0)]
