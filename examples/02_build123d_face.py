@@ -44,15 +44,10 @@ def main(out_dir="build123d_face"):
     print(f"{len(blocks)} blocks, sides {[b.sides for b in result.blocks]}")
 
     # a quad mesh at element size 5 (model units) and its quality
-    try:
-        mesh = result.mesh(size=5.0)
-    except medial_cad.MeshingError as exc:    # say why, and still draw the other stages
-        mesh = None
-        print(f"no mesh: {exc}")
-    else:
-        quality = medial_cad.quality(mesh, result.boundary)
-        print(f"{quality.quads} quads, {len(quality.irregular)} irregular vertices, "
-              f"min scaled Jacobian {quality.min_scaled_jacobian:.3f}")
+    mesh = result.mesh(size=5.0)
+    quality = medial_cad.quality(mesh, result.boundary)
+    print(f"{quality.quads} quads, {len(quality.irregular)} irregular vertices, "
+          f"min scaled Jacobian {quality.min_scaled_jacobian:.3f}")
 
     # the picture: medial axis, singularities, blocks, mesh
     plot_stages(result, mesh, [out / "bracket.png", out / "bracket.svg"], title="bracket")

@@ -89,13 +89,14 @@ def test_build123d_face(tmp_path):
     _check_files(tmp_path, "bracket")
 
 
-@pytest.mark.xfail(strict=True, reason="known bug: the interval assignment is infeasible for the bracket on a "
-                   "tilted plane (the same face on Plane.XY meshes)")
 def test_build123d_face_meshes_on_a_tilted_plane():
     pytest.importorskip("build123d")
     import medial_cad
 
-    medial_cad.partition(_load("02_build123d_face.py").bracket()).mesh(size=5.0)
+    result = medial_cad.partition(_load("02_build123d_face.py").bracket())
+    mesh = result.mesh(size=5.0)
+    quality = medial_cad.quality(mesh, result.boundary)
+    assert quality.inverted == 0 and len(quality.irregular) == 8
 
 
 def test_cadquery_face(tmp_path):

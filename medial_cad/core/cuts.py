@@ -251,7 +251,16 @@ def straightest_cut(b, cross, e, i, kind):
     neighbouring segments of the exact axis: successive parabolic
     interpolation started from the edge's own samples (where θ_m is already
     exact), a golden-section step whenever the parabola is no help."""
-    lo_i = max(i - 1, 1)  # stay off the edge's end points (vertices, flare tips)
+    # climb the edge's samples to the largest θ_m near i (staying off the
+    # edge's end points: vertices, flare tips), then bracket it
+    theta_m = e.medial_angle
+    top = min(max(i, 1), len(e.points) - 2)
+    while top + 1 <= len(e.points) - 2 and theta_m[top + 1] > theta_m[top]:
+        top += 1
+    while top - 1 >= 1 and theta_m[top - 1] > theta_m[top]:
+        top -= 1
+    i = top
+    lo_i = max(i - 1, 1)
     span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
     if span < 1:
         return cut_at(b, cross, e, i, 0.0, kind)[0]

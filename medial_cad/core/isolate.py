@@ -33,7 +33,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
-from .cuts import clear_of, ray_hit, sample_cut, straightest_cut
+from .cuts import clear_of, crosses_any, ray_hit, sample_cut, straightest_cut
 from .singularities import Host
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
@@ -290,6 +290,8 @@ def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, reso
     for _, sp, where, pair in candidates:
         if isinstance(sp, tuple):
             sp = straightest_cut(b, cross, *sp, "singularity")
+            if crosses_any(splits, sp.points):
+                continue  # refined along the edge into an earlier split
         trial = with_cut(splits, sp, where)
         try:
             after = blocks_from_splits(b, trial, sing, node_quads)
