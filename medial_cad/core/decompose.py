@@ -23,8 +23,8 @@ ranked first, the first that keeps every new block balanced is taken.
 2. *Isolating singularities* (:mod:`.isolate`): singularities closer than
    ``Options.singularity_merge`` × r_m form one cluster; a block holding
    several clusters is cut on the medial path between two of them.
-   A disc's centre (k = −4) becomes an O-grid and a semicircular end
-   (k = −2) half of one (:mod:`.ogrid`).
+   A disc's centre (k = −4) becomes an O-grid, a semicircular end
+   (k = −2) half of one and a fillet (k = −1) a quarter (:mod:`.ogrid`).
 4. *Logically concave corners* (:mod:`.isolate`): a projection from each
    concave split node to a perpendicular side; along the bisector it makes
    a valence-3 node that realises a k = −1.

@@ -6,7 +6,10 @@ a central square whose four corners are valence-3 nodes. A semicircular end
 (a finite contact at the end of one medial edge, k = −2, Fig. 9) becomes
 half of one: two valence-3 nodes on the radii at ±45° from the axis,
 joined to each other, radially to the arc, and back along the axis by
-projections onto the split or side they meet.
+projections onto the split or side they meet. A fillet (a quarter arc's
+finite contact, k = −1) becomes a quarter of one: a valence-3 node on the
+arc's bisector, joined radially to the arc and back along its two end
+radii onto the splits or sides they meet.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import numpy as np
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
 from .isolate import _new_blocks_balanced, _perpendicular_hit, with_cut
+from .medial import VertexKind
 from .singularities import Host
 
 __all__ = ["o_grids", "half_o_grids"]
@@ -59,25 +63,39 @@ def half_o_grids(sing, splits, node_quads, resolved, core=0.5):
     axis = sing.medial_axis
     b = axis.boundary
     degree = axis.degree()
-    for si in np.nonzero((sing.types == -2) & (sing.host == Host.VERTEX))[0]:
+    for si in np.nonzero(np.isin(sing.types, (-1, -2)) & (sing.host == Host.VERTEX))[0]:
         vi = int(sing.host_index[si])
-        if si in resolved or degree[vi] != 1:
-            continue
         v = axis.vertices[vi]
+        if si in resolved or degree[vi] != 1 or v.kind != VertexKind.FINITE_CONTACT:
+            continue
         e = next(e for e in axis.edges if vi in (e.start, e.end))
         inward = e.points[1] if e.start == vi else e.points[-2]
         c, r = np.asarray(v.position, float), float(v.radius)
         u = c - inward
         u = u / np.linalg.norm(u)  # along the axis, out of the end
-        dirs = [np.array([u[0] * math.cos(a) - u[1] * math.sin(a), u[0] * math.sin(a) + u[1] * math.cos(a)])
-                for a in (QUARTER / 2, -QUARTER / 2)]
-        inner = [c + core * r * d for d in dirs]
-        rims = [_rim(b, c + r * d) for d in dirs]
-        trial = list(splits) + [Split(np.array([rims[0][0], inner[0], inner[1], rims[1][0]]),
-                                      rims[0][1], rims[1][1], "core")]
+        if sing.types[si] == -2:
+            dirs = [np.array([u[0] * math.cos(a) - u[1] * math.sin(a), u[0] * math.sin(a) + u[1] * math.cos(a)])
+                    for a in (QUARTER / 2, -QUARTER / 2)]
+            inner = [c + core * r * d for d in dirs]
+            rims = [_rim(b, c + r * d) for d in dirs]
+            trial = list(splits) + [Split(np.array([rims[0][0], inner[0], inner[1], rims[1][0]]),
+                                          rims[0][1], rims[1][1], "core")]
+            arms = [(q, -u) for q in inner]
+        else:  # a fillet: one node on the arc's bisector, back along both end radii
+            j = 0 if e.start == vi else -1
+            ends = [e.left.points[j], e.right.points[j]]
+            mid = (ends[0] - c) + (ends[1] - c)
+            if np.linalg.norm(mid) <= 1e-9 * r:
+                continue
+            mid = mid / np.linalg.norm(mid)
+            q = c + core * r * mid
+            rim = _rim(b, c + r * mid)
+            trial = list(splits) + [Split(np.array([rim[0], q]), rim[1], None, "core")]
+            inner = [q]
+            arms = [(q, (c - x) / np.linalg.norm(c - x)) for x in ends]
         ok = True
-        for q in inner:
-            hit = _perpendicular_hit(b, q, -u, trial)
+        for q, d in arms:
+            hit = _perpendicular_hit(b, q, d, trial)
             if hit is None:
                 ok = False
                 break

@@ -252,3 +252,21 @@ def test_same_blocks_at_any_scale(scale):
     assert sorted(dec.singularities.types[list(dec.resolved)]) == sorted(ref.singularities.types[list(ref.resolved)])
     assert sum(blk.area for blk in dec.blocks) == pytest.approx(ref.singularities.medial_axis.boundary.area * scale**2,
                                                                rel=1e-9)
+
+
+def test_fillets_are_quarter_o_grids():
+    """A fillet's k = −1 becomes a valence-3 node on the arc's bisector,
+    half its radius in from the fillet's centre: every block 4-sided."""
+    dec = _decompose(shapes.rounded_rectangle(100.0, 60.0, 10.0))
+    assert dec.valid, dec.problems
+    assert [blk.sides for blk in dec.blocks] == [4] * 12
+    sing = dec.singularities
+    assert sorted(sing.types[list(dec.resolved)].tolist()) == [-1] * 4
+    nodes = {}
+    for blk in dec.blocks:
+        for q, n in zip(blk.corner_points, blk.corner_quads):
+            nodes.setdefault(tuple(np.round(q, 6)), []).append(int(n))
+    threes = sorted(q for q, n in nodes.items() if sum(n) == 3 and len(n) == 3)
+    expected = sorted(tuple(np.round(np.array(c) + 5.0 * np.sign(c) / math.sqrt(2), 6))
+                      for c in [(40, 20), (40, -20), (-40, 20), (-40, -20)])
+    np.testing.assert_allclose(threes, expected, atol=1e-6)
