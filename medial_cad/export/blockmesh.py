@@ -55,16 +55,28 @@ def hex_blocks(structure, max_cells: int | None = None) -> list:
                     if d not in donor:
                         donor.add(d)
                         changed = True
-        if max_cells is None:
-            break
         added = False
-        for cut_set in (c for pair in cuts for c in pair):
-            ordered = sorted(cut_set)
-            for a, b in zip(ordered[:-1], ordered[1:]):
-                pieces = -(-(b - a) // max_cells)
-                if pieces > 1:
-                    cut_set.update(a + (b - a) * k // pieces for k in range(1, pieces))
-                    added = True
+        if max_cells is not None:
+            for cut_set in (c for pair in cuts for c in pair):
+                ordered = sorted(cut_set)
+                for a, b in zip(ordered[:-1], ordered[1:]):
+                    pieces = -(-(b - a) // max_cells)
+                    if pieces > 1:
+                        cut_set.update(a + (b - a) * k // pieces for k in range(1, pieces))
+                        added = True
+        # blockMesh fills each block by interpolating its edges, without our
+        # smoothing: a block whose interpolation would fold is halved
+        for z, (ci, cj) in enumerate(cuts):
+            nodes = structure.zones[z].nodes
+            si, sj = sorted(ci), sorted(cj)
+            for j0, j1 in zip(sj[:-1], sj[1:]):
+                for i0, i1 in zip(si[:-1], si[1:]):
+                    if max(i1 - i0, j1 - j0) > 1 and _folds(structure.points, nodes[i0:i1 + 1, j0:j1 + 1]):
+                        if i1 - i0 >= j1 - j0:
+                            ci.add((i0 + i1) // 2)
+                        else:
+                            cj.add((j0 + j1) // 2)
+                        added = True
         if not added:
             break
     blocks = []
@@ -74,6 +86,22 @@ def hex_blocks(structure, max_cells: int | None = None) -> list:
             for i0, i1 in zip(si[:-1], si[1:]):
                 blocks.append((z, i0, i1, j0, j1))
     return blocks
+
+
+def _folds(points, grid) -> bool:
+    """Whether transfinite interpolation of this block of the mesh from its
+    four edges (what blockMesh does) folds a cell."""
+    from ..meshing.smoothing import corner_jacobians
+    from ..meshing.tfi import transfinite
+
+    xy = points[grid]
+    filled = transfinite(xy[:, 0], xy[-1, :], xy[:, -1], xy[0, :])
+    ids = np.arange(filled.shape[0] * filled.shape[1]).reshape(filled.shape[:2])
+    quads = np.stack([ids[:-1, :-1], ids[1:, :-1], ids[1:, 1:], ids[:-1, 1:]], axis=-1).reshape(-1, 4)
+    flat = filled.reshape(-1, 2)
+    own = np.sign(np.sum(corner_jacobians(points, np.stack([grid[:-1, :-1], grid[1:, :-1], grid[1:, 1:],
+                                                               grid[:-1, 1:]], axis=-1).reshape(-1, 4))))
+    return bool(np.any(own * corner_jacobians(flat, quads) <= 0))
 
 
 def _face_run(structure, zone: int, side: Side, p0: int, p1: int):

@@ -15,12 +15,10 @@ from medial_cad.export.structure import Side
 
 from .conftest import NAMES, meshed, need
 
-KNOWN = {
-    # blockMesh fills each block by its own interpolation (medial_cad's
-    # smoothing is not carried over): in a thin curved block at the tips one
-    # face folds; max_cells=8 (test below) passes
-    "ellipse": pytest.mark.xfail(strict=False, reason="blockMesh's unsmoothed interpolation folds a tip block"),
-}
+# blockMesh fills each block by its own interpolation (medial_cad's smoothing
+# is not carried over): the writer halves any block whose interpolation would
+# fold (the ellipse's thin tip blocks did), so no face is expected to fail
+KNOWN = {}
 
 _DICT = "FoamFile {{ version 2.0; format ascii; class dictionary; object {}; }}\n"
 CONTROL = _DICT.format("controlDict") + (
@@ -136,3 +134,13 @@ def test_bad_options_raise_write_error(tmp_path):
     with pytest.raises(WriteError, match="does not exist"):
         write_blockmesh(bs, tmp_path / "case" / "system" / "blockMeshDict")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_blocks_whose_interpolation_would_fold_are_halved():
+    """The writer's own check: transfinite interpolation of every written
+    block from its edges (what blockMesh does) folds no cell."""
+    from medial_cad.export.blockmesh import _folds
+
+    _, _, bs = meshed("ellipse")
+    for z, i0, i1, j0, j1 in hex_blocks(bs):
+        assert not _folds(bs.points, bs.zones[z].nodes[i0:i1 + 1, j0:j1 + 1])
