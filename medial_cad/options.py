@@ -70,6 +70,13 @@ class Options:
         Singularities closer than this fraction of their local medial radius
         are kept in one block by the decomposition (the paper's §4 threshold;
         a close ± pair then meshes as a regular grid).
+    o_grid_core : float
+        Where the valence-3 nodes of an O-grid (a disc's centre, a
+        semicircular end, a fillet) sit, as a fraction of the arc's radius
+        from its centre, in (0, 1): larger makes a bigger core and a thinner
+        ring round it (0.7: the best worst quad on a disc, a stadium and a
+        filleted plate of those tried; lower it to leave room for a boundary
+        layer).
     strict : bool
         When true every stage checks its own invariants and raises instead of
         returning a bad result. On in the test suite.
@@ -85,6 +92,7 @@ class Options:
     merge_tolerance: float = 1e-6
     backend: TriangulationBackend = TriangulationBackend.SCIPY
     singularity_merge: float = 0.25
+    o_grid_core: float = 0.7
     strict: bool = False
 
     def __post_init__(self) -> None:
@@ -96,6 +104,8 @@ class Options:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise MedialCadError(f"option {name} must be a positive finite number, got {value!r}")
+        if not 0 < self.o_grid_core < 1:
+            raise MedialCadError(f"option o_grid_core must be in (0, 1), got {self.o_grid_core!r}")
         if not 0 <= self.corner_tolerance < math.pi / 2:
             raise MedialCadError("option corner_tolerance must be in [0, pi/2) radians")
         if self.min_spacing > self.spacing:

@@ -34,7 +34,7 @@ def _rim(b, point):
     return foot, (curve, param)
 
 
-def o_grids(sing, splits, node_quads, resolved, core=0.5):
+def o_grids(sing, splits, node_quads, resolved, core=0.7):
     """A disc's centre (an isolated finite contact, k = −4): a central square
     whose corners, at ``core`` × r from the centre, are four valence-3 nodes,
     joined radially to the circle: five 4-sided blocks (the O-grid)."""
@@ -57,7 +57,7 @@ def o_grids(sing, splits, node_quads, resolved, core=0.5):
         resolved.add(int(si))
 
 
-def half_o_grids(sing, splits, node_quads, resolved, core=0.5):
+def half_o_grids(sing, splits, node_quads, resolved, core=0.7):
     """Semicircular ends (see the module docstring); each is kept only if
     the blocks it makes satisfy the index balance."""
     axis = sing.medial_axis

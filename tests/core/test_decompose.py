@@ -113,7 +113,7 @@ def test_disc_is_an_o_grid():
     assert dec.resolved == (0,) and dec.singularities.types.tolist() == [-4]
     core = [blk for blk in dec.blocks if blk.polygon.contains(shapely.Point(*centre))]
     assert len(core) == 1
-    side = 2 * 0.5 * r / math.sqrt(2)
+    side = 2 * Options().o_grid_core * r / math.sqrt(2)
     assert core[0].area == pytest.approx(side**2, rel=1e-9)
     rings = [blk for blk in dec.blocks if blk is not core[0]]
     np.testing.assert_allclose([blk.area for blk in rings], (math.pi * r**2 - side**2) / 4, rtol=1e-9)
@@ -256,7 +256,8 @@ def test_same_blocks_at_any_scale(scale):
 
 def test_fillets_are_quarter_o_grids():
     """A fillet's k = −1 becomes a valence-3 node on the arc's bisector,
-    half its radius in from the fillet's centre: every block 4-sided."""
+    ``o_grid_core`` × its radius out from the fillet's centre: every block
+    4-sided."""
     dec = _decompose(shapes.rounded_rectangle(100.0, 60.0, 10.0))
     assert dec.valid, dec.problems
     assert [blk.sides for blk in dec.blocks] == [4] * 12
@@ -267,6 +268,6 @@ def test_fillets_are_quarter_o_grids():
         for q, n in zip(blk.corner_points, blk.corner_quads):
             nodes.setdefault(tuple(np.round(q, 6)), []).append(int(n))
     threes = sorted(q for q, n in nodes.items() if sum(n) == 3 and len(n) == 3)
-    expected = sorted(tuple(np.round(np.array(c) + 5.0 * np.sign(c) / math.sqrt(2), 6))
+    expected = sorted(tuple(np.round(np.array(c) + 10.0 * Options().o_grid_core * np.sign(c) / math.sqrt(2), 6))
                       for c in [(40, 20), (40, -20), (-40, 20), (-40, -20)])
     np.testing.assert_allclose(threes, expected, atol=1e-6)
