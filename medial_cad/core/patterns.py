@@ -49,10 +49,21 @@ import numpy as np
 __all__ = ["corner_pattern", "corner_source", "flow_type"]
 
 
+_HALF_TIE = 1e-6  # in quarter turns: how near a half-way angle counts as on it
+
+
 def corner_pattern(angle) -> np.ndarray:
-    """n_c for interior angles θ_c (radians), clipped to 1..4."""
-    angle = np.asarray(angle, dtype=float)
-    return np.clip(np.floor(angle / (math.pi / 2) + 0.5), 1, 4).astype(np.int64)
+    """n_c for interior angles θ_c (radians), clipped to 1..4.
+
+    An angle half-way between two patterns (135°, 225°, 315°, as at a
+    regular octagon's corners) takes the one nearer n = 2 (the flatter:
+    a regular octagon is meshed as a disc, an octagonal hole as a round
+    one), whatever rounding noise its coordinates carry: equal corners get
+    equal patterns."""
+    x = np.asarray(angle, dtype=float) / (math.pi / 2)
+    low, high = np.floor(x + 0.5 - _HALF_TIE), np.floor(x + 0.5 + _HALF_TIE)
+    n = np.where(np.abs(low - 2) <= np.abs(high - 2), low, high)
+    return np.clip(n, 1, 4).astype(np.int64)
 
 
 def corner_source(angle, n_c) -> np.ndarray:

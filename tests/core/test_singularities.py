@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from medial_cad import Host, locate_singularities, medial_axis, partition
+from medial_cad import Host, Options, locate_singularities, medial_axis, partition
 from medial_cad.core import shapes
 from medial_cad.core.patterns import corner_pattern, corner_source, flow_type
 
@@ -194,3 +194,14 @@ def test_one_semicircular_end_is_minus_two(strict):
     j = 0 if e.start == v else -1
     ends = sorted(map(tuple, np.round([e.left.points[j], e.right.points[j]], 9)))
     assert ends == [(100.0, -15.0), (100.0, 15.0)]
+
+
+def test_half_way_corners_take_the_flatter_pattern_whatever_the_noise():
+    """135°, 225° and 315° sit half-way between two patterns; rounding noise
+    in the coordinates must not give equal corners different n_c (a regular
+    octagon's corners came out as 1 and 2 mixed)."""
+    for deg, n in ((135, 2), (225, 2), (315, 3)):
+        noisy = np.radians(deg) + np.array([-1e-12, 0.0, 1e-12])
+        assert corner_pattern(noisy).tolist() == [n] * 3
+    sing = _sing(shapes.regular_polygon(8, rotation=0.3), Options(strict=True))
+    assert len(set(sing.medial_axis.boundary.corners.n_c.tolist())) == 1
