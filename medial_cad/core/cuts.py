@@ -13,7 +13,8 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .singularities import _medial_point
 
-__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "cut_at", "sample_cut",
+__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "split_lines", "cut_at",
+           "sample_cut",
            "straightest_cut"]
 
 
@@ -211,16 +212,24 @@ def crosses_any(splits, points) -> bool:
 def clear_of(splits, e, i, margin=0.5) -> bool:
     """Whether the medial-radius pair at edge point i can be a cut: an inner
     point of the edge with two distinct touching points, ``margin`` × r_m
-    away from every earlier split (no crossing, no sliver block)."""
+    away from every earlier split (no crossing, no sliver block).
+    ``splits`` may also be their union, made once by :func:`split_lines`."""
     import shapely
 
     if not 0 < i < len(e.points) - 1 or np.linalg.norm(e.left.points[i] - e.right.points[i]) <= 1e-3 * e.radius[i]:
         return False  # an end of the edge, or a point whose radii collapse (near a tip)
+    lines = splits if isinstance(splits, shapely.Geometry) else split_lines(splits)
+    if lines is None:
+        return True
     cut = shapely.LineString([e.left.points[i], e.points[i], e.right.points[i]])
-    for sp in splits:
-        if shapely.distance(cut, shapely.LineString(sp.points)) < margin * e.radius[i]:
-            return False
-    return True
+    return bool(shapely.distance(cut, lines) >= margin * e.radius[i])
+
+
+def split_lines(splits):
+    """The splits as one shapely MultiLineString (None for no splits)."""
+    import shapely
+
+    return shapely.MultiLineString([sp.points for sp in splits]) if splits else None
 
 
 def sample_cut(e, i, kind):
@@ -260,6 +269,8 @@ def straightest_cut(b, cross, e, i, kind):
     while top - 1 >= 1 and theta_m[top - 1] > theta_m[top]:
         top -= 1
     i = top
+    if math.pi - theta_m[i] <= 1e-9:  # already straight: nothing to refine
+        return sample_cut(e, i, kind)[0]
     lo_i = max(i - 1, 1)
     span = min(i + 1, len(e.points) - 2) - lo_i  # segments covered
     if span < 1:
@@ -282,8 +293,8 @@ def straightest_cut(b, cross, e, i, kind):
     a, m, c = xs[k - 1], xs[k], xs[k + 1]
     ta, tm, tc = theta(a), theta(m), theta(c)
     golden = (3 - math.sqrt(5)) / 2
-    for _ in range(30):
-        if c - a < 1e-9:
+    for _ in range(12):
+        if c - a < 1e-6:
             break
         num = (m - a) ** 2 * (tm - tc) - (m - c) ** 2 * (tm - ta)
         den = (m - a) * (tm - tc) - (m - c) * (tm - ta)

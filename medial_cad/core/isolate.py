@@ -33,7 +33,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
-from .cuts import clear_of, crosses_any, ray_hit, sample_cut, straightest_cut
+from .cuts import clear_of, crosses_any, ray_hit, sample_cut, split_lines, straightest_cut
 from .singularities import Host
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
@@ -217,13 +217,14 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
 
     n_rays = 0
+    lines = split_lines(splits) or []
     for ei, lo, hi in intervals:
         e = axis.edges[ei]
         if hi < lo:
             continue
         for i in np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)):
             q, r = e.points[i], float(e.radius[i])
-            if not clear_of(splits, e, i, margin=margin) or not far_from_singularities(q, r):
+            if not clear_of(lines, e, i, margin=margin) or not far_from_singularities(q, r):
                 continue
             if not blk.polygon.contains(shapely.Point(*q)):
                 continue
