@@ -41,11 +41,10 @@ from __future__ import annotations
 
 import json
 import math
-import os
 
 import numpy as np
 
-from .errors import WriteError
+from .files import atomic_path
 
 __all__ = ["face_report", "mesh_summary", "four_sided_report", "write_report"]
 
@@ -148,14 +147,6 @@ def face_report(index: int, result, block_faces=None, mesh_quality=None, four_si
 
 def write_report(report: dict, path) -> None:
     """Write the report as JSON, atomically."""
-    path = os.fspath(path)
-    tmp = f"{path}.tmp{os.getpid()}"
-    try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            json.dump(report, fh, indent=2)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except OSError as exc:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from exc
+    with atomic_path(path, "report") as tmp, open(tmp, "w", encoding="utf-8") as fh:
+        json.dump(report, fh, indent=2)
+        fh.write("\n")

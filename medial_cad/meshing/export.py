@@ -19,6 +19,7 @@ import os
 import numpy as np
 
 from ..errors import WriteError
+from ..files import atomic_path
 
 __all__ = ["write_mesh", "write_meshes", "FORMATS"]
 
@@ -89,18 +90,11 @@ def write_meshes(parts, path, file_format: str | None = None) -> None:
     except ImportError as exc:
         raise WriteError("writing meshes needs meshio: pip install 'medial_cad[mesh]'") from exc
     data = _to_meshio(list(parts), file_format)
-    tmp = f"{path}.tmp{os.getpid()}{ext}"
-    try:
+    with atomic_path(path, "mesh") as tmp:
         if file_format == "gmsh":
             meshio.write(tmp, data, file_format="gmsh22", binary=False)
         else:
             meshio.write(tmp, data, file_format=file_format)
-        os.replace(tmp, path)
-    except OSError as exc:
-        raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from exc
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
 
 
 def write_mesh(mesh, path, file_format: str | None = None) -> None:

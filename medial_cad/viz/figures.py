@@ -9,12 +9,9 @@ figure and writes it in several formats at once.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
-from ..errors import WriteError
-from .plot import plot_decomposition, plot_medial_axis, plot_singularities
+from .plot import plot_decomposition, plot_medial_axis, plot_singularities, save
 
 __all__ = ["plot_analysis_positions", "plot_stages", "save_all"]
 
@@ -117,17 +114,7 @@ def save_all(fig, paths) -> None:
     import matplotlib.pyplot as plt
 
     try:
-        for path in map(os.fspath, paths):
-            ext = os.path.splitext(path)[1].lower()
-            if ext not in (".png", ".svg", ".pdf"):
-                raise WriteError(f"cannot write a plot as {ext or 'a file without extension'}: use .png or .svg")
-            tmp = f"{path}.tmp{os.getpid()}{ext}"
-            try:
-                fig.savefig(tmp, bbox_inches="tight")
-                os.replace(tmp, path)
-            except OSError as exc:
-                if os.path.exists(tmp):
-                    os.remove(tmp)
-                raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from exc
+        for path in paths:
+            save(fig, path, close=False)
     finally:
         plt.close(fig)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..core.medial import MedialAxis, VertexKind
 from ..errors import WriteError
+from ..files import atomic_path
 
 __all__ = ["plot_medial_axis"]
 
@@ -88,24 +89,21 @@ def _circle(centre, radius, color):
     return Circle(tuple(centre), radius, fill=False, ls="--", lw=0.6, color=color, alpha=0.7)
 
 
-def save(fig, path) -> None:
-    """Save atomically: write a temporary file beside ``path`` then rename it."""
+def save(fig, path, close: bool = True) -> None:
+    """Save atomically (a temporary file beside ``path``, then renamed), and
+    close the figure unless ``close`` is false."""
     import matplotlib.pyplot as plt
 
-    path = os.fspath(path)
-    ext = os.path.splitext(path)[1].lower()
-    if ext not in (".png", ".svg", ".pdf"):
-        raise WriteError(f"cannot write a plot as {ext or 'a file without extension'}: use .png or .svg")
-    tmp = f"{path}.tmp{os.getpid()}{ext}"
     try:
-        fig.savefig(tmp, bbox_inches="tight")
-        os.replace(tmp, path)
-    except OSError as exc:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from exc
+        path = os.fspath(path)
+        ext = os.path.splitext(path)[1].lower()
+        if ext not in (".png", ".svg", ".pdf"):
+            raise WriteError(f"cannot write a plot as {ext or 'a file without extension'}: use .png or .svg")
+        with atomic_path(path, "plot") as tmp:
+            fig.savefig(tmp, bbox_inches="tight")
     finally:
-        plt.close(fig)
+        if close:
+            plt.close(fig)
 
 
 _FLOW_COLOURS = ("tab:blue", "tab:green", "tab:orange")
