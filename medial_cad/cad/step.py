@@ -37,6 +37,20 @@ def _quiet():
             p.SetTraceLevel(level)
 
 
+def _name_products(model) -> None:
+    """Name the PRODUCT entities after their order in the file (OCC's
+    default names count the writes made in the process, so a second write
+    of the same shape would differ)."""
+    from OCP.TCollection import TCollection_HAsciiString
+
+    products = [model.Value(i) for i in range(1, model.NbEntities() + 1)]
+    products = [e for e in products if type(e).__name__ == "StepBasic_Product"]
+    for k, product in enumerate(products, 1):
+        name = TCollection_HAsciiString("medial_cad" if len(products) == 1 else f"medial_cad {k}")
+        product.SetName(name)
+        product.SetId(name)
+
+
 def shape_faces(shape) -> list:
     """The faces of a shape, in ``TopExp::MapShapes`` order (face i is ``[i - 1]``)."""
     from OCP.TopAbs import TopAbs_FACE
@@ -80,6 +94,25 @@ def _check_step_text(path: str) -> None:
         raise ReadError(f"{path} is truncated (no END-ISO-10303-21 line)")
 
 
+#: largest coordinate read_step accepts (OCC's Precision::Infinite is 2e100)
+MAX_COORDINATE = 1e100
+
+
+def _check_points(model, path: str) -> None:
+    """ReadError for a point with a NaN, infinite or huge coordinate (OCC's
+    transfer would hang on a NaN, or fail without saying why)."""
+    import math
+
+    for i in range(1, model.NbEntities() + 1):
+        entity = model.Value(i)
+        if type(entity).__name__ != "StepGeom_CartesianPoint":
+            continue
+        xyz = [entity.CoordinatesValue(k) for k in range(1, entity.NbCoordinates() + 1)]
+        if not all(math.isfinite(v) and abs(v) <= MAX_COORDINATE for v in xyz):
+            raise ReadError(f"{path}: entity {i} (a CARTESIAN_POINT) has coordinates {xyz}: "
+                            f"not finite or beyond ±{MAX_COORDINATE:g}")
+
+
 def read_step(path, with_names: bool = False):
     """Read a STEP file.
 
@@ -99,6 +132,7 @@ def read_step(path, with_names: bool = False):
         status = reader.ReadFile(path)
         if status != IFSelect_RetDone:
             raise ReadError(f"{path} is not a readable STEP file ({status.name})")
+        _check_points(reader.StepModel(), path)
         if reader.TransferRoots() == 0 or reader.OneShape().IsNull():
             raise ReadError(f"{path} holds no shape OCC can read")
     shape = reader.OneShape()
@@ -141,6 +175,7 @@ def write_step(shape, path, names=(), timestamp: str | None = None) -> None:
             entity = STEPConstruct.FindEntity_s(finder, face, TopLoc_Location())
             if entity is not None:
                 entity.SetName(TCollection_HAsciiString(name))
+        _name_products(writer.Model())
         if timestamp is not None:
             APIHeaderSection_MakeHeader(writer.Model()).SetTimeStamp(TCollection_HAsciiString(str(timestamp)))
         try:

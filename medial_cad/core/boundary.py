@@ -40,7 +40,10 @@ from .frame import Frame
 from .patterns import corner_pattern
 from .sampling import initial_params, refine_to_features
 
-__all__ = ["Boundary", "Corners", "Frame"]
+__all__ = ["Boundary", "Corners", "Frame", "MAX_COORDINATE"]
+
+#: largest coordinate accepted (squares and products of coordinates must stay finite)
+MAX_COORDINATE = 1e100
 
 
 @dataclasses.dataclass(frozen=True)
@@ -181,6 +184,9 @@ class Boundary:
         ends = np.array([[c.start, c.end] for c in flat])
         if not np.all(np.isfinite(ends)):
             raise InvalidFaceError("a boundary curve has NaN or infinite coordinates")
+        if np.max(np.abs(ends)) > MAX_COORDINATE:
+            raise InvalidFaceError(f"a coordinate is beyond ±{MAX_COORDINATE:g}: the face's areas and "
+                                   "circumcentres would overflow; scale the face to sensible units")
         lo, hi = ends.reshape(-1, 2).min(axis=0), ends.reshape(-1, 2).max(axis=0)
         preview = [np.concatenate([c.evaluate(np.linspace(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
         allp = np.concatenate(preview)

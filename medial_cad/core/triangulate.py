@@ -61,14 +61,17 @@ def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: Triang
     # breaks the ties (the triangles are then Delaunay for points within
     # 1e-9 of ours, and the geometry is computed on the exact points), and
     # four far-away points keep every sample off the convex hull, so no
-    # sliver of collinear samples can be a Delaunay triangle.
+    # sliver of collinear samples can be a Delaunay triangle. Qhull works
+    # on the points moved to the origin and scaled to unit size (Delaunay
+    # triangles do not change; Qhull's precision tests and its lifting to
+    # x² + y² then do not depend on where the face is, nor on its scale).
     jittered = _jittered(points)
     lo, hi = points.min(axis=0), points.max(axis=0)
     size = float(np.max(hi - lo)) or 1.0
     mid = 0.5 * (lo + hi)
     far = mid + 10.0 * size * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
     try:
-        tri = Delaunay(np.concatenate([jittered, far]), qhull_options="Qbb Qc Qz")
+        tri = Delaunay((np.concatenate([jittered, far]) - mid) / size, qhull_options="Qbb Qc Qz")
     except Exception as exc:  # Qhull errors (degenerate input)
         raise MedialAxisError(f"Delaunay triangulation failed: {exc}") from exc
     simplices = np.asarray(tri.simplices, dtype=np.int64)

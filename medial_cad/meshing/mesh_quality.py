@@ -106,6 +106,21 @@ def _corner_angles(points, quads) -> np.ndarray:
     return np.degrees(np.arctan2(cross, dot))
 
 
+def _curve_distance(boundary, points, near: int = 4) -> np.ndarray:
+    """(k,) distance from each point to the exact boundary curves, searched
+    from the ``near`` closest boundary samples."""
+    from scipy.spatial import cKDTree
+
+    k = min(near, len(boundary.points))
+    _, samples = cKDTree(boundary.points).query(points, k=k)
+    samples = np.asarray(samples).reshape(len(points), k)
+    best = np.full(len(points), np.inf)
+    for j in range(k):
+        foot, _, _ = boundary.closest(points, samples[:, j])
+        best = np.minimum(best, np.linalg.norm(foot - points, axis=1))
+    return best
+
+
 def quality(mesh, boundary) -> MeshQuality:
     """Measure ``mesh`` (anything with ``points`` (n, 2) and ``quads`` (q, 4))
     on the face ``boundary`` (a :class:`~medial_cad.Boundary`).
@@ -147,7 +162,12 @@ def quality(mesh, boundary) -> MeshQuality:
         mid = 0.5 * (points[border[:, 0]] + points[border[:, 1]])
         length = np.linalg.norm(points[border[:, 0]] - points[border[:, 1]], axis=1)
         dist = shapely.distance(boundary.polygon.boundary, shapely.points(mid))
-        open_edges = int(np.sum(dist > 0.25 * length + 1e-9 * boundary.diagonal))
+        limit = 0.25 * length + 1e-9 * boundary.diagonal
+        far = np.nonzero(dist > limit)[0]
+        if len(far) and hasattr(boundary, "closest"):
+            # the samples' chords cut off curved boundary: measure those on the exact curves
+            dist[far] = _curve_distance(boundary, mid[far])
+        open_edges = int(np.sum(dist > limit))
     angles = _corner_angles(points, quads)
     return MeshQuality(
         quads=len(quads), points=int(np.sum(valence > 0)), irregular=irregular, valence_histogram=hist,
