@@ -16,15 +16,13 @@ with analysis positions, singularities with crosses, blocks with template
 lines dotted, and the quad mesh; then prints the numbers.
 """
 
-import pathlib
 import sys
 
 import build123d as bd
 
-import medial_cad
 from medial_cad.cad.build import as_occ_face
 from medial_cad.core import shapes
-from medial_cad.viz.figures import plot_stages
+from medial_cad.viz.figures import figure_cases
 
 
 def faces() -> dict:
@@ -39,15 +37,10 @@ def faces() -> dict:
 
 
 def main(out_dir="rectangles") -> dict:
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     found = {}
-    for name, face in faces().items():
-        result = medial_cad.partition(face)          # stages 1-3: boundary, medial axis, singularities
-        mesh = result.mesh()                          # stages 4-6: blocks, templates, quads
-        quality = medial_cad.quality(mesh, result.boundary)
-        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title=f"Fig. 4: {name}")
-        found[name] = {"partition": result, "mesh": mesh, "quality": quality}
+    for name, case in figure_cases(faces(), out_dir, "Fig. 4: {name}"):
+        found[name] = case
+        result, quality = case["partition"], case["quality"]
         print(f"{name:20s} k = {sorted(result.singularities.types.tolist())}, "
               f"blocks {sorted(b.sides for b in result.blocks)}-sided, {quality.quads} quads, "
               f"{len(quality.irregular)} irregular, min scaled Jacobian {quality.min_scaled_jacobian:.3f}")

@@ -12,13 +12,11 @@ along its cross arm instead gives the preferred decomposition of Fig. 3
 Writes ``OUT_DIR/indents.png`` and ``.svg`` and prints the numbers.
 """
 
-import pathlib
 import sys
 
 import build123d as bd
 
-import medial_cad
-from medial_cad.viz.figures import plot_stages
+from medial_cad.viz.figures import figure_cases
 
 
 def faces() -> dict:
@@ -32,15 +30,10 @@ def faces() -> dict:
 
 
 def main(out_dir="indents") -> dict:
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     found = {}
-    for name, face in faces().items():
-        result = medial_cad.partition(face)
-        mesh = result.mesh()
-        quality = medial_cad.quality(mesh, result.boundary)
-        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title="Fig. 3: indents")
-        found[name] = {"partition": result, "mesh": mesh, "quality": quality}
+    for name, case in figure_cases(faces(), out_dir, "Fig. 3: indents"):
+        found[name] = case
+        result, quality = case["partition"], case["quality"]
         corners = result.boundary.corners
         print(f"{name}: n_c at the corners {corners.n_c.tolist()}, k = {result.singularities.types.tolist()}, "
               f"{len(result.blocks)} blocks {sorted(b.sides for b in result.blocks)}-sided, "

@@ -22,10 +22,9 @@ import sys
 
 import build123d as bd
 
-import medial_cad
 from medial_cad.cad.build import as_occ_face
 from medial_cad.core import shapes
-from medial_cad.viz.figures import plot_stages
+from medial_cad.viz.figures import figure_cases, plot_stages
 
 ELEMENTS = (-15.0, 185.0, -45.0, 35.0)  # x0, x1, y0, y1: the window round both elements
 
@@ -35,18 +34,14 @@ def faces() -> dict:
 
 
 def main(out_dir="aerofoil") -> dict:
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     found = {}
-    for name, face in faces().items():
-        result = medial_cad.partition(face)
-        mesh = result.mesh()
-        quality = medial_cad.quality(mesh, result.boundary)
-        title = "Figs. 2, 10, 11: two-element aerofoil"
-        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title=title)
+    title = "Figs. 2, 10, 11: two-element aerofoil"
+    for name, case in figure_cases(faces(), out_dir, title):
+        found[name] = case
+        result, mesh, quality = case["partition"], case["mesh"], case["quality"]
+        out = pathlib.Path(out_dir)
         plot_stages(result, mesh, [out / f"{name}_slot.png", out / f"{name}_slot.svg"], title=title + " (elements)",
                     window=ELEMENTS)
-        found[name] = {"partition": result, "mesh": mesh, "quality": quality}
         corners = result.boundary.corners
         print(f"{name}: trailing edges n_c = {corners.n_c[corners.n_c == 4].tolist()}, "
               f"k = {result.singularities.types.tolist()}, blocks {sorted(b.sides for b in result.blocks)}-sided")

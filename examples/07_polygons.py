@@ -14,13 +14,11 @@ The faces are drawn in build123d. Writes ``OUT_DIR/<face>.png`` and
 ``.svg`` and prints the singularities and the valences the mesh realises.
 """
 
-import pathlib
 import sys
 
 import build123d as bd
 
-import medial_cad
-from medial_cad.viz.figures import plot_stages
+from medial_cad.viz.figures import figure_cases
 
 
 def faces() -> dict:
@@ -34,15 +32,10 @@ def faces() -> dict:
 
 
 def main(out_dir="polygons") -> dict:
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     found = {}
-    for name, face in faces().items():
-        result = medial_cad.partition(face)
-        mesh = result.mesh()
-        quality = medial_cad.quality(mesh, result.boundary)
-        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title=f"Fig. 8: {name}")
-        found[name] = {"partition": result, "mesh": mesh, "quality": quality}
+    for name, case in figure_cases(faces(), out_dir, "Fig. 8: {name}"):
+        found[name] = case
+        result, quality = case["partition"], case["quality"]
         print(f"{name:15s} k = {result.singularities.types.tolist()}, blocks "
               f"{sorted(b.sides for b in result.blocks)}-sided, interior valences {quality.valence_histogram}")
     return found

@@ -15,13 +15,11 @@ singularities instead.
 Writes ``OUT_DIR/<face>.png`` and ``.svg`` and prints the numbers.
 """
 
-import pathlib
 import sys
 
 import build123d as bd
 
-import medial_cad
-from medial_cad.viz.figures import plot_stages
+from medial_cad.viz.figures import figure_cases
 
 
 def faces() -> dict:
@@ -33,15 +31,10 @@ def faces() -> dict:
 
 
 def main(out_dir="semicircular_end") -> dict:
-    out = pathlib.Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     found = {}
-    for name, face in faces().items():
-        result = medial_cad.partition(face)
-        mesh = result.mesh()
-        quality = medial_cad.quality(mesh, result.boundary)
-        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title=f"Fig. 9: {name}")
-        found[name] = {"partition": result, "mesh": mesh, "quality": quality}
+    for name, case in figure_cases(faces(), out_dir, "Fig. 9: {name}"):
+        found[name] = case
+        result, quality = case["partition"], case["quality"]
         kinds = sorted(v.kind.name.lower() for v in result.medial_axis.vertices)
         print(f"{name:8s} medial vertices {kinds}, k = {result.singularities.types.tolist()}, "
               f"interior valences {quality.valence_histogram}, min scaled Jacobian {quality.min_scaled_jacobian:.3f}")

@@ -118,3 +118,22 @@ def save_all(fig, paths) -> None:
             save(fig, path, close=False)
     finally:
         plt.close(fig)
+
+
+def figure_cases(faces: dict, out_dir, title: str = "{name}"):
+    """For each ``name: face``: partition, mesh and measure it, draw its four
+    stages to ``out_dir/name.png`` and ``.svg`` (``title`` formatted with
+    the name), and yield ``name, {"partition", "mesh", "quality"}``."""
+    import pathlib
+
+    import medial_cad
+
+    out = pathlib.Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, face in faces.items():
+        result = medial_cad.partition(face)          # stages 1-4: boundary, medial axis, singularities, blocks
+        mesh = result.mesh()                          # stages 5-6: templates, quads
+        quality = medial_cad.quality(mesh, result.boundary)
+        plot_stages(result, mesh, [out / f"{name}.png", out / f"{name}.svg"], title=title.format(name=name))
+        yield name, {"partition": result, "mesh": mesh, "quality": quality}
+
