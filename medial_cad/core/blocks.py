@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 
 import numpy as np
 
@@ -260,6 +261,20 @@ def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))
 
 
+_GREEN: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _green(curve, t0: float, t1: float) -> float:
+    """``curve.green(t0, t1)``, remembered: the decomposition's trial cuts
+    ask for the same pieces again and again (a NURBS integral runs over all
+    its knot spans)."""
+    memo = _GREEN.setdefault(curve, {})
+    key = (float(t0), float(t1))
+    if key not in memo:
+        memo[key] = curve.green(t0, t1)
+    return memo[key]
+
+
 def _cycle_area(pieces) -> float:
     total = 0.0
     for pc in pieces:
@@ -286,13 +301,13 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
     loops = []
     for cycle in cycles:
         pieces = tuple(graph.half[h][4] for h in cycle)
-        area = _cycle_area(pieces) + sum(b.curves[c].green(t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
+        area = _cycle_area(pieces) + sum(_green(b.curves[c], t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
         loops.append((cycle, pieces, area))
     for lp in graph.free_loops:  # a loop no split touches: one cycle of its own
         members = np.nonzero(b.curve_loop == lp)[0]
         pieces = tuple(Piece(_sample(b, c, b.curve_t0[c], b.curve_t1[c]),
                              ((int(c), float(b.curve_t0[c]), float(b.curve_t1[c])),)) for c in members)
-        loops.append((None, pieces, sum(b.curves[c].green(b.curve_t0[c], b.curve_t1[c]) for c in members)))
+        loops.append((None, pieces, sum(_green(b.curves[c], b.curve_t0[c], b.curve_t1[c]) for c in members)))
     outer = [x for x in loops if x[2] > 0]
     inner = [x for x in loops if x[2] <= 0]
     polys = [shapely.Polygon(np.concatenate([pc.points for pc in x[1]])) for x in outer]

@@ -187,14 +187,8 @@ def _on_ray(b, v, d, hint, t_lo, t_hi):
     g_hi, _ = gap(hi)
     if np.sign(g_lo) == np.sign(g_hi):
         return None, None, None, None
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        g_mid, _ = gap(mid)
-        if np.sign(g_mid) == np.sign(g_lo):
-            lo, g_lo = mid, g_mid
-        else:
-            hi = mid
-    t = 0.5 * (lo + hi)
+    # the gap is continuous in t: regula falsi, not 80 bisections
+    t = _root(lambda x: float(gap(x)[0]), lo, hi, float(g_lo), float(g_hi), 1e-13 * max(hi, 1e-300))
     _, (dist, foot, curve, param) = gap(t)
     return v + t * d, foot, curve, param
 
