@@ -178,7 +178,8 @@ def _rank(kind, deviation, balance, stretch=0.0):
     return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
 
 
-def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True):
+def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
+                      with_pairs=True):
     import shapely
 
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
@@ -229,7 +230,9 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             if not blk.polygon.contains(shapely.Point(*q)):
                 continue
             sp, theta = sample_cut(e, i, "singularity")
-            if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
+            if not with_pairs:
+                pass
+            elif theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
                 out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
             else:
                 out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
@@ -328,14 +331,16 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         _, blk, members, key = target
         # passes: nearly straight pairs of medial radii alone (cheap, and best
         # when they balance), then every candidate, then every candidate loosely
+        pairs_only = []
         for loose, with_rays in ((False, False), (False, True), (True, True)):
-            candidates = []
+            candidates = list(pairs_only) if with_rays and not loose else []
             for pair in _neighbour_pairs(sing, members):
                 intervals, inner = paths.between(sing, *pair)
                 candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
-                                                with_rays)
+                                                with_rays, with_pairs=loose or not with_rays)
             candidates.sort(key=lambda c: c[0])
-            if not with_rays:
+            if not with_rays:  # the second pass adds the rays to these
+                pairs_only = candidates
                 candidates = [c for c in candidates if c[0][0] == 0 and c[0][1] <= 0.05]
             after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved)
             if after is not None:
