@@ -9,20 +9,23 @@ cut (a kink counted as a corner or not) always agrees with the flux balance
 that placed the singularities.
 
 Step 2, for a block holding several clusters (singularities closer than the
-merge threshold count as one): candidates lie on the medial path between
-two of its clusters — pairs of medial radii at points of that path, and
-straight rays from a touching point through a path point (or a junction on
-it) to a boundary or split they meet within 20° of perpendicular. Ranked as
-the paper's §4.2 says: logically straight cuts (θ_m >= 3π/4, or a
-perpendicular straight ray) by their deviation from straight, then n_c = 1
-type pairs by |θ_m − π/2|; ties go to the cut nearest the middle between
-the two clusters.
+merge threshold count as one), each cluster paired with its two nearest:
+candidates lie on the medial path between the two — pairs of medial radii
+at points of that path, and straight rays from a touching point through a
+path point (or a junction on it) to a boundary or split they meet within
+20° of perpendicular. Ranked as the paper's §4.2 says: logically straight
+cuts (θ_m >= 3π/4, or a perpendicular straight ray) by their deviation
+from straight, then n_c = 1 type pairs by |θ_m − π/2|, a quarter weight on
+imbalance between the clusters and on length beyond the local inscribed
+diameter. A cut must separate its two clusters. Passes: nearly straight
+pairs alone, then with the rays, then everything with looser distances.
 
 Step 4, for a block with a logically concave corner (n = 3) at a split node:
-a straight projection along one of the corner's two cross arms to a
-logically perpendicular side. The node then joins three blocks with one
-quad each: a valence-3 vertex, which realises the block's nearest k = −1
-singularity (recorded as resolved).
+a straight projection to a side or split it meets within 35° of
+perpendicular — along one of the corner's two cross arms (the node stays
+regular), or along its bisector when the block holds an unresolved k = −1:
+the node then joins three blocks with one quad each, a valence-3 vertex
+that realises the nearest such singularity (recorded as resolved).
 """
 
 from __future__ import annotations
