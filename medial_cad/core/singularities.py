@@ -281,7 +281,8 @@ def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngl
     wrapped to [−π/4, π/4); unwrapped, that difference D varies continuously
     along the edge, and ρ jumps where D crosses π/4 + jπ/2. The crossing is a
     root of a continuous function (regula falsi, a few Newton projections
-    onto the axis); bisection on ρ itself is the fallback."""
+    onto the axis); where D crosses no such value inside the sliver, its
+    middle."""
     b = axis.boundary
     p0, p1 = e.points[i], e.points[i + 1]
     hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
@@ -295,7 +296,10 @@ def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngl
         return _medial_point(b, cross, (1 - x) * p0 + x * p1, hint_l, hint_r, raw=True)
 
     (q0, d0), (_, d1) = raw(0.0), raw(1.0)
-    if d0 is not None and d1 is not None:
+    # at a flare's end both radii run into the corner and D there is the
+    # corner's own cross, on no branch of D along the edge: no crossing
+    collapsed = any(np.linalg.norm(e.left.points[j] - e.right.points[j]) <= 1e-9 * b.diagonal for j in (i, i + 1))
+    if d0 is not None and d1 is not None and not collapsed:
         j = np.floor((max(d0, d1) - QUARTER / 2) / QUARTER)
         target = QUARTER / 2 + j * QUARTER
         if min(d0, d1) <= target <= max(d0, d1) and abs(d1 - d0) < QUARTER:
@@ -317,19 +321,11 @@ def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngl
                     side = 1
                 if hi - lo < tol or abs(f) < 1e-14:
                     return point
-    lo, hi = 0.0, 1.0
-    point = 0.5 * (p0 + p1)
-    for _ in range(48):
-        mid = 0.5 * (lo + hi)
-        point, rho_mid = _medial_point(b, cross, (1 - mid) * p0 + mid * p1, hint_l, hint_r)
-        if rho_mid is None:
-            break
-        if abs(rho_mid - rho[i]) < abs(rho_mid - rho[i + 1]):
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo < tol:
-            break
+    # no crossing inside the sliver (its flux comes from the boundary turning,
+    # as in a flare's last sliver where both radii run into the corner): the
+    # switch has no one place, so take the sliver's middle on the exact axis —
+    # the same whichever way the loop is numbered
+    point, _ = _medial_point(b, cross, 0.5 * (p0 + p1), hint_l, hint_r)
     return point
 
 

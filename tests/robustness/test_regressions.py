@@ -78,8 +78,9 @@ POLYGON_28 = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="core/singularities.py: a flow switch point depends on where the loop starts")
 def test_switch_points_do_not_depend_on_the_loop_start():
+    """(Fixed: in a flare's last sliver D is constant up to the corner, where
+    it takes the corner's own value; the switch is now the sliver's middle.)"""
     face = Shape("polygon_28", _polygon(POLYGON_28))
     moved = restarted(face, [1], [False])
     assert same_singularities(partition(face, options=STRICT), partition(moved, options=STRICT), tol=1e-3) == ""
