@@ -170,7 +170,7 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         k = -turn / QUARTER
         total += float(np.sum(k))
         for i in np.nonzero(np.abs(k) > 0.5)[0]:
-            pos.append(_switch_point(axis, e, i, rho, cross))
+            pos.append(_switch_point(axis, e, i, cross))
             typ.append(int(round(k[i])))
             host.append(Host.EDGE)
             hidx.append(ei)
@@ -274,7 +274,7 @@ def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
     return total
 
 
-def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, rho, cross: CrossAngles) -> np.ndarray:
+def _switch_point(axis: MedialAxis, e: MedialEdge, i: int, cross: CrossAngles) -> np.ndarray:
     """Where ρ jumps between edge points i and i + 1, on the exact axis.
 
     ρ is the difference of the cross angles at the two touching points
