@@ -126,16 +126,21 @@ def run_one(index: int, step_every: int) -> dict:
     import contextlib
     import io
 
-    from tests.robustness.invariants import InvariantViolation, run_face
+    from medial_cad import MedialCadError
     from tests.robustness import strategies as S
+    from tests.robustness.invariants import InvariantViolation, Outcome, message_kind, run_face
 
     t = time.perf_counter()
     record = {"index": index}
     try:
         family, shape, scale, kind, src, frame = make_face(index)
         record.update(family=family, scale=scale, input=kind)
-        face = S.as_input(shape, kind, frame).face
-        outcome = run_face(face)
+        try:
+            face = S.as_input(shape, kind, frame).face
+        except MedialCadError as exc:  # OCC's face builder refused the loops
+            outcome = Outcome(type(exc).__name__, "OCC face builder: " + message_kind(exc))
+        else:
+            outcome = run_face(face)
         record.update(category="valid" if outcome.kind == "valid" else "refused", label=outcome.label)
         problems = []
         if outcome.result is not None:

@@ -93,6 +93,7 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
                 max_rounds: int = 30) -> Triangulation:
     """Triangulate the samples so every boundary segment is an edge; keep the inside."""
     backend = TriangulationBackend(backend)
+    first = len(boundary.points)
     for _ in range(max_rounds):
         n = len(boundary.points)
         seg_a = np.arange(n)
@@ -117,6 +118,14 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         missing = ~present
         if not missing.any():
             break
+        # a segment the triangulation keeps missing although it is split
+        # further lies (nearly) on another part of the boundary: a sliver
+        # thinner than the samples' precision. Splitting it again would only
+        # multiply the samples (each round doubles them there)
+        if len(boundary.points) > 8 * first:
+            raise MedialAxisError(
+                "could not recover every boundary segment in the triangulation: parts of the "
+                "boundary are closer than its samples can resolve (a zero-width sliver or spike?)")
         boundary = boundary.refined(np.nonzero(missing)[0])
     else:
         raise MedialAxisError("could not recover every boundary segment in the triangulation; "

@@ -44,7 +44,11 @@ class DrawSource:
         return self._draw(st.integers(lo, hi))
 
     def real(self, lo: float, hi: float) -> float:
-        return self._draw(st.floats(lo, hi, allow_nan=False, allow_infinity=False))
+        # a grid of 2^20 steps: shrinks towards ``lo``, and leaves out the
+        # subnormal and bound-hugging floats st.floats favours, whose faces
+        # are the hostile-input tests' business, not every family's
+        step = self._draw(st.integers(0, 1 << 20))
+        return lo + (hi - lo) * step / (1 << 20)
 
     def chance(self, p: float) -> bool:
         return self.real(0.0, 1.0) < p

@@ -1,7 +1,7 @@
 """Failures the robustness runs found (issue 8), each kept as a test with
-the face inline. Those marked ``xfail(strict=True)`` are open in stage 3
-(``core/singularities.py``): they start passing when it is fixed, and then
-the mark must go."""
+the face inline. Those marked ``xfail(strict=True)`` are open in stages 3–4
+(``core/singularities.py``, ``core/decompose.py``): they start passing when
+fixed, and then the mark must go."""
 
 import math
 
@@ -63,9 +63,9 @@ def test_extreme_scales_triangulate(scale):
     assert len(outcome.result.singularities) == 0
 
 
-# long run face 28: the same polygon started one edge later; the samples and
-# the medial vertices are identical, but the k = -1 switch point on the flare
-# edge near (18496, 16493) moves by 41 (0.3 % of the diagonal)
+# long run face 28: the same polygon started one edge later moved the k = -1
+# flow switch on the flare edge near (18496, 16493) by 41 (0.3 % of the
+# diagonal) while Qhull saw raw coordinates; it stays put since they are normalised
 POLYGON_28 = [
     (21063.153457559314, 15627.51084827814), (18496.2132815646, 16493.249649634097),
     (20707.05808265126, 16565.378140523546), (22518.50991438201, 16207.089579281164),
@@ -87,7 +87,85 @@ def test_switch_points_do_not_depend_on_the_loop_start():
 
 
 def test_reproducer_is_a_valid_face():
-    # the xfail face above is a fine input: simple, and stage 3 accepts it
+    # the face above is a fine input: simple, and stage 3 accepts it
     result = partition(Shape("face", _polygon(POLYGON_28)), options=STRICT)
     assert result.singularities.index_sum == result.expected_index_sum
     assert math.isfinite(result.boundary.area) and result.boundary.area > 0
+
+
+# hypothesis (st.floats at its favourite extremes): a spike 2.2e-16 wide up
+# the y axis. Qhull kept missing its segments, each round doubled the samples
+# there: 4 385 -> 1.5 million samples in 14 rounds (minutes, gigabytes)
+SPIKE = [
+    (0.0, 0.62989827), (3.01970129e-62, 0.947715652), (2.22044605e-16, 0.781885197),
+    (0.32084474, 0.78751474), (0.56960379, 0.97379617), (0.95475683, 1.0), (0.50403549, 0.60861766),
+    (0.38877495, 0.48653319), (0.33757605, 0.44400343), (0.63104968, 0.33813937),
+    (0.78741668, 0.10385164), (0.67117236, 0.01507234), (0.637667857, 5.41873801e-28), (0.5, 0.1036),
+    (0.274991626, 2.22507386e-308), (0.18404189, 0.0484065), (0.23236988, 0.27542357),
+    (1e-300, 0.352887403), (1.72864676e-60, 0.55301252),
+]
+
+
+def test_zero_width_spike_is_refused_quickly():
+    import time
+
+    from medial_cad import MedialAxisError
+
+    t = time.perf_counter()
+    with pytest.raises(MedialAxisError, match="closer than its samples can resolve"):
+        partition(Shape("spike", _polygon(SPIKE)), options=STRICT)
+    assert time.perf_counter() - t < 30
+
+
+# long run face 3799 (thin_slivers): a 1 x 0.0048 parallelogram with 19 degree
+# ends; both k = -1 flow switches land 8.9e-4 outside the face
+SLIVER_3799 = [(0.4439840179703043, 1.891715857883193), (1.4439840179703043, 1.891715857883193),
+               (1.4579110921477865, 1.8965094945045515), (0.4579110921477864, 1.8965094945045515)]
+
+
+@pytest.mark.xfail(strict=True, reason="core/singularities.py: flow switch points of a thin sliver lie outside it")
+def test_sliver_singularities_lie_inside_the_face():
+    result = partition(Shape("sliver_3799", _polygon(SLIVER_3799)), options=STRICT)
+    inside = shapely.contains_xy(result.boundary.polygon.buffer(1e-9), *result.singularities.positions.T)
+    assert inside.all()
+
+
+# long run face 9450 (polygon_with_holes, as an OCC face in a tilted plane):
+# a rectangle with two circular holes and a pentagon hole near its right side
+def _plate_9450():
+    outer = _polygon([(1.1929474536699107, -0.9262101547186701), (2.1929474536699107, -0.9262101547186701),
+                      (2.1929474536699107, -0.1673074598648997), (1.1929474536699107, -0.1673074598648997)])
+    holes = ((Arc([1.3446842420413163, -0.5277797487192901], 0.04537542515043052, 1.6458874758772084,
+                  -6.283185307179586),),
+             (Arc([1.7796677852773044, -0.3986559277671059], 0.05402257882511792, 5.508911822569402,
+                  -6.283185307179586),),
+             _polygon([(2.1333832215874216, -0.6301511607395716), (2.1483910199091807, -0.7014162138863074),
+                       (2.0852515914594325, -0.7377115908028349), (2.0312214803254873, -0.6888783142250015),
+                       (2.060968463678523, -0.6224023126013487)]))
+    return Shape("plate_9450", outer, holes)
+
+
+@pytest.mark.cad
+@pytest.mark.xfail(strict=True, raises=IndexError,
+                   reason="core/decompose.py:_hole_cuts indexes blk.holes[0][0].intervals[0] of an empty piece")
+def test_three_holes_tilted_decompose_or_refuse():
+    pytest.importorskip("OCP")
+    from medial_cad import Frame
+
+    frame = Frame((43.97518036169586, 83.46702003933194, -44.899846071792425),
+                  (0.6728335571107812, -0.3933467064247746, 0.6265567595760462),
+                  (-0.2151867007253368, 0.7062555848015452, 0.6744610683853974))
+    from tests.robustness.strategies import as_input
+
+    run_face(as_input(_plate_9450(), "occ", frame).face, mesh=False)
+
+
+# hypothesis, shrunk (polygon_with_holes at 40 examples): a thin wedge with
+# micro-edges at the origin; a singularity lands outside the face
+WEDGE = [(2.86102295e-06, 9.53679085e-01), (4.34875488e-04, 9.72268105e-01), (2.93598175e-01, 9.53674316e-07),
+         (2.86102295e-06, 9.53674316e-07), (9.53674316e-07, 0.0), (0.0, 0.0), (1.90734863e-06, 4.76837158e-06)]
+
+
+@pytest.mark.xfail(strict=True, reason="core/singularities.py: a singularity of a thin wedge lies outside it")
+def test_wedge_singularities_lie_inside_the_face():
+    run_face(Shape("wedge", _polygon(WEDGE)), mesh=False)
