@@ -156,7 +156,12 @@ def _hole_cuts(sing, splits):
         if not holed:
             return
         blk = holed[0]
-        hole_loop = int(b.curve_loop[blk.holes[0][0].intervals[0][0]])
+        # the hole's loop, from a piece of it on the face's boundary (a hole
+        # cycle can also hold pieces of splits, which have no curve)
+        curves = [pc.intervals[0][0] for hole in blk.holes for pc in hole if pc.intervals]
+        if not curves:
+            raise DecompositionError("a block's hole has no piece of the face's boundary")
+        hole_loop = int(b.curve_loop[curves[0]])
         best = None
         for e in axis.edges:
             ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]

@@ -146,9 +146,9 @@ def _plate_9450():
 
 
 @pytest.mark.cad
-@pytest.mark.xfail(strict=True, raises=IndexError,
-                   reason="core/decompose.py:_hole_cuts indexes blk.holes[0][0].intervals[0] of an empty piece")
 def test_three_holes_tilted_decompose_or_refuse():
+    """(Fixed: _hole_cuts took a hole's loop from its first piece, which can
+    be a split's and has no curve: IndexError.)"""
     pytest.importorskip("OCP")
     from medial_cad import Frame
 
