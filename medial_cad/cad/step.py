@@ -12,10 +12,10 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import os
-import tempfile
 import time
 
 from ..errors import InvalidFaceError, ReadError, WriteError
+from ..files import atomic_path
 from .occ import _ocp
 
 __all__ = ["read_step", "write_step", "shape_faces", "is_planar", "partition_shape", "ShapePartition"]
@@ -165,7 +165,6 @@ def write_step(shape, path, names=(), timestamp: str | None = None) -> None:
     from OCP.TopLoc import TopLoc_Location
 
     path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
     writer = STEPControl_Writer()
     with _quiet():
         if writer.Transfer(getattr(shape, "wrapped", shape), STEPControl_AsIs) != IFSelect_RetDone:
@@ -178,23 +177,9 @@ def write_step(shape, path, names=(), timestamp: str | None = None) -> None:
         _name_products(writer.Model())
         if timestamp is not None:
             APIHeaderSection_MakeHeader(writer.Model()).SetTimeStamp(TCollection_HAsciiString(str(timestamp)))
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=".medial_cad-", suffix=".step", dir=folder)
-        except OSError as exc:
-            raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from None
-        os.close(fd)
-        try:
+        with atomic_path(path, "STEP file") as tmp:
             if writer.Write(tmp) != IFSelect_RetDone:
                 raise WriteError(f"OCC could not write {path}")
-            mask = os.umask(0)
-            os.umask(mask)
-            os.chmod(tmp, 0o666 & ~mask)  # mkstemp's 0600 would outlive the rename
-            os.replace(tmp, path)
-        except OSError as exc:
-            raise WriteError(f"cannot write {path}: {exc.strerror or exc}") from None
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
