@@ -10,7 +10,10 @@ import numpy as np
 
 from .geometry import Curve
 
-__all__ = ["initial_params", "feature_targets", "refine_to_features"]
+__all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
+
+#: the local feature size looks at this many nearest samples (the sample itself included)
+NEIGHBOURS = 16
 
 
 def initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
@@ -27,25 +30,22 @@ def initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
     return np.interp(np.linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)
 
 
-def feature_targets(boundary) -> np.ndarray:
-    """Largest allowed spacing at each sample from the local feature size (rule 3)."""
-    from scipy.spatial import cKDTree
-
-    n = len(boundary.points)
-    k = min(n, 16)
-    dist, idx = cKDTree(boundary.points).query(boundary.points, k=k)
-    i = np.broadcast_to(np.arange(n)[:, None], idx.shape)
-    loop_i = boundary.loop[i]
-    same_loop = loop_i == boundary.loop[idx]
-    along = np.abs(boundary.arclength[i] - boundary.arclength[idx])
-    loop_len = boundary.loop_lengths[loop_i]
+def _far(boundary, a, b, dist, counts) -> np.ndarray:
+    """Whether sample ``b`` is *across* the face from sample ``a`` (flat
+    arrays of pairs at distance ``dist``): on another loop, or more than
+    twice as far along the loop as across, and not just round one convex
+    corner (that is the corner's flare)."""
+    loop_a = boundary.loop[a]
+    same_loop = loop_a == boundary.loop[b]
+    along = np.abs(boundary.arclength[a] - boundary.arclength[b])
+    loop_len = boundary.loop_lengths[loop_a]
     along = np.minimum(along, loop_len - along)
     far = ((~same_loop) | (along > 2.0 * dist)) & (dist > 0)
     # among same-loop candidates, drop pairs whose shorter boundary path
     # rounds just one convex corner: that is the corner's flare
-    rows, cols = np.nonzero(far & same_loop)
-    a, b = i[rows, cols], idx[rows, cols]
-    cum_all, cum_cvx = boundary.corner_counts()
+    sel = np.nonzero(far & same_loop)[0]
+    a, b = a[sel], b[sel]
+    cum_all, cum_cvx = counts
     lp = boundary.loop[a]
     base = boundary.loop_offsets[lp]
     off = base + lp
@@ -59,19 +59,104 @@ def feature_targets(boundary) -> np.ndarray:
     path_all = np.where(forward, inner_all, cum_all[off + size] - inner_all + ends_all)
     path_cvx = np.where(forward, inner_cvx, cum_cvx[off + size] - inner_cvx + ends_cvx)
     flare = (path_all == 1) & (path_cvx == 1)
-    far[rows[flare], cols[flare]] = False
-    thick = np.where(far, dist, np.inf).min(axis=1)
+    far[sel[flare]] = False
+    return far
+
+
+def _nearest_thickness(boundary, tree, rows, counts) -> np.ndarray:
+    """Thickness at samples ``rows``: the distance to the nearest sample
+    across the face among their NEIGHBOURS nearest (inf if none)."""
+    n = len(boundary.points)
+    k = min(n, NEIGHBOURS)
+    dist, idx = tree.query(boundary.points[rows], k=k)
+    dist, idx = dist.reshape(len(rows), k), idx.reshape(len(rows), k)
+    a = np.repeat(rows, k)
+    far = _far(boundary, a, idx.ravel(), dist.ravel(), counts).reshape(len(rows), k)
+    return np.where(far, dist, np.inf).min(axis=1)
+
+
+def feature_targets(boundary) -> np.ndarray:
+    """Largest allowed spacing at each sample from the local feature size (rule 3)."""
+    from scipy.spatial import cKDTree
+
+    rows = np.arange(len(boundary.points))
+    thick = _nearest_thickness(boundary, cKDTree(boundary.points), rows, boundary.corner_counts())
     return boundary.options.feature_fraction * 0.5 * thick
+
+
+def thickness_within(boundary, reach) -> np.ndarray:
+    """The thickness behind :func:`feature_targets` (twice the local feature
+    size) at each sample where it is below ``reach`` (n,), else inf.
+
+    Exactly :func:`feature_targets`' value there, for far less work: the
+    samples within ``reach`` come from one pair search per band of reaches
+    (a factor of four wide) instead of a nearest-neighbour query per sample;
+    a sample with NEIGHBOURS or more others in reach falls back to that
+    query (its nearest NEIGHBOURS might not hold them all).
+    """
+    from scipy.spatial import cKDTree
+
+    points = boundary.points
+    n = len(points)
+    reach = np.asarray(reach, dtype=float)
+    thick = np.full(n, np.inf)
+    top = float(reach.max()) if n else 0.0
+    if not top > 0:
+        return thick
+    tree = cKDTree(points, balanced_tree=False, compact_nodes=False)
+    band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
+    parts = []
+    for k in np.unique(band):
+        rows = np.nonzero(band == k)[0]
+        r = float(reach[rows].max())
+        if len(rows) == n:  # one band: every pair once
+            pairs = tree.query_pairs(r, output_type="ndarray").astype(np.int64, copy=False)
+            parts.append((pairs[:, 0], pairs[:, 1], True))
+        else:  # pairs from this band's samples to all
+            sub = cKDTree(points[rows], balanced_tree=False, compact_nodes=False)
+            m = sub.sparse_distance_matrix(tree, r, output_type="ndarray")
+            a, b = rows[m["i"]], m["j"].astype(np.int64)
+            keep = a != b
+            parts.append((a[keep], b[keep], False))
+    a = np.concatenate([p[0] for p in parts])
+    b = np.concatenate([p[1] for p in parts])
+    both = np.concatenate([np.full(len(p[0]), p[2]) for p in parts])
+    x, y = points[:, 0].copy(), points[:, 1].copy()
+    dx, dy = x[b] - x[a], y[b] - y[a]
+    dist = np.sqrt(dx * dx + dy * dy)
+    # each pair counts for a, and for b too when found from both sides
+    for_a = dist < reach[a]
+    for_b = both & (dist < reach[b])
+    sel = np.nonzero(for_a | for_b)[0]
+    a, b, dist, for_a, for_b = a[sel], b[sel], dist[sel], for_a[sel], for_b[sel]
+    crowded = (np.bincount(a[for_a], minlength=n) + np.bincount(b[for_b], minlength=n)) >= NEIGHBOURS
+    counts = boundary.corner_counts()
+    far = _far(boundary, a, b, dist, counts)  # symmetric in a and b
+    use_a = far & for_a
+    use_b = far & for_b
+    np.minimum.at(thick, np.concatenate([a[use_a], b[use_b]]), np.concatenate([dist[use_a], dist[use_b]]))
+    rows = np.nonzero(crowded)[0]
+    if len(rows):
+        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
+        thick[rows] = np.where(near < reach[rows], near, np.inf)
+    return thick
 
 
 def refine_to_features(boundary, h_min: float):
     """Split boundary segments until rule 3 holds everywhere (at most 12 rounds)."""
+    scale = boundary.options.feature_fraction * 0.5
     for _ in range(12):
-        target = np.maximum(feature_targets(boundary), h_min)
         nxt = boundary.next_sample
         seg_len = np.where(nxt > np.arange(len(boundary.points)),
                            boundary.arclength[nxt] - boundary.arclength,
                            boundary.loop_lengths[boundary.loop] - boundary.arclength)
+        # a sample's target only matters where it is below the length of a
+        # segment it ends (then that segment is split): look no further
+        prev = np.empty_like(nxt)
+        prev[nxt] = np.arange(len(nxt))
+        # (split iff seg_len / target > 1 + 1e-9 below)
+        reach = np.maximum(seg_len, seg_len[prev]) / (scale * (1 + 1e-9)) * (1 + 1e-12)
+        target = np.maximum(scale * thickness_within(boundary, reach), h_min)
         seg_target = np.minimum(target, target[nxt])
         pieces = np.ceil(seg_len / seg_target - 1e-9).astype(np.int64)
         split = np.nonzero(pieces > 1)[0]
