@@ -148,9 +148,9 @@ class _Graph:
             self.node_key[key] = len(self.node_xy)
             self.node_xy.append(np.asarray(xy, float))
             if on_boundary is not None:
-                _, s = self.b.locate([on_boundary[0]], [on_boundary[1]])
                 self.boundary_nodes[self.node_key[key]] = (on_boundary[0], on_boundary[1],
-                                                           int(self.b.curve_loop[on_boundary[0]]), float(s[0]))
+                                                           int(self.b.curve_loop[on_boundary[0]]),
+                                                           _arclength(self.b, *on_boundary))
         return self.node_key[key]
 
     def _add(self, u, v, depart, arrive, piece):
@@ -187,13 +187,10 @@ class _Graph:
                 continue
             for k, (_, a) in enumerate(nodes):
                 _, nb = nodes[(k + 1) % len(nodes)]
-                intervals = self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
-                                            full=len(nodes) == 1)
-                pts = np.concatenate([_sample(b, c, t0, t1) for c, t0, t1 in intervals])
-                c0, t0, _ = intervals[0]
-                c1, _, t1 = intervals[-1]
-                self._add(a, nb, b.curves[c0].tangent(t0)[0], b.curves[c1].tangent(t1)[0],
-                          Piece(pts, tuple(intervals)))
+                intervals = tuple(self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
+                                                  full=len(nodes) == 1))
+                pts, depart, arrive = _boundary_piece(b, intervals)
+                self._add(a, nb, depart, arrive, Piece(pts, intervals))
 
     def _intervals(self, start, end, full=False):
         b = self.b
@@ -242,7 +239,49 @@ class _Graph:
         return cycles
 
 
+_MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _memo(b: Boundary) -> dict:
+    """Per-boundary memory of the pieces every trial cut asks for again."""
+    return _MEMO.setdefault(b, {})
+
+
+def _arclength(b: Boundary, curve: int, param: float) -> float:
+    """Arclength of a boundary point from its loop's first sample, remembered."""
+    memo = _memo(b)
+    key = ("s", int(curve), float(param))
+    if key not in memo:
+        memo[key] = float(b.locate([curve], [param])[1][0])
+    return memo[key]
+
+
+def _boundary_piece(b: Boundary, intervals: tuple) -> tuple:
+    """(points, tangent at the start, tangent at the end) of the boundary
+    between two nodes, as intervals (curve, t0, t1); remembered."""
+    memo = _memo(b)
+    key = ("b", intervals)
+    if key not in memo:
+        pts = np.concatenate([_sample(b, c, t0, t1) for c, t0, t1 in intervals])
+        pts.setflags(write=False)
+        c0, t0, _ = intervals[0]
+        c1, _, t1 = intervals[-1]
+        memo[key] = (pts, b.curves[c0].tangent(t0)[0], b.curves[c1].tangent(t1)[0])
+    return memo[key]
+
+
 def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
+    """:func:`_sample_piece`, remembered (read-only: pieces share the array)."""
+    memo = _memo(b)
+    key = ("p", int(curve), float(t0), float(t1))
+    if key not in memo:
+        pts = _sample_piece(b, curve, t0, t1)
+        pts.setflags(write=False)
+        memo[key] = pts
+    return memo[key]
+
+
+def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
     points (placed by equal shares of length and turning, so a leading edge
@@ -336,10 +375,15 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
     # deterministic order, the same at any scale: by the lowest-leftmost point
     # of each block, then by its centroid (blocks can share that point)
     scale = b.diagonal
-    keys = [tuple(np.round(np.array(min(map(tuple, np.concatenate([pc.points for pc in blk.pieces])))) / scale, 9))
+    keys = [tuple(np.round(_lowest_left(np.concatenate([pc.points for pc in blk.pieces])) / scale, 9))
             + (round(blk.polygon.centroid.x / scale, 9), round(blk.polygon.centroid.y / scale, 9))
             for blk in blocks]
     return tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
+
+
+def _lowest_left(points) -> np.ndarray:
+    """The lexicographically smallest point (x, then y) of (n, 2) points."""
+    return points[np.lexsort((points[:, 1], points[:, 0]))[0]]
 
 
 def _corners(graph, cycle, pieces, b):
@@ -352,7 +396,10 @@ def _corners(graph, cycle, pieces, b):
                 pts.append(b.corners.position[k])
                 angles.append(b.corners.angle[k])
         return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
-    corner_at = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
+    memo = _memo(b)
+    if "corner_at" not in memo:
+        memo["corner_at"] = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
+    corner_at = memo["corner_at"]
     for i, h in enumerate(cycle):
         u, v, depart, arrive, piece = graph.half[h]
         # corners inside this boundary piece (at the start of each later interval)

@@ -61,12 +61,17 @@ def _root(f, lo, hi, f_lo, f_hi, xtol):
     return x
 
 
-def ray_hit(boundary, origin, direction, splits, skip_curves=()):
-    """First hit of the ray origin + t·direction (t > 0) with the boundary or
-    with a split: (t, point, ('boundary', curve, param) | ('split', index, segment))."""
+_HITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _boundary_hit(boundary, origin, direction):
+    """First hit of the ray with a boundary curve, (t, point, curve, param) or
+    None; cached per boundary (step 2 shoots the same rays pass after pass)."""
+    cache = _HITS.setdefault(boundary, {})
+    key = origin.tobytes() + direction.tobytes()
+    if key in cache:
+        return cache[key]
     best = None
-    far = 4 * boundary.diagonal
-    end = origin + far * direction
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
     side = (pts - origin) @ normal
@@ -74,7 +79,6 @@ def ray_hit(boundary, origin, direction, splits, skip_curves=()):
     # sign changes between consecutive samples of one curve, ahead of the origin
     k = np.nonzero((np.sign(side[:-1]) * np.sign(side[1:]) <= 0) & (curve[:-1] == curve[1:])
                    & (np.maximum(along[:-1], along[1:]) > 0))[0]
-    k = k[~np.isin(curve[k], list(skip_curves))]
     # chord estimates of the hit distance; only the nearest few are refined
     w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
     approx = along[k] + w * (along[k + 1] - along[k])
@@ -89,14 +93,54 @@ def ray_hit(boundary, origin, direction, splits, skip_curves=()):
         p = crv.evaluate(t)[0]
         dist = float((p - origin) @ direction)
         if dist > tol and (best is None or dist < best[0]):
-            best = (dist, p, ("boundary", int(curve[j]), t))
-    for si, sp in enumerate(splits):
-        for j, (a, b) in enumerate(zip(sp.points[:-1], sp.points[1:])):
-            hit = segment_hit(origin, end, a, b)
-            if hit is not None:
-                dist = float((hit - origin) @ direction)
-                if dist > 1e-9 * boundary.diagonal and (best is None or dist < best[0]):
-                    best = (dist, hit, ("split", si, j))
+            best = (dist, p, int(curve[j]), t)
+    if len(cache) > 100_000:
+        cache.clear()
+    cache[key] = best
+    return best
+
+
+def _split_hit(origin, direction, splits, far, tol):
+    """First hit of the segment origin → origin + far·direction with a split:
+    (t, point, split index, segment index) or None."""
+    if not splits:
+        return None
+    a = np.concatenate([sp.points[:-1] for sp in splits])
+    b = np.concatenate([sp.points[1:] for sp in splits])
+    owner = np.concatenate([np.full(len(sp.points) - 1, si) for si, sp in enumerate(splits)])
+    segment = np.concatenate([np.arange(len(sp.points) - 1) for sp in splits])
+    d1 = far * direction
+    d2 = b - a
+    den = d1[0] * d2[:, 1] - d1[1] * d2[:, 0]
+    w = a - origin
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (w[:, 0] * d2[:, 1] - w[:, 1] * d2[:, 0]) / den
+        u = (w[:, 0] * d1[1] - w[:, 1] * d1[0]) / den
+    ok = (np.abs(den) >= 1e-300) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
+    if not ok.any():
+        return None
+    hits = origin + t[ok, None] * d1
+    dist = (hits - origin) @ direction
+    good = np.nonzero(dist > tol)[0]
+    if not len(good):
+        return None
+    j = good[np.argmin(dist[good])]  # the first segment of the nearest (ties: split order)
+    i = np.nonzero(ok)[0][j]
+    return float(dist[j]), hits[j], int(owner[i]), int(segment[i])
+
+
+def ray_hit(boundary, origin, direction, splits):
+    """First hit of the ray origin + t·direction (t > 0) with the boundary or
+    with a split: (t, point, ('boundary', curve, param) | ('split', index, segment))."""
+    origin = np.ascontiguousarray(origin, float)
+    direction = np.ascontiguousarray(direction, float)
+    best = None
+    hit = _boundary_hit(boundary, origin, direction)
+    if hit is not None:
+        best = (hit[0], hit[1].copy(), ("boundary", hit[2], hit[3]))
+    hit = _split_hit(origin, direction, splits, 4 * boundary.diagonal, 1e-9 * boundary.diagonal)
+    if hit is not None and (best is None or hit[0] < best[0]):
+        best = (hit[0], hit[1], ("split", hit[2], hit[3]))
     return best
 
 
@@ -249,7 +293,21 @@ def cut_at(b, cross, e, i, f, kind):
     return Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), kind), theta
 
 
+_STRAIGHTEST: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def straightest_cut(b, cross, e, i, kind):
+    """:func:`_straightest_cut`, remembered per medial edge: step 2's passes
+    and iterations refine the same path points again and again (the result
+    depends on the exact axis and the cross field, never on the splits)."""
+    memo = _STRAIGHTEST.setdefault(e, {})
+    key = (int(i), kind, id(b), id(cross))
+    if key not in memo:  # b and cross kept alive with it: their ids stay theirs
+        memo[key] = (b, cross, _straightest_cut(b, cross, e, i, kind))
+    return memo[key][2]
+
+
+def _straightest_cut(b, cross, e, i, kind):
     """Refine a cut near edge point i to where θ_m is largest over the two
     neighbouring segments of the exact axis: successive parabolic
     interpolation started from the edge's own samples (where θ_m is already
