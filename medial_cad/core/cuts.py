@@ -13,7 +13,8 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .singularities import _medial_point
 
-__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "split_lines", "cut_at",
+__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "clear_mask", "split_lines",
+           "cut_at",
            "sample_cut",
            "straightest_cut"]
 
@@ -100,15 +101,30 @@ def _boundary_hit(boundary, origin, direction):
     return best
 
 
+_SEGMENTS: dict = {}
+
+
+def _segments(splits):
+    """(start, end, owning split, segment index) of every split segment; the
+    last few sets are kept (with their splits, so their ids stay theirs)."""
+    key = tuple(id(sp) for sp in splits)
+    if key not in _SEGMENTS:
+        if len(_SEGMENTS) >= 8:
+            _SEGMENTS.pop(next(iter(_SEGMENTS)))
+        _SEGMENTS[key] = (tuple(splits), (
+            np.concatenate([sp.points[:-1] for sp in splits]),
+            np.concatenate([sp.points[1:] for sp in splits]),
+            np.concatenate([np.full(len(sp.points) - 1, si) for si, sp in enumerate(splits)]),
+            np.concatenate([np.arange(len(sp.points) - 1) for sp in splits])))
+    return _SEGMENTS[key][1]
+
+
 def _split_hit(origin, direction, splits, far, tol):
     """First hit of the segment origin → origin + far·direction with a split:
     (t, point, split index, segment index) or None."""
     if not splits:
         return None
-    a = np.concatenate([sp.points[:-1] for sp in splits])
-    b = np.concatenate([sp.points[1:] for sp in splits])
-    owner = np.concatenate([np.full(len(sp.points) - 1, si) for si, sp in enumerate(splits)])
-    segment = np.concatenate([np.arange(len(sp.points) - 1) for sp in splits])
+    a, b, owner, segment = _segments(splits)
     d1 = far * direction
     d2 = b - a
     den = d1[0] * d2[:, 1] - d1[1] * d2[:, 0]
@@ -261,6 +277,22 @@ def clear_of(splits, e, i, margin=0.5) -> bool:
         return True
     cut = shapely.LineString([e.left.points[i], e.points[i], e.right.points[i]])
     return bool(shapely.distance(cut, lines) >= margin * e.radius[i])
+
+
+def clear_mask(lines, e, idx, margin=0.5) -> np.ndarray:
+    """:func:`clear_of` for several points ``idx`` of one edge at once
+    (``lines`` from :func:`split_lines`)."""
+    import shapely
+
+    idx = np.asarray(idx, dtype=np.int64)
+    ok = (idx > 0) & (idx < len(e.points) - 1)
+    ok[ok] = np.linalg.norm(e.left.points[idx[ok]] - e.right.points[idx[ok]], axis=1) > 1e-3 * e.radius[idx[ok]]
+    if lines is None or not ok.any():
+        return ok
+    j = idx[ok]
+    cuts = shapely.linestrings(np.stack([e.left.points[j], e.points[j], e.right.points[j]], axis=1))
+    ok[ok] = shapely.distance(cuts, lines) >= margin * e.radius[j]
+    return ok
 
 
 def split_lines(splits):

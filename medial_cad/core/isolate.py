@@ -36,7 +36,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
-from .cuts import clear_of, crosses_any, ray_hit, sample_cut, split_lines, straightest_cut
+from .cuts import clear_mask, crosses_any, ray_hit, sample_cut, split_lines, straightest_cut
 from .singularities import Host
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
@@ -214,24 +214,30 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             point, end, where, dev = hit
             line = shapely.LineString([p, point])
             host = where[1] if where[0] == "split" else -1
-            if any(shapely.distance(line, shapely.LineString(sp.points)) < 2 * margin * r
-                   for si, sp in enumerate(splits) if si != host):
-                continue  # would leave a sliver beside an earlier split
+            if len(split_geoms):
+                gap = shapely.distance(line, split_geoms)
+                if host >= 0:
+                    gap[host] = np.inf
+                if (gap < 2 * margin * r).any():
+                    continue  # would leave a sliver beside an earlier split
             sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
             out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
 
     n_rays = 0
-    lines = split_lines(splits) or []
+    lines = split_lines(splits)
+    split_geoms = np.array([shapely.LineString(sp.points) for sp in splits], dtype=object)
     for ei, lo, hi in intervals:
         e = axis.edges[ei]
         if hi < lo:
             continue
-        for i in np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)):
+        idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
+        usable = clear_mask(lines, e, idx, margin=margin)
+        if len(own):  # far from the block's singularities
+            gap = np.linalg.norm(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
+            usable &= gap >= near * e.radius[idx]
+        usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0], e.points[idx[usable]][:, 1])
+        for i in idx[usable]:
             q, r = e.points[i], float(e.radius[i])
-            if not clear_of(lines, e, i, margin=margin) or not far_from_singularities(q, r):
-                continue
-            if not blk.polygon.contains(shapely.Point(*q)):
-                continue
             sp, theta = sample_cut(e, i, "singularity")
             if not with_pairs:
                 pass
