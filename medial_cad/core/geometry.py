@@ -27,6 +27,12 @@ def _as_t(t) -> np.ndarray:
     return np.atleast_1d(np.asarray(t, dtype=float))
 
 
+def _clamp(t, lo, hi) -> np.ndarray:
+    """``np.clip`` (same values, NaN kept) without its dispatch cost, which
+    dominates on the one-point arrays of the closest-point iterations."""
+    return np.minimum(np.maximum(t, lo), hi)
+
+
 class Curve:
     """Base class of boundary curves. Subclasses set ``t0`` and ``t1``."""
 
@@ -106,21 +112,27 @@ class Curve:
         few steps.
         """
         points = np.atleast_2d(np.asarray(points, dtype=float))
-        t = np.clip(_as_t(t_hint).copy(), self.t0, self.t1)
+        t = _clamp(_as_t(t_hint), self.t0, self.t1)
+        n = len(t)
         for _ in range(12):
             c, d1, d2 = self.derivatives(t)
             diff = c - points
-            f = np.einsum("ij,ij->i", d1, diff)
-            fp = np.einsum("ij,ij->i", d2, diff) + np.einsum("ij,ij->i", d1, d1)
-            fp = np.where(fp > 1e-300, fp, np.einsum("ij,ij->i", d1, d1))
-            step = f / fp
-            t = np.clip(t - step, self.t0, self.t1)
-            if np.all(np.abs(step) <= 1e-14 * (self.t1 - self.t0)):
+            f = (d1 * diff).sum(axis=1)
+            speed2 = (d1 * d1).sum(axis=1)
+            fp = (d2 * diff).sum(axis=1) + speed2
+            fp = np.where(fp > 1e-300, fp, speed2)
+            t_new = _clamp(t - f / fp, self.t0, self.t1)
+            # converged where the step is negligible or held at an end by the clamp
+            done = np.all(np.abs(t_new - t) <= 1e-14 * (self.t1 - self.t0))
+            t = t_new
+            if done:
                 break
-        # endpoints can be closer than an interior stationary point
-        best = np.linalg.norm(self.evaluate(t) - points, axis=1)
-        for end in (self.t0, self.t1):
-            dist = np.linalg.norm(self.evaluate(np.full(len(t), end)) - points, axis=1)
+        # endpoints can be closer than an interior stationary point (one
+        # evaluation for the result and both ends)
+        at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
+        best = np.linalg.norm(at[:n] - points, axis=1)
+        for k, end in ((1, self.t0), (2, self.t1)):
+            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
             better = dist < best
             t = np.where(better, end, t)
             best = np.where(better, dist, best)
@@ -324,6 +336,36 @@ class EllipticArc(Curve):
         return self._local(t, lambda t: (-np.cos(t), -np.sin(t)))
 
 
+def _evaluator(spline):
+    """``f(x, nu)`` evaluating a BSpline (clamped, no extrapolation).
+
+    The closest-point iterations evaluate one or two points at a time, where
+    ``BSpline.__call__``'s argument handling costs three times the
+    evaluation itself; scipy's evaluation routine is called directly when it
+    is there and gives bit-identical results on a probe, else the public
+    call is used."""
+    def public(x, nu):
+        return spline(x, nu)
+
+    try:
+        from scipy.interpolate import _dierckx
+
+        fn = _dierckx.evaluate_spline
+        t, k = np.ascontiguousarray(spline.t, float), int(spline.k)
+        c = np.ascontiguousarray(np.asarray(spline.c, float).reshape(len(spline.c), -1))
+        probe = np.linspace(t[k], t[-k - 1], 11)
+        for nu in range(3):
+            if not np.array_equal(fn(t, c, k, probe, nu, False), public(probe, nu).reshape(len(probe), -1)):
+                return public
+    except Exception:  # another scipy: its internals differ
+        return public
+
+    def direct(x, nu):
+        return fn(t, c, k, np.ascontiguousarray(x, float), nu, False)
+
+    return direct
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
 class Nurbs(Curve):
     """A (rational) B-spline evaluated with :class:`scipy.interpolate.BSpline`.
@@ -350,12 +392,12 @@ class Nurbs(Curve):
         w = np.ones(len(ctrl)) if self.weights is None else np.asarray(self.weights, dtype=float)
         homogeneous = np.column_stack([ctrl * w[:, None], w])
         spline = BSpline(knots, homogeneous, int(self.degree), extrapolate=False)
-        object.__setattr__(self, "_spline", spline)
+        object.__setattr__(self, "_spline", _evaluator(spline))
         object.__setattr__(self, "t0", float(knots[self.degree]))
         object.__setattr__(self, "t1", float(knots[-self.degree - 1]))
 
     def _eval(self, t, order, every=False):
-        t = np.clip(_as_t(t), self.t0, self.t1)
+        t = _clamp(_as_t(t), self.t0, self.t1)
         # evaluating derivatives directly also works across repeated knots
         h = [self._spline(t, nu) for nu in range(order + 1)]
         w0 = h[0][:, 2:3]
