@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
+from .curve_table import CurveTable
 from .geometry import Curve, Line
 from .frame import Frame
 from .patterns import corner_pattern
@@ -332,8 +333,7 @@ class Boundary:
             if not moved.any():
                 break
             cand = np.where(at_end, next_c[curve], prev_c[curve])[moved]
-            hint = np.array([self.curves[c].t0 if e else self.curves[c].t1
-                             for c, e in zip(cand, at_end[moved])])
+            hint = np.where(at_end[moved], self.curve_t0[cand], self.curve_t1[cand])
             t_new = self._closest_on(points[moved], cand, hint)
             old = self._evaluate(curve[moved], param[moved])
             new = self._evaluate(cand, t_new)
@@ -362,33 +362,37 @@ class Boundary:
         """For points given by curve and parameter: the sample at or before
         each on its curve (k,), and the exact arclength from the loop's first
         sample (k,)."""
-        curve = np.asarray(curve, dtype=np.int64)
-        param = np.asarray(param, dtype=float)
-        sample = np.zeros(len(curve), dtype=np.int64)
-        s = np.zeros(len(curve))
-        for ci in np.unique(curve):
-            sel = np.nonzero(curve == ci)[0]
-            members = np.nonzero(self.curve == ci)[0]
-            order = members[np.argsort(self.param[members])]
-            k = np.clip(np.searchsorted(self.param[order], param[sel], side="right") - 1, 0, len(order) - 1)
-            i = order[k]
-            sample[sel] = i
-            s[sel] = self.arclength[i] + self.curves[ci].length_between(self.param[i], param[sel])
-        return sample, s
+        curve = np.asarray(curve, dtype=np.int64).reshape(-1)
+        param = np.asarray(param, dtype=float).reshape(-1)
+        keys, first, last = self._sample_keys
+        # the last sample of the curve at or before the parameter (its first
+        # sample if before all): samples are sorted by (curve, parameter)
+        i = np.searchsorted(keys, curve + 1j * param, side="right") - 1
+        i = np.clip(i, first[curve], last[curve])
+        return i, self.arclength[i] + self.curve_table.length_between(curve, self.param[i], param)
+
+    @functools.cached_property
+    def _sample_keys(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Samples as complex keys curve + i·param (sorted: lexicographic), and
+        the first and last sample of every curve."""
+        keys = self.curve + 1j * self.param
+        if not np.all(keys[1:] >= keys[:-1]):  # pragma: no cover - samples are built in this order
+            raise AssertionError("boundary samples are not ordered by curve and parameter")
+        n_curves = len(self.curves)
+        first = np.searchsorted(self.curve, np.arange(n_curves), side="left")
+        last = np.searchsorted(self.curve, np.arange(n_curves), side="right") - 1
+        return keys, first, last
+
+    @functools.cached_property
+    def curve_table(self) -> CurveTable:
+        """The curves stacked for vectorised queries."""
+        return CurveTable(self.curves)
 
     def _closest_on(self, points, curve, hint) -> np.ndarray:
-        param = np.zeros(len(points))
-        for ci in np.unique(curve):
-            sel = np.nonzero(curve == ci)[0]
-            param[sel] = self.curves[ci].closest(points[sel], hint[sel])
-        return param
+        return self.curve_table.closest(points, curve, hint)
 
     def _evaluate(self, curve, param) -> np.ndarray:
-        out = np.zeros((len(curve), 2))
-        for ci in np.unique(curve):
-            sel = np.nonzero(curve == ci)[0]
-            out[sel] = self.curves[ci].evaluate(param[sel])
-        return out
+        return self.curve_table.evaluate(curve, param)
 
     def corner_at(self, curve, param) -> np.ndarray:
         """(k,) the corner index at boundary points given by curve and
@@ -413,12 +417,12 @@ class Boundary:
     @functools.cached_property
     def curve_t0(self) -> np.ndarray:
         """(E,) first parameter of every curve."""
-        return np.array([c.t0 for c in self.curves])
+        return self.curve_table.t0
 
     @functools.cached_property
     def curve_t1(self) -> np.ndarray:
         """(E,) last parameter of every curve."""
-        return np.array([c.t1 for c in self.curves])
+        return self.curve_table.t1
 
     @functools.cached_property
     def _smooth_start(self) -> np.ndarray:

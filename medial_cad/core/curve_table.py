@@ -1,0 +1,154 @@
+"""Many boundary curves at once: evaluation, closest points and arc lengths
+for points that each name their own curve, vectorised by curve type.
+
+Lines and circular arcs (almost every curve of a real face) are stacked into
+arrays and done in closed form with one set of numpy operations for all of
+them, using the same formulas as :class:`~medial_cad.core.geometry.Line`
+and :class:`~medial_cad.core.geometry.Arc`; any other curve (ellipses,
+NURBS, reversed ones) is handed to its own vectorised methods, one call per
+curve. This keeps the cost of a query independent of how many curves the
+face has.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .geometry import Arc, Line
+
+__all__ = ["CurveTable", "LINE", "ARC", "OTHER"]
+
+LINE, ARC, OTHER = 0, 1, 2
+TWO_PI = 2 * math.pi
+
+
+class CurveTable:
+    """The curves of a boundary as arrays (see the module docstring)."""
+
+    def __init__(self, curves):
+        self.curves = tuple(curves)
+        n = len(self.curves)
+        self.kind = np.full(n, OTHER, dtype=np.int8)
+        self.t0 = np.array([c.t0 for c in self.curves], dtype=float)
+        self.t1 = np.array([c.t1 for c in self.curves], dtype=float)
+        # lines: p0, d = p1 - p0, d·d, length; arcs: centre, radius, angles
+        self.ax = np.zeros(n)
+        self.ay = np.zeros(n)
+        self.bx = np.zeros(n)
+        self.by = np.zeros(n)
+        self.dd = np.ones(n)
+        self.scale = np.zeros(n)  # length per unit parameter (lines, arcs)
+        self.radius = np.zeros(n)
+        self.start = np.zeros(n)
+        self.sweep = np.zeros(n)
+        self.full = np.zeros(n, dtype=bool)
+        for i, c in enumerate(self.curves):
+            if type(c) is Line:
+                d = c.p1 - c.p0
+                self.kind[i] = LINE
+                self.ax[i], self.ay[i] = c.p0
+                self.bx[i], self.by[i] = d
+                self.dd[i] = d @ d
+                self.scale[i] = float(np.hypot(*(c.p1 - c.p0)))
+            elif type(c) is Arc:
+                self.kind[i] = ARC
+                self.ax[i], self.ay[i] = c.centre
+                self.radius[i] = c.radius
+                self.start[i] = c.start_angle
+                self.sweep[i] = c.sweep
+                self.full[i] = abs(c.sweep) >= TWO_PI - 1e-12
+        self.others = np.nonzero(self.kind == OTHER)[0]
+        self.all_lines = bool(np.all(self.kind == LINE))
+
+    # -- helpers ---------------------------------------------------------
+    def _groups(self, curve):
+        """(lines, arcs, [(curve index, rows) for other curves]) of queries."""
+        if self.all_lines:
+            return slice(None), None, ()
+        kind = self.kind[curve]
+        lines = np.nonzero(kind == LINE)[0]
+        arcs = np.nonzero(kind == ARC)[0]
+        other = []
+        if len(self.others):
+            rest = np.nonzero(kind == OTHER)[0]
+            if len(rest):
+                for ci in np.unique(curve[rest]):
+                    other.append((int(ci), rest[curve[rest] == ci]))
+        return lines, arcs, other
+
+    # -- queries -----------------------------------------------------------
+    def evaluate(self, curve, t) -> np.ndarray:
+        """(k, 2) points at parameters ``t`` (k,) on curves ``curve`` (k,)."""
+        curve = np.asarray(curve, dtype=np.int64)
+        t = np.asarray(t, dtype=float)
+        out = np.empty((len(curve), 2))
+        lines, arcs, other = self._groups(curve)
+        if lines is not None:
+            c, tl = curve[lines], t[lines]
+            out[lines, 0] = self.ax[c] + tl * self.bx[c]
+            out[lines, 1] = self.ay[c] + tl * self.by[c]
+        if arcs is not None and len(arcs):
+            c = curve[arcs]
+            a = self.start[c] + self.sweep[c] * t[arcs]
+            r = self.radius[c]
+            out[arcs, 0] = self.ax[c] + r * np.cos(a)
+            out[arcs, 1] = self.ay[c] + r * np.sin(a)
+        for ci, rows in other:
+            out[rows] = self.curves[ci].evaluate(t[rows])
+        return out
+
+    def closest(self, points, curve, hint) -> np.ndarray:
+        """(k,) parameters of the closest points on curves ``curve`` (k,) to
+        ``points`` (k, 2), each search started from ``hint`` (k,)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        curve = np.asarray(curve, dtype=np.int64)
+        hint = np.asarray(hint, dtype=float)
+        out = np.empty(len(curve))
+        lines, arcs, other = self._groups(curve)
+        if lines is not None:
+            c = curve[lines]
+            p = points[lines]
+            bx, by = self.bx[c], self.by[c]
+            t = ((p[:, 0] - self.ax[c]) * bx + (p[:, 1] - self.ay[c]) * by) / self.dd[c]
+            out[lines] = np.clip(t, 0.0, 1.0)
+        if arcs is not None and len(arcs):
+            c = curve[arcs]
+            p = points[arcs]
+            sweep = self.sweep[c]
+            angle = np.arctan2(p[:, 1] - self.ay[c], p[:, 0] - self.ax[c])
+            off = np.mod((angle - self.start[c]) * np.copysign(1.0, sweep), TWO_PI)
+            span = np.abs(sweep)
+            t = off / span
+            outside = off > span
+            if outside.any():
+                # beyond the arc: the nearer end by angular distance
+                t = np.where(outside, np.where(off - span < TWO_PI - off, 1.0, 0.0), t)
+            full = self.full[c]
+            if full.any():
+                # full circle: t = 0 and t = 1 coincide; keep the hint's side
+                h = hint[arcs]
+                tf = np.where((np.abs(t - h) > 0.5) & (t < 0.5), t + 1.0, t)
+                tf = np.where((np.abs(tf - h) > 0.5) & (tf > 0.5), tf - 1.0, tf)
+                t = np.where(full, np.clip(tf, 0.0, 1.0), t)
+            out[arcs] = t
+        for ci, rows in other:
+            out[rows] = self.curves[ci].closest(points[rows], hint[rows])
+        return out
+
+    def length_between(self, curve, ta, tb) -> np.ndarray:
+        """(k,) arc length from ``ta`` to ``tb`` on curves ``curve``."""
+        curve = np.asarray(curve, dtype=np.int64)
+        ta = np.asarray(ta, dtype=float)
+        tb = np.asarray(tb, dtype=float)
+        out = np.empty(len(curve))
+        lines, arcs, other = self._groups(curve)
+        if lines is not None:
+            out[lines] = (tb[lines] - ta[lines]) * self.scale[curve[lines]]
+        if arcs is not None and len(arcs):
+            c = curve[arcs]
+            out[arcs] = (tb[arcs] - ta[arcs]) * self.radius[c] * np.abs(self.sweep[c])
+        for ci, rows in other:
+            out[rows] = self.curves[ci].length_between(ta[rows], tb[rows])
+        return out

@@ -1,0 +1,190 @@
+"""Moving medial points onto the exact medial axis, many at once (used by
+:mod:`.medial_graph` and :mod:`.medial_vertices`).
+
+Every function works on flat arrays of points: the points of all medial
+edges of a face together, or the touching candidates of all its junctions,
+each tagged with the edge or vertex it belongs to where the iteration stops
+per group.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .curve_table import ARC, LINE
+
+__all__ = ["project", "project_pair", "refine_edges", "refine_junctions", "monotone"]
+
+
+def project(b, points, samples):
+    """Closest exact boundary points near each sample: (foot, curve, param,
+    distance, unit direction from the point to the foot)."""
+    foot, curve, param = b.closest(points, samples)
+    vec = foot - points
+    dist = np.sqrt(vec[:, 0] * vec[:, 0] + vec[:, 1] * vec[:, 1])
+    unit = vec / np.maximum(dist, 1e-300)[:, None]
+    return foot, curve, param, dist, unit
+
+
+def _hint_free(b, samples_a, samples_b) -> np.ndarray:
+    """Whether projecting from sample a or from sample b must give the same
+    point: one curve, and a line or an arc short of a full circle (their
+    closest points do not depend on where the search starts)."""
+    table = b.curve_table
+    ca, cb = b.curve[samples_a], b.curve[samples_b]
+    kind = table.kind[ca]
+    return (samples_a == samples_b) | ((ca == cb) & ((kind == LINE) | ((kind == ARC) & ~table.full[ca])))
+
+
+def project_pair(b, points, hints):
+    """Project each point from both of its hint samples (k, 2) and keep the
+    nearer foot (the first on a tie)."""
+    r1 = project(b, points, hints[:, 0])
+    todo = np.nonzero(~_hint_free(b, hints[:, 0], hints[:, 1]))[0]
+    if len(todo) == 0:
+        return r1
+    r2 = project(b, points[todo], hints[todo, 1])
+    pick = r2[3] < r1[3][todo]
+    rows = todo[pick]
+    out = []
+    for x, y in zip(r1, r2):
+        x = x.copy()
+        x[rows] = y[pick]
+        out.append(x)
+    return tuple(out)
+
+
+def refine_edges(b, c, left, right, group, n_groups):
+    """Newton's method on d_left(c) - d_right(c) = 0 along u_left - u_right
+    for medial points ``c`` (k, 2) with left and right hint samples (k, 2)
+    each; a group (an edge) stops when every step of its points is below
+    1e-13 of the diagonal (at most 8 steps).
+
+    Returns the points, r_m, θ_m and the left and right touching points
+    (foot, curve, param)."""
+    c = c.copy()
+    tol = 1e-13 * b.diagonal
+    rows = np.arange(len(c))
+    for _ in range(8):
+        if len(rows) == 0:
+            break
+        p = c[rows]
+        _, _, _, da, ua = project_pair(b, p, left[rows])
+        _, _, _, db, ub = project_pair(b, p, right[rows])
+        diff = ua - ub
+        nn = diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1]
+        ok = nn > 1e-12
+        step = np.where(ok[:, None], ((da - db) / np.where(ok, nn, 1.0))[:, None] * diff, 0.0)
+        c[rows] = p + step
+        big = ~(np.sqrt(step[:, 0] * step[:, 0] + step[:, 1] * step[:, 1]) <= tol)
+        going = np.zeros(n_groups, dtype=bool)
+        going[group[rows[big]]] = True
+        rows = rows[going[group[rows]]]
+    fa, ca, pa, da, ua = project_pair(b, c, left)
+    fb, cb, pb, db, ub = project_pair(b, c, right)
+    angle = np.arccos(np.clip(ua[:, 0] * ub[:, 0] + ua[:, 1] * ub[:, 1], -1.0, 1.0))
+    return c, 0.5 * (da + db), angle, (fa, ca, pa), (fb, cb, pb)
+
+
+def refine_junctions(b, centre, radius, hint, group):
+    """Gauss–Newton on d_i(c) = r for junctions: ``centre`` (J, 2) and
+    ``radius`` (J,) the first guesses, ``hint`` (h,) samples of their
+    touching candidates, ``group`` (h,) sorted, the junction of each.
+    Junctions with fewer than three candidates keep their guess. Each stops
+    when its step moves the centre by less than 1e-14 of the diagonal (at
+    most 8 steps)."""
+    centre = np.array(centre, dtype=float, copy=True).reshape(-1, 2)
+    radius = np.array(radius, dtype=float, copy=True).reshape(-1)
+    n = len(centre)
+    count = np.bincount(group, minlength=n)
+    active = count >= 3
+    if active.any():
+        first = np.concatenate([[0], np.cumsum(count)[:-1]])
+        slot = np.arange(len(group)) - first[group]
+        width = int(count.max())
+        tol = 1e-14 * b.diagonal
+        for _ in range(8):
+            js = np.nonzero(active)[0]
+            if len(js) == 0:
+                break
+            sel = np.nonzero(active[group])[0]
+            g = group[sel]
+            _, _, _, dist, unit = project(b, centre[g], hint[sel])
+            local = np.searchsorted(js, g)
+            J = np.zeros((len(js), width, 3))
+            res = np.zeros((len(js), width))
+            J[local, slot[sel], 0] = -unit[:, 0]
+            J[local, slot[sel], 1] = -unit[:, 1]
+            J[local, slot[sel], 2] = -1.0
+            res[local, slot[sel]] = -(dist - radius[g])
+            # least squares as np.linalg.lstsq(rcond=None) would solve it
+            rcond = np.maximum(count[js], 3) * np.finfo(float).eps
+            step = np.einsum("jkh,jh->jk", np.linalg.pinv(J, rcond=rcond), res)
+            centre[js] += step[:, :2]
+            radius[js] += step[:, 2]
+            done = np.hypot(step[:, 0], step[:, 1]) < tol
+            active[js[done]] = False
+    return centre, radius
+
+
+def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
+    """Keep points whose touching points advance consistently: going along
+    an edge, right contacts move forward along the boundary and left
+    contacts backward. A circumcentre that refines onto another part of the
+    axis (near a junction or a tiny feature) breaks this and is dropped;
+    checked from both ends, which are kept.
+
+    ``fl``, ``fr`` are the (foot, curve, param) touching points of all edges
+    one after the other, edge ``i`` at ``offsets[i]:offsets[i + 1]``;
+    ``fixed_ends`` (E,) whether its end points are kept (open edges)."""
+    _, sl = b.locate(fl[1], fl[2])
+    _, sr = b.locate(fr[1], fr[2])
+    ll, lr = b.curve_loop[fl[1]], b.curve_loop[fr[1]]
+    tol = 1e-12 * b.diagonal
+    lengths = b.loop_lengths
+    keep = np.ones(len(sl), dtype=bool)
+    if len(sl) < 2:
+        return keep
+    i, j = np.arange(len(sl) - 1), np.arange(1, len(sl))
+    len_l, len_r = lengths[ll[i]], lengths[lr[i]]
+    back_l = np.mod(sl[i] - sl[j] + tol, len_l) - tol
+    fwd_r = np.mod(sr[j] - sr[i] + tol, len_r) - tol
+    ok = (ll[i] == ll[j]) & (lr[i] == lr[j]) & (back_l <= len_l / 2) & (fwd_r <= len_r / 2)
+    bad = np.zeros(len(offsets) - 1, dtype=bool)
+    edge_of = np.searchsorted(offsets, i, side="right") - 1
+    # only steps inside one edge count
+    inside = j < offsets[edge_of + 1]
+    bad[edge_of[inside & ~ok]] = True
+    sizes = np.diff(offsets)
+    SL, SR, LL, LR, L = sl.tolist(), sr.tolist(), ll.tolist(), lr.tolist(), lengths.tolist()
+    for e in np.nonzero(bad & (sizes >= 3))[0]:
+        keep[offsets[e]:offsets[e + 1]] = _monotone_walk(SL, SR, LL, LR, L, tol, int(offsets[e]),
+                                                         int(sizes[e]), bool(fixed_ends[e]))
+    return keep
+
+
+def _monotone_walk(SL, SR, LL, LR, lengths, tol, base, n, ends_fixed) -> np.ndarray:
+    """The slow path of :func:`monotone` for one edge: walk in plain floats."""
+    def ok(i, j):
+        i, j = base + i, base + j
+        if LL[i] != LL[j] or LR[i] != LR[j]:
+            return False
+        len_l, len_r = lengths[LL[i]], lengths[LR[i]]
+        return ((SL[i] - SL[j] + tol) % len_l - tol <= len_l / 2
+                and (SR[j] - SR[i] + tol) % len_r - tol <= len_r / 2)
+
+    keep = np.ones(n, dtype=bool)
+    last = 0
+    for i in range(1, n - 1 if ends_fixed else n):
+        if ok(last, i):
+            last = i
+        else:
+            keep[i] = False
+    if ends_fixed:
+        nxt = n - 1
+        for i in range(n - 2, 0, -1):
+            if keep[i] and ok(i, nxt):
+                nxt = i
+            else:
+                keep[i] = False
+    return keep
