@@ -13,7 +13,7 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .singularities import _medial_point
 
-__all__ = ["ray_hit", "segment_hit", "arms", "medial_pair", "crosses_any", "clear_of", "clear_mask", "split_lines",
+__all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of", "clear_mask", "split_lines",
            "cut_at",
            "sample_cut",
            "straightest_cut"]
@@ -173,19 +173,26 @@ def segment_hit(p, q, a, b):
     return None
 
 
-def arms(boundary, k):
-    """Cross arms into the face at corner k, best first."""
+def wedge(boundary, k):
+    """(a_out, sweep) of corner k: the face lies counter-clockwise from the
+    outgoing tangent's angle a_out through ``sweep`` to the reversed
+    incoming tangent."""
     b = boundary
     s = b.corners.sample[k]
     prev_c, _ = b._curve_neighbours
     incoming = b.curves[prev_c[b.curve[s]]]
     t_in = incoming.tangent(incoming.t1)[0]
     t_out = b.tangents[s]
-    # interior bisector: from the corner into the face, between -t_in and t_out
     a_in = math.atan2(-t_in[1], -t_in[0])
     a_out = math.atan2(t_out[1], t_out[0])
-    sweep = (a_in - a_out) % (2 * math.pi)  # the face lies counter-clockwise from t_out to -t_in
-    bisector = a_out + sweep / 2
+    return a_out, (a_in - a_out) % (2 * math.pi)
+
+
+def arms(boundary, k):
+    """Cross arms into the face at corner k, best first."""
+    b = boundary
+    a_out, sweep = wedge(b, k)
+    bisector = a_out + sweep / 2  # interior bisector: from the corner into the face
     n_c = int(b.corners.n_c[k])
     if n_c % 2 == 1:
         offsets = [-QUARTER / 2, QUARTER / 2] if n_c == 3 else [-QUARTER / 2 + j * QUARTER for j in range(n_c)]
@@ -198,6 +205,47 @@ def arms(boundary, k):
         if 1e-6 < rel < sweep - 1e-6:  # strictly inside the face's wedge
             arms.append(np.array([math.cos(a), math.sin(a)]))
     return arms
+
+
+def foot_directions(boundary, k, splits, reach):
+    """Unit directions from corner k to the feet of its perpendiculars on
+    earlier splits' segments and on the face's straight edges (interior
+    feet only, not on the corner's own edges), strictly inside the corner's
+    wedge and within ``reach`` (radians) of one of its cross arms; with the
+    angle to that arm, nearest the arms first. A cut along one meets its
+    target square where the arm itself would meet it too obliquely."""
+    from .geometry import Line
+
+    b = boundary
+    v = b.corners.position[k]
+    a_out, sweep = wedge(b, k)
+    arm_angles = [math.atan2(d[1], d[0]) for d in arms(b, k)]
+    segments = [(sp.points[j], sp.points[j + 1]) for sp in splits for j in range(len(sp.points) - 1)]
+    segments += [(c.p0, c.p1) for c in b.curves if isinstance(c, Line)]
+    out = []
+    tol = 1e-9 * b.diagonal
+    for a, c in segments:
+        ac = c - a
+        length2 = float(ac @ ac)
+        if length2 <= tol * tol:
+            continue
+        u = float((v - a) @ ac) / length2
+        if not 0.02 < u < 0.98:
+            continue  # the foot near an end of the segment: a corner, not a side
+        foot = a + u * ac
+        gap = float(np.linalg.norm(foot - v))
+        if gap <= 1e-6 * b.diagonal:
+            continue  # the corner's own edge (or a split through it)
+        ang = math.atan2(foot[1] - v[1], foot[0] - v[0])
+        rel = (ang - a_out) % (2 * math.pi)
+        if not 1e-6 < rel < sweep - 1e-6:
+            continue
+        off = min(abs((ang - arm + math.pi) % (2 * math.pi) - math.pi) for arm in arm_angles) if arm_angles \
+            else math.inf
+        if off <= reach:
+            out.append((off, np.array([math.cos(ang), math.sin(ang)])))
+    out.sort(key=lambda o: o[0])
+    return out
 
 
 def medial_pair(singularities, k, direction):

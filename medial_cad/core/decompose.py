@@ -49,7 +49,7 @@ from .crossfield import CrossAngles
 from .graphs import components
 from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolate, with_cut
 from .ogrid import half_o_grids, o_grids
-from .cuts import arms, clear_of, crosses_any, cut_at, medial_pair
+from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair
 from .singularities import Singularities
 
 __all__ = ["Decomposition", "decompose"]
@@ -103,6 +103,21 @@ def _concave_splits(sing, splits):
                 options.append((kind, rank, (Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
                                                    "concave"), where)))
         if not options:
+            # every arm meets its target too obliquely (an earlier split, as
+            # often as not): a straight cut square to a nearby split or edge,
+            # leaving the corner within 40° of an arm — only if its blocks
+            # balance (else the corner waits for step 4, which can end it in
+            # a valence-3 node)
+            for _, d in foot_directions(b, k, splits, math.radians(40))[:6]:
+                hit = _perpendicular_hit(b, v, d, splits, limit=math.radians(10))
+                if hit is None:
+                    continue
+                p, end, where, _ = hit
+                trial = with_cut(splits, Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
+                                               "concave"), where)
+                if _keeps_balance(sing, splits, trial):
+                    splits[:] = trial
+                    break
             continue
         # n_c = 4 takes the central arm (Fig. 12 right) whatever its kind
         options.sort(key=lambda o: (o[1], o[0]) if b.corners.n_c[k] == 4 else (o[0], o[1]))
