@@ -271,3 +271,35 @@ def test_fillets_are_quarter_o_grids():
     expected = sorted(tuple(np.round(np.array(c) + 10.0 * Options().o_grid_core * np.sign(c) / math.sqrt(2), 6))
                       for c in [(40, 20), (40, -20), (-40, 20), (-40, -20)])
     np.testing.assert_allclose(threes, expected, atol=1e-6)
+
+
+def test_a_concave_corner_whose_arms_meet_a_split_obliquely_is_cut_square_to_it():
+    # generated face 20058 (a plate with a square, a circular and a pentagonal
+    # hole): both cross arms of a corner of the pentagon meet an earlier
+    # split 40-50 degrees off perpendicular; the corner used to stay uncut
+    # (two logically concave corners), now a cut square to that split ends it
+    from medial_cad.core.geometry import Arc, Line
+
+    def loop(points):
+        return tuple(Line(points[i], points[(i + 1) % len(points)]) for i in range(len(points)))
+
+    outer = loop([(0.6543763987696238, 1.1793777393771756), (0.44599019456288713, 0.7173844264237459),
+                  (0.6932704682995785, -0.02644449839119456), (1.1882806150060583, -0.24645421577794735),
+                  (1.9030029061433202, 0.029080602206850714), (1.7686292366593221, 0.6679121598908146),
+                  (1.5447167222885392, 1.2297788381634795)])
+    square = loop([(1.4364191335164036, 0.7416106621618417), (1.590531288147024, 0.7317250614287059),
+                   (1.5806456874138883, 0.5776129067980856), (1.426533532783268, 0.5874985075312213)])
+    circle = (Arc([1.1128780533423055, 0.7855944797826601], 0.22022773806638565, 5.693667416477584,
+                  -2 * math.pi),)
+    pentagon = loop([(1.2449114589892127, -0.016389923954337915), (1.1895662871485206, 0.015078259597765264),
+                     (1.2023917095163446, 0.07743884942204055), (1.265663428300425, 0.08451162993983041),
+                     (1.291942078667788, 0.02652225887051729)])
+    face = shapes.Shape("plate_20058", outer, (square, circle, pentagon))
+    result = partition(face)
+    d = result.decompose()
+    assert d.valid, d.problems
+    b = result.boundary
+    ends = np.array([sp.points[0] for sp in d.splits] + [sp.points[-1] for sp in d.splits])
+    for k in np.nonzero(b.corners.n_c >= 3)[0]:  # every concave corner has a split ending at it
+        assert np.linalg.norm(ends - b.corners.position[k], axis=1).min() <= 1e-9 * b.diagonal
+    assert sum(blk.area for blk in d.blocks) == pytest.approx(b.area, rel=1e-9)
