@@ -19,8 +19,8 @@ def mesh(face, size: float | None = None, counts: dict | None = None, smoothing:
     size : float, optional — target element size h (absolute); default 1/40
         of the bounding-box diagonal
     counts : dict, optional — boundary curve index -> intervals on it
-    smoothing : int — guarded smoothing sweeps (0 for plain transfinite
-        interpolation)
+    smoothing : int — smoothing effort (see :func:`~.quad_mesh.mesh_decomposition`;
+        0 for plain transfinite interpolation)
     sagitta : float — curvature sizing: boundary chords stay within
         ``sagitta`` × h of the curves
     options : Options, optional — for a face that still has to be partitioned

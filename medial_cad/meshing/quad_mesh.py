@@ -3,8 +3,9 @@
 :func:`mesh_decomposition` chains the meshing steps: the edge graph
 (:mod:`.sides`), one template per block (:mod:`.templates`), the interval
 assignment (:mod:`.intervals`), node placement on the exact boundary curves,
-transfinite interpolation of every sub-block (:mod:`.tfi`) and guarded
-smoothing (:mod:`.smoothing`).
+transfinite interpolation of every sub-block (:mod:`.tfi`) and smoothing
+(:mod:`.smoothing`: a regularising relaxation, then a polish of the worst
+corners).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .sides import edge_nodes
 from .sizing import Sizing
-from .smoothing import corner_jacobians, smooth, untangle
+from .smoothing import corner_jacobians, polish, relax, untangle
 from .templates import TemplateKind, template_layout
 from .tfi import transfinite
 
@@ -132,8 +133,11 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     counts : dict, optional — boundary curve index -> number of intervals
         along that curve (honoured exactly, or
         :class:`~.errors.IntervalAssignmentError`)
-    smoothing : int — guarded smoothing sweeps, then untangling of any fold left (0: the plain
-        transfinite interpolation, for inspection: not checked for folds even in strict mode)
+    smoothing : int — smoothing effort n: 2n plain Laplacian sweeps and n + 10
+        relaxation iterations (:func:`~.smoothing.relax`), untangling of any
+        fold left, then the polish of the worst corners (:func:`~.smoothing.polish`);
+        0: the plain transfinite interpolation, for inspection: not checked
+        for folds even in strict mode
     sagitta : float — curvature sizing: every boundary interval's chord
         stays within ``sagitta`` × h of its curve, so curves are resolved
         (a ``counts`` request below that is infeasible)
@@ -216,17 +220,18 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
                             for g in grids])
     node_curve = np.asarray(nodes.curve, dtype=np.int64)
-    # boundary nodes stay on their curves, template centres on the
-    # singularities the flux balance placed; split nodes (an O-grid's
-    # valence-3 corners too) may move
-    fixed = node_curve >= 0
-    fixed[list(centre_nodes)] = True
-    points = smooth(points, quads, fixed, sweeps=smoothing)
-    # folds smoothing leaves (a template centre squeezed against a side) are
-    # repaired by moving the folded quads' inner nodes, centres included: the
-    # singularity keeps its block and valence, only its position gives
-    if smoothing > 0 and np.any(corner_jacobians(points, quads).min(axis=1) <= 0):
-        points = untangle(points, quads, node_curve < 0)
+    # boundary nodes stay exactly on their curves; every other node may move:
+    # split nodes (an O-grid's valence-3 corners too) and template centres,
+    # which keep their block and valence but give up the singularity's exact
+    # position where that makes better quads (a 3-sided tip block whose
+    # curvature-driven counts want its centre nearer the tip, a centre
+    # squeezed against a side like the slot's 1 mm above the flap's nose)
+    movable = node_curve < 0
+    if smoothing > 0:
+        points = relax(points, quads, movable, iterations=max(int(smoothing), 1) + 10, warm=2 * int(smoothing))
+        if np.any(corner_jacobians(points, quads).min(axis=1) <= 0):
+            points = untangle(points, quads, movable)
+        points = polish(points, quads, movable)
     if boundary.options.strict and smoothing > 0:
         inverted = int(np.sum(corner_jacobians(points, quads).min(axis=1) <= 0))
         if inverted:

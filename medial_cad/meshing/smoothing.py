@@ -1,24 +1,34 @@
-"""Guarded Laplacian smoothing of a quad mesh.
+"""Smoothing of a quad mesh: a regularising relaxation, then a polish of
+the worst corners.
 
-Each sweep moves every free node half-way towards the mean of its edge
-neighbours (Jacobi), then rejects the moves that would hurt: a moved node is
-put back when one of its quads would end with a smaller scaled Jacobian
-than ``min(before, floor)``; rejections repeat until no quad is hurt. So a
-sweep never inverts a quad (an inverted one can only get better) and never
-pushes a quad below ``floor`` that was above it. Boundary nodes are not
-free: they stay exactly where the boundary curves put them.
+:func:`relax` (the main smoothing) starts from a few plain Laplacian
+sweeps and minimises, with L-BFGS over the free nodes, the sum over quad
+corners of κ² (κ = (|a|² + |b|²) / (2 a×b), the corner's condition number:
+1 for a square corner, large for a skewed or stretched one) plus a penalty
+on every scaled Jacobian below 0.9. The κ term keeps cells regular and
+unstretched where a Laplacian would leave skewed strips (a boundary whose
+nodes crowd round a curve against a straight side's even ones); a×b is
+regularised so a folded corner costs a finite, steep amount.
 
-:func:`untangle` then repairs what smoothing cannot: each node of a folded
-quad that may move is put where the worst corner of its quads is best (a
-small direct search over its neighbourhood), a few rounds, never making a
-quad worse than its worst neighbour was.
+:func:`polish` then raises the worst corners themselves: each node of a
+quad below a level (the mesh's worst plus a margin) moves where the worst
+scaled Jacobian of the corners it shapes is best — a small pattern search,
+vectorised over all nodes of one colour (no two sharing a quad) — and
+moves only when that worst corner improves, so the mesh's minimum never
+drops and nothing folds. The rounds repeat with the level raised until the
+minimum stops rising: the valence-3 corners of O-grids reach 120° (scaled
+Jacobian 0.866, the best the worst of three corners round a node can be).
+
+Boundary nodes are not free: they stay exactly where the boundary curves
+put them. :func:`smooth` (a guarded Laplacian) and :func:`untangle` (a
+per-node repair of folded quads) remain for folds the relaxation leaves.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["smooth", "untangle", "corner_jacobians"]
+__all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
 
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
@@ -120,3 +130,283 @@ def untangle(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, rounds:
                     step *= 0.5
             points[v] = best_xy
     return points
+
+
+def _normalised(points, quads):
+    """(origin, scale): the points' centre and their quads' median edge, so
+    that (points − origin) / scale is of order one whatever the face's units
+    (the squares of 1e90 or 1e-90 would overflow or vanish)."""
+    origin = 0.5 * (points.min(axis=0) + points.max(axis=0))
+    edges = np.linalg.norm(points[quads[:, 1]] - points[quads[:, 0]], axis=1)
+    scale = float(np.median(edges)) if len(edges) else 1.0
+    return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
+
+
+def _incidence(n: int, quads: np.ndarray):
+    """Per node, padded to the largest valence: the other three nodes of each
+    incident quad as (prev, opposite, next) in the quad's CCW order, and a mask."""
+    q = np.asarray(quads)
+    nodes = q.ravel()
+    order = np.argsort(nodes, kind="stable")
+    counts = np.bincount(nodes, minlength=n)
+    width = int(counts.max()) if len(counts) else 0
+    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    slot = np.arange(len(nodes)) - np.repeat(start, counts)
+    qi, j = np.divmod(order, 4)
+    rows = nodes[order]
+    nbr = np.zeros((n, width, 3), dtype=np.int64)
+    nbr[rows, slot, 0] = q[qi, (j - 1) % 4]
+    nbr[rows, slot, 1] = q[qi, (j + 2) % 4]
+    nbr[rows, slot, 2] = q[qi, (j + 1) % 4]
+    mask = np.zeros((n, width), dtype=bool)
+    mask[rows, slot] = True
+    nbr[~mask] = np.arange(n)[:, None].repeat(width, axis=1)[~mask, None]  # padding: the node itself
+    return nbr, mask
+
+
+def _sine(ax, ay, bx, by):
+    """Signed sine of the angle from (ax, ay) to (bx, by) (0 for a zero-length side)."""
+    return (ax * by - ay * bx) / np.sqrt((ax * ax + ay * ay) * (bx * bx + by * by) + 1e-300)
+
+
+def _local_quality(x, prv, opp, nxt, mask):
+    """Worst scaled Jacobian over the corners that depend on a node at x of
+    its incident quads (the node's own corner and its two neighbours'); x
+    (..., k, 2) against the neighbours (k, width, 2), a leading candidate
+    axis allowed."""
+    x = x[..., None, :]
+    px, py = prv[..., 0], prv[..., 1]
+    ox, oy = opp[..., 0], opp[..., 1]
+    nx, ny = nxt[..., 0], nxt[..., 1]
+    xx, xy = x[..., 0], x[..., 1]
+    q = np.minimum(np.minimum(_sine(nx - xx, ny - xy, px - xx, py - xy), _sine(ox - nx, oy - ny, xx - nx, xy - ny)),
+                   _sine(xx - px, xy - py, ox - px, oy - py))
+    return np.where(mask, q, np.inf).min(axis=-1)
+
+
+def _colours(nbr, mask, nodes):
+    """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
+    colour = np.full(len(nbr), -1, dtype=np.int64)
+    for v in nodes.tolist():
+        used = colour[nbr[v][mask[v]].ravel()]
+        taken = set(used[used >= 0].tolist())
+        c = 0
+        while c in taken:
+            c += 1
+        colour[v] = c
+    if not len(nodes):
+        return []
+    return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
+
+
+def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: float = 0.97,
+           margin: float = 0.05, rounds: int = 8, sweeps: int = 12) -> np.ndarray:
+    """A copy of ``points`` with the worst quad corners raised: in each round
+    the level is the mesh's worst scaled Jacobian plus ``margin`` (at most
+    ``target``), and every ``movable`` node of a quad with a corner below it
+    maximises the worst scaled Jacobian of the corners it shapes (its own
+    and its two neighbours' in each of its quads, capped at the level) by a
+    pattern search: 8 directions, the step growing on success and halving
+    on failure, all nodes of one colour (no two sharing a quad) at once. A
+    node only moves when the worst of the corners it shapes improves, so
+    none of them ends below that worst: the mesh's minimum never drops and
+    nothing folds. Rounds stop when the minimum gains less than 1e-3."""
+    original = np.array(points, float)
+    movable = np.asarray(movable, bool)
+    if not len(quads) or not movable.any():
+        return original
+    origin, scale = _normalised(original, quads)
+    points = (original - origin) / scale
+    nbr, mask = _incidence(len(points), quads)
+    edge = np.linalg.norm(points[nbr[..., 2]] - points[:, None, :], axis=-1)
+    first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
+    corners = corner_jacobians(points, quads)
+    worst = float(corners.min()) if len(corners) else 1.0
+    for _ in range(rounds):
+        level = min(target, worst + margin)
+        if worst >= target:
+            break
+        near = np.zeros(len(points), dtype=bool)
+        near[quads[(corners < level).any(axis=1)].ravel()] = True
+        active = np.nonzero(near & movable & mask.any(axis=1))[0]
+        if not len(active):
+            break
+        step = first.copy()
+        smallest = 1e-3 * first
+        groups = _colours(nbr, mask, active)
+        for _ in range(sweeps):
+            moved = False
+            for g in groups:
+                g = g[step[g] > smallest[g]]
+                if not len(g):
+                    continue
+                prv, opp, nxt = (points[nbr[g, :, k]] for k in range(3))
+                # candidate 0: where the node is; 1-8: a step in each direction
+                cand = points[g][None] + step[g][None, :, None] * dirs[:, None, :]  # (9, k, 2)
+                qual = _local_quality(cand, prv, opp, nxt, mask[g])
+                now = qual[0]
+                live = now < level
+                if not live.any():
+                    continue
+                best = np.argmax(qual, axis=0)
+                better = live & (qual[best, np.arange(len(g))] > np.minimum(now, level) + 1e-9)
+                points[g[better]] = cand[best[better], np.nonzero(better)[0]]
+                step[g[better]] *= 1.5
+                step[g[live & ~better]] *= 0.5
+                moved = True
+            if not moved:
+                break
+        corners = corner_jacobians(points, quads)
+        gained, worst = float(corners.min()) - worst, float(corners.min())
+        if gained < 1e-3:
+            break
+    out = original.copy()
+    out[movable] = origin + scale * points[movable]
+    return out
+
+
+class _Energy:
+    """Σ over the quad corners that a free node shapes of κ^2 + weight ·
+    max(0, target − sine)²: κ = (|a|² + |b|²) / (2 a×b) is the corner's
+    condition number (1 for a square corner; it keeps cells regular and
+    unstretched) with a×b regularised as (c + sqrt(c² + 4δ²)) / 2 so a folded
+    corner has a finite, steep cost; sine = a×b / (|a| |b|) is its scaled
+    Jacobian, pushed above ``target``."""
+
+    def __init__(self, points, quads, free, target, weight):
+        q = np.asarray(quads)
+        v, nx, pv = q.ravel(), np.roll(q, -1, axis=1).ravel(), np.roll(q, 1, axis=1).ravel()
+        keep = free[v] | free[nx] | free[pv]
+        self.v, self.nx, self.pv = v[keep], nx[keep], pv[keep]
+        self.base = np.array(points, float)
+        self.free = np.nonzero(free)[0]
+        slot = np.full(len(points), len(self.free), dtype=np.int64)  # fixed nodes: a dropped slot
+        slot[self.free] = np.arange(len(self.free))
+        self.idx = np.concatenate([slot[self.nx], slot[self.pv], slot[self.v]])
+        self.n = len(self.free) + 1
+        p = self.base
+        a = p[self.nx] - p[self.v]
+        b = p[self.pv] - p[self.v]
+        area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+        self.delta2 = 4.0 * (1e-3 * float(np.median(area)) if len(area) else 0.0) ** 2
+        self.target, self.weight = float(target), float(weight)
+
+    def points(self, flat):
+        p = self.base.copy()
+        p[self.free] = flat.reshape(-1, 2)
+        return p
+
+    def __call__(self, flat):
+        p = self.points(flat)
+        pv, pn, pp = p[self.v], p[self.nx], p[self.pv]
+        ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
+        bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
+        c = ax * by - ay * bx
+        root = np.sqrt(c * c + self.delta2)
+        creg = 0.5 * (c + root)
+        dcreg = 0.5 * (1.0 + c / root)
+        aa, bb = ax * ax + ay * ay, bx * bx + by * by
+        kappa = (aa + bb) / (2.0 * creg)
+        lab = np.sqrt(aa * bb)
+        lab = np.where(lab > 0, lab, 1e-300)
+        sine = c / lab
+        short = np.maximum(self.target - sine, 0.0)
+        energy = float(np.dot(kappa, kappa) + self.weight * np.dot(short, short))
+        # d(κ²) = 2κ dκ, dκ/da = a / creg − κ dcreg / creg · dc/da, dc/da = (b_y, −b_x), dc/db = (−a_y, a_x);
+        # d(short²) = −2 short dsine, dsine/da = dc/da / lab − sine a / |a|²
+        w = 2.0 * kappa / creg
+        gs = -2.0 * self.weight * short
+        fc = -w * kappa * dcreg + gs / lab
+        fa = w - gs * sine / np.where(aa > 0, aa, 1e-300)
+        fb = w - gs * sine / np.where(bb > 0, bb, 1e-300)
+        gax, gay = fa * ax + fc * by, fa * ay - fc * bx
+        gbx, gby = fb * bx - fc * ay, fb * by + fc * ax
+        gx = np.bincount(self.idx, np.concatenate([gax, gbx, -(gax + gbx)]), self.n)[:-1]
+        gy = np.bincount(self.idx, np.concatenate([gay, gby, -(gay + gby)]), self.n)[:-1]
+        return energy, np.column_stack([gx, gy]).ravel()
+
+
+def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
+    """Minimise ``fun`` (returning value and gradient) from ``x``: L-BFGS
+    with a backtracking (Armijo) line search, the first step moving the
+    coordinate with the largest gradient by ``first_step``; stops after
+    ``iterations`` or when a step gains less than ``tol`` relative."""
+    f, g = fun(x)
+    if float(np.abs(g).max(initial=0.0)) * first_step <= 1e-12 * abs(f):
+        return x  # already at a minimum (a perfect grid): rounding noise is no direction
+    s_hist, y_hist = [], []
+    for _ in range(iterations):
+        d = -g
+        alphas = []
+        for s, y in zip(reversed(s_hist), reversed(y_hist)):
+            a = np.dot(s, d) / np.dot(y, s)
+            alphas.append(a)
+            d = d - a * y
+        if s_hist:
+            d = d * (np.dot(s_hist[-1], y_hist[-1]) / np.dot(y_hist[-1], y_hist[-1]))
+        for (s, y), a in zip(zip(s_hist, y_hist), reversed(alphas)):
+            d = d + s * (a - np.dot(y, d) / np.dot(y, s))
+        slope = np.dot(g, d)
+        if slope >= 0:  # not a descent direction: restart from the gradient
+            s_hist, y_hist, d = [], [], -g
+            slope = -np.dot(g, g)
+            if slope == 0:
+                break
+        t = 1.0 if s_hist else first_step / max(float(np.abs(g).max()), 1e-300)
+        while True:
+            xn = x + t * d
+            fn, gn = fun(xn)
+            if fn <= f + 1e-4 * t * slope or t < 1e-12:
+                break
+            t *= 0.3
+        if fn > f:
+            break
+        s, y = xn - x, gn - g
+        if np.dot(s, y) > 1e-12 * np.dot(y, y):
+            s_hist.append(s)
+            y_hist.append(y)
+            if len(s_hist) > memory:
+                s_hist.pop(0)
+                y_hist.pop(0)
+        done = f - fn <= tol * abs(f)
+        x, f, g = xn, fn, gn
+        if done:
+            break
+    return x
+
+
+def _laplace(points, quads, free, sweeps, rate=0.5):
+    """Plain (unguarded) Jacobi Laplacian sweeps of the ``free`` nodes."""
+    adj = _adjacency(len(points), quads)
+    degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
+    out = points.copy()
+    for _ in range(sweeps):
+        out[free] += rate * ((adj @ out)[free] / degree[free] - out[free])
+    return out
+
+
+def relax(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: float = 0.9,
+          weight: float = 100.0, iterations: int = 40, warm: int = 60) -> np.ndarray:
+    """The ``movable`` nodes moved to minimise :class:`_Energy` (L-BFGS):
+    regular, unstretched cells, every corner pushed above ``target``; the
+    start is ``warm`` plain Laplacian sweeps of ``points`` (or ``points``
+    when those fold a quad). Returns the old points when the result would
+    fold a quad they did not."""
+    points = np.array(points, float)
+    free = np.asarray(movable, bool)
+    if not free.any() or not len(quads):
+        return points
+    start = _laplace(points, quads, free, warm) if warm > 0 else points
+    if corner_jacobians(start, quads).min() <= 0 < corner_jacobians(points, quads).min():
+        start = points
+    origin, scale = _normalised(start, quads)
+    unit = (start - origin) / scale
+    energy = _Energy(unit, quads, free, target, weight)
+    moved = _lbfgs(energy, unit[free].ravel(), iterations, 0.1).reshape(-1, 2)
+    out = start.copy()
+    out[free] = origin + scale * moved
+    if corner_jacobians(out, quads).min() <= 0 < corner_jacobians(points, quads).min():
+        return points
+    return out

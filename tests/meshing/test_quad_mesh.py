@@ -186,3 +186,31 @@ def test_quality_report_agrees_with_the_mesh(name):
     assert 0 < q.min_scaled_jacobian <= q.mean_scaled_jacobian <= 1
     assert sum(q.valence_histogram.values()) == int(np.sum(q_mod.vertex_valence(mesh)[1]))
     assert q.quads == len(mesh.quads)
+
+
+# issue 5's quality target: a min scaled Jacobian at least gmsh's quasi-structured
+# mesher's on every face of the paper's set (its figures from
+# benchmarks/gmsh_compare.py, gmsh 4.15, at twice our target size)
+QUASI_STRUCTURED_MIN_SJ = {
+    "rectangle": 0.999, "squeezed_rectangle": 0.957, "pinched_rectangle": 0.661, "indents": 0.835,
+    "two_element_aerofoil": 0.341, "regular_6_gon": 0.760, "regular_3_gon": 0.860, "stadium": 0.801,
+    "disc": 0.864, "annulus": 0.568, "plate_with_holes": 0.613, "ellipse": 0.809, "l_shape": 0.692,
+}
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_min_scaled_jacobian_at_least_the_quasi_structured_meshers(name):
+    result, dec, mesh = meshed(name)
+    if name not in QUASI_STRUCTURED_MIN_SJ:
+        pytest.skip("no gmsh figure for this face")
+    q = medial_cad.quality(mesh, result.boundary)
+    assert q.min_scaled_jacobian >= QUASI_STRUCTURED_MIN_SJ[name]
+
+
+@pytest.mark.parametrize("name", ["disc", "stadium"])
+def test_o_grid_corners_reach_120_degrees(name):
+    # three quads round a valence-3 node can at best all have 120 deg there
+    result, dec, mesh = meshed(name)
+    valence, interior = q_mod.vertex_valence(mesh)
+    assert np.sum(interior & (valence == 3)) == 4
+    assert medial_cad.quality(mesh, result.boundary).min_scaled_jacobian == pytest.approx(np.sqrt(3) / 2, abs=2e-3)

@@ -1,10 +1,11 @@
 """Transfinite interpolation and guarded smoothing on known cases."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from medial_cad.meshing.smoothing import corner_jacobians, smooth
+from medial_cad.meshing.smoothing import corner_jacobians, polish, relax, smooth
 from medial_cad.meshing.tfi import transfinite
 
 
@@ -63,3 +64,56 @@ def test_smoothing_never_inverts_and_never_drops_below_its_floor(seed, amplitude
     if before.min() > 0:
         assert after.min() > 0
     assert after.mean() >= before.mean() - 1e-12  # it does smooth
+
+
+def _jittered_grid(seed, amplitude, n=8):
+    rng = np.random.default_rng(seed)
+    x, y = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n), indexing="ij")
+    points = np.column_stack([x.ravel(), y.ravel()])
+    border = (x.ravel() == 0) | (x.ravel() == 1) | (y.ravel() == 0) | (y.ravel() == 1)
+    jitter = points + amplitude / (n - 1) * rng.uniform(-1, 1, points.shape) * ~border[:, None]
+    return jitter, _quads(n, n), border
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2 ** 32 - 1), st.floats(0.05, 0.45))
+def test_polish_never_lowers_the_worst_corner_nor_moves_fixed_nodes(seed, amplitude):
+    points, quads, border = _jittered_grid(seed, amplitude)
+    before = corner_jacobians(points, quads)
+    after_points = polish(points, quads, ~border)
+    after = corner_jacobians(after_points, quads)
+    np.testing.assert_array_equal(after_points[border], points[border])
+    assert after.min() >= before.min() - 1e-12
+    if before.min() < 0.9:
+        assert after.min() > before.min()  # it does raise it
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2 ** 32 - 1), st.floats(0.05, 0.45))
+def test_relax_straightens_a_jittered_grid(seed, amplitude):
+    points, quads, border = _jittered_grid(seed, amplitude)
+    before = corner_jacobians(points, quads)
+    after_points = relax(points, quads, ~border)
+    after = corner_jacobians(after_points, quads)
+    np.testing.assert_array_equal(after_points[border], points[border])
+    assert after.min() > 0.99 and after.mean() >= before.mean()  # the grid comes back
+
+
+def test_relax_leaves_a_perfect_grid_exactly():
+    n = 6
+    x, y = np.meshgrid(np.linspace(0, 2, n), np.linspace(0, 1, n), indexing="ij")
+    points = np.column_stack([x.ravel(), y.ravel()])
+    border = (x.ravel() == 0) | (x.ravel() == 2) | (y.ravel() == 0) | (y.ravel() == 1)
+    np.testing.assert_allclose(relax(points, _quads(n, n), ~border), points, atol=1e-12)
+
+
+def test_polish_gives_a_valence_3_node_120_degree_corners():
+    # a regular hexagon as three quads round its centre, the centre pulled off
+    hexagon = np.column_stack([np.cos(np.arange(6) * np.pi / 3), np.sin(np.arange(6) * np.pi / 3)])
+    points = np.vstack([hexagon, [[0.25, -0.1]]])
+    quads = np.array([[6, 0, 1, 2], [6, 2, 3, 4], [6, 4, 5, 0]])
+    movable = np.arange(7) == 6
+    assert corner_jacobians(points, quads).min() < 0.8
+    out = polish(points, quads, movable)
+    assert corner_jacobians(out, quads).min() == pytest.approx(np.sqrt(3) / 2, abs=1e-3)
+    np.testing.assert_allclose(out[6], [0, 0], atol=1e-2)
