@@ -353,7 +353,7 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
     holes_of = [[] for _ in outer]
     for x in inner:
         probe = shapely.Point(x[1][0].points[len(x[1][0].points) // 2])
-        owners = [i for i, poly in enumerate(polys) if poly.buffer(1e-9 * b.diagonal).contains(probe)]
+        owners = [i for i, poly in enumerate(polys) if shapely.distance(poly, probe) <= 1e-9 * b.diagonal]
         if not owners:
             raise DecompositionError("a hole of the face lies in no block")
         holes_of[min(owners, key=lambda i: polys[i].area)].append(x)

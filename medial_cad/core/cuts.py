@@ -13,10 +13,8 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .singularities import _medial_point
 
-__all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of", "clear_mask", "split_lines",
-           "cut_at",
-           "sample_cut",
-           "straightest_cut"]
+__all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
+           "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
 
 
 _SAMPLES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -129,9 +127,9 @@ def _split_hit(origin, direction, splits, far, tol):
     d2 = b - a
     den = d1[0] * d2[:, 1] - d1[1] * d2[:, 0]
     w = a - origin
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (w[:, 0] * d2[:, 1] - w[:, 1] * d2[:, 0]) / den
-        u = (w[:, 0] * d1[1] - w[:, 1] * d1[0]) / den
+    safe = np.where(np.abs(den) >= 1e-300, den, 1.0)  # parallel segments: no hit (np.errstate costs more)
+    t = (w[:, 0] * d2[:, 1] - w[:, 1] * d2[:, 0]) / safe
+    u = (w[:, 0] * d1[1] - w[:, 1] * d1[0]) / safe
     ok = (np.abs(den) >= 1e-300) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
     if not ok.any():
         return None
@@ -341,6 +339,24 @@ def clear_mask(lines, e, idx, margin=0.5) -> np.ndarray:
     cuts = shapely.linestrings(np.stack([e.left.points[j], e.points[j], e.right.points[j]], axis=1))
     ok[ok] = shapely.distance(cuts, lines) >= margin * e.radius[j]
     return ok
+
+
+_SHAPES: dict = {}
+
+
+def split_shapes(splits) -> tuple:
+    """(:func:`split_lines` of the splits, an object array of one LineString
+    per split); the last few sets are kept (with their splits, so their ids
+    stay theirs): step 2 asks again for every pair of clusters and pass."""
+    import shapely
+
+    key = tuple(id(sp) for sp in splits)
+    if key not in _SHAPES:
+        if len(_SHAPES) >= 8:
+            _SHAPES.pop(next(iter(_SHAPES)))
+        _SHAPES[key] = (tuple(splits), split_lines(splits),
+                        np.array([shapely.LineString(sp.points) for sp in splits], dtype=object))
+    return _SHAPES[key][1:]
 
 
 def split_lines(splits):

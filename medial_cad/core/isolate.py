@@ -36,7 +36,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
-from .cuts import clear_mask, crosses_any, ray_hit, sample_cut, split_lines, straightest_cut
+from .cuts import clear_mask, crosses_any, ray_hit, sample_cut, split_shapes, straightest_cut
 from .singularities import Host
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
@@ -224,8 +224,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
 
     n_rays = 0
-    lines = split_lines(splits)
-    split_geoms = np.array([shapely.LineString(sp.points) for sp in splits], dtype=object)
+    lines, split_geoms = split_shapes(splits)
     for ei, lo, hi in intervals:
         e = axis.edges[ei]
         if hi < lo:
@@ -297,21 +296,70 @@ def _neighbour_pairs(sing, members, k=2):
     return sorted(pairs)
 
 
-def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved):
+def _around(b, splits, blk) -> list:
+    """Indices of the splits that bound block ``blk`` or end on its boundary,
+    with every split one of them ends on. A cut inside ``blk`` makes the same
+    new blocks with these alone as with all splits: the blocks a trial cut
+    makes are found on this smaller graph, and only a winner is checked on
+    the whole one."""
+    import shapely
+
+    tol = 1e-9 * b.diagonal
+    keep = {pc.split for pc in blk.pieces if not pc.on_boundary}
+    keep |= {pc.split for hole in blk.holes for pc in hole if not pc.on_boundary}
+    if splits:
+        rim = blk.polygon.boundary
+        ends = np.array([[sp.points[0], sp.points[-1]] for sp in splits])
+        near = shapely.distance(shapely.points(ends.reshape(-1, 2)), rim).reshape(-1, 2) <= 1e3 * tol
+        keep |= set(np.nonzero(near.any(axis=1))[0].tolist())
+    todo = list(keep)
+    while todo:  # an end on another split's inner point needs that split
+        sp = splits[todo.pop()]
+        for end, xy in ((sp.start, sp.points[0]), (sp.end, sp.points[-1])):
+            if end is not None:
+                continue
+            for i, host in enumerate(splits):
+                if i not in keep and np.linalg.norm(host.points[1:-1] - xy, axis=1).min(initial=np.inf) <= tol:
+                    keep.add(i)
+                    todo.append(i)
+    return sorted(keep)
+
+
+def _separates(after, pair) -> bool:
+    holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
+    return pair[0] in holder and holder.get(pair[0]) != holder.get(pair[1])
+
+
+def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved, target=None):
     """Apply the first candidate that separates its two clusters into
-    balanced blocks; the new blocks, or None."""
+    balanced blocks; the new blocks, or None. With the ``target`` block the
+    candidates cut, each is tried on the splits around it first."""
+    local = None
+    if target is not None:
+        keep = _around(b, splits, target)
+        try:
+            local = (keep, blocks_from_splits(b, [splits[i] for i in keep], sing, node_quads))
+        except DecompositionError:
+            local = None
     for _, sp, where, pair in candidates:
         if isinstance(sp, tuple):
             sp = straightest_cut(b, cross, *sp, "singularity")
             if crosses_any(splits, sp.points):
                 continue  # refined along the edge into an earlier split
         trial = with_cut(splits, sp, where)
+        if local is not None:
+            keep, before = local
+            try:
+                near = blocks_from_splits(b, [trial[i] for i in keep] + [trial[-1]], sing, node_quads)
+            except DecompositionError:
+                continue
+            if not _separates(near, pair) or not _new_blocks_balanced(before, near, sing, resolved):
+                continue
         try:
             after = blocks_from_splits(b, trial, sing, node_quads)
         except DecompositionError:  # a candidate that does not make a planar subdivision
             continue
-        holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
-        if pair[0] not in holder or holder.get(pair[0]) == holder.get(pair[1]):
+        if not _separates(after, pair):
             continue  # the cut must separate the two clusters it was made for
         if _new_blocks_balanced(blocks, after, sing, resolved):
             splits[:] = trial
@@ -351,7 +399,7 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
             if not with_rays:  # the second pass adds the rays to these
                 pairs_only = candidates
                 candidates = [c for c in candidates if c[0][0] == 0 and c[0][1] <= 0.05]
-            after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved)
+            after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved, blk)
             if after is not None:
                 blocks = after
                 break
