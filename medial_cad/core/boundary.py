@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
+from . import boundary_queries
 from .curve_table import CurveTable
 from .geometry import Curve, Line
 from .frame import Frame
@@ -320,31 +321,7 @@ class Boundary:
 
     def closest_near(self, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Like :meth:`closest`, hinted by a curve index and parameter per query."""
-        points = np.atleast_2d(np.asarray(points, dtype=float))
-        curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
-        param = self._closest_on(points, curve, np.asarray(param, dtype=float).reshape(-1))
-        prev_c, next_c = self._curve_neighbours
-        smooth_start = self._smooth_start
-        for _ in range(3):
-            t0, t1 = self.curve_t0[curve], self.curve_t1[curve]
-            at_end = (param >= t1) & smooth_start[next_c[curve]]
-            at_start = (param <= t0) & smooth_start[curve]
-            moved = at_end | at_start
-            if not moved.any():
-                break
-            cand = np.where(at_end, next_c[curve], prev_c[curve])[moved]
-            hint = np.where(at_end[moved], self.curve_t0[cand], self.curve_t1[cand])
-            t_new = self._closest_on(points[moved], cand, hint)
-            old = self._evaluate(curve[moved], param[moved])
-            new = self._evaluate(cand, t_new)
-            better = (np.linalg.norm(new - points[moved], axis=1)
-                      < np.linalg.norm(old - points[moved], axis=1) - 1e-15 * self.diagonal)
-            if not better.any():
-                break
-            idx = np.nonzero(moved)[0][better]
-            curve[idx] = cand[better]
-            param[idx] = t_new[better]
-        return self._evaluate(curve, param), curve, param
+        return boundary_queries.closest_near(self, points, curve, param)
 
     def closest_among(self, point, curves, params) -> tuple:
         """The closest exact boundary point to one ``point`` over several
@@ -362,26 +339,11 @@ class Boundary:
         """For points given by curve and parameter: the sample at or before
         each on its curve (k,), and the exact arclength from the loop's first
         sample (k,)."""
-        curve = np.asarray(curve, dtype=np.int64).reshape(-1)
-        param = np.asarray(param, dtype=float).reshape(-1)
-        keys, first, last = self._sample_keys
-        # the last sample of the curve at or before the parameter (its first
-        # sample if before all): samples are sorted by (curve, parameter)
-        i = np.searchsorted(keys, curve + 1j * param, side="right") - 1
-        i = np.clip(i, first[curve], last[curve])
-        return i, self.arclength[i] + self.curve_table.length_between(curve, self.param[i], param)
+        return boundary_queries.locate(self, curve, param)
 
     @functools.cached_property
-    def _sample_keys(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Samples as complex keys curve + i·param (sorted: lexicographic), and
-        the first and last sample of every curve."""
-        keys = self.curve + 1j * self.param
-        if not np.all(keys[1:] >= keys[:-1]):  # pragma: no cover - samples are built in this order
-            raise AssertionError("boundary samples are not ordered by curve and parameter")
-        n_curves = len(self.curves)
-        first = np.searchsorted(self.curve, np.arange(n_curves), side="left")
-        last = np.searchsorted(self.curve, np.arange(n_curves), side="right") - 1
-        return keys, first, last
+    def _sample_keys(self) -> tuple:
+        return boundary_queries.sample_keys(self)
 
     @functools.cached_property
     def curve_table(self) -> CurveTable:

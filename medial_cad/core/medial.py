@@ -43,7 +43,6 @@ import numpy as np
 from ..errors import MedialAxisError
 from ..options import Options
 from .boundary import Boundary
-from .graphs import components
 from .triangulate import Triangulation, triangulate
 
 __all__ = ["VertexKind", "Contacts", "MedialVertex", "MedialEdge", "MedialAxis", "medial_axis"]
@@ -168,187 +167,6 @@ class MedialAxis:
         return int(np.sum(self.vertex_kinds == int(kind)))
 
 
-# ---------------------------------------------------------------------------
-def _circumcircles(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Circumcentres (m, 2) and radii (m,) of triangles p (m, 3, 2), computed
-    relative to the first vertex for accuracy."""
-    a = p[:, 0]
-    b = p[:, 1] - a
-    c = p[:, 2] - a
-    d = 2.0 * (b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0])
-    bb = np.einsum("ij,ij->i", b, b)
-    cc = np.einsum("ij,ij->i", c, c)
-    with np.errstate(divide="ignore", invalid="ignore"):  # collinear: handled by the caller
-        ux = (c[:, 1] * bb - b[:, 1] * cc) / d
-        uy = (b[:, 0] * cc - c[:, 0] * bb) / d
-    centre = a + np.column_stack([ux, uy])
-    return centre, np.hypot(ux, uy)
-
-
-def _corners_between(boundary: Boundary, cum: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Corners strictly inside the forward path a -> b (same loop)."""
-    loop = boundary.loop[a]
-    base = boundary.loop_offsets[loop]
-    size = boundary.loop_offsets[loop + 1] - base
-    off = base + loop
-    la, lb = a - base, b - base
-    total = cum[off + size]
-    direct = cum[off + lb] - cum[off + np.minimum(la + 1, size)]
-    wrapped = (total - cum[off + np.minimum(la + 1, size)]) + cum[off + lb]
-    return np.where(la < lb, direct, wrapped)
-
-
-def _same_contact(boundary: Boundary, a, b, centre, radius, tol) -> np.ndarray:
-    """Whether samples a and b belong to one contact of circle (centre, radius)."""
-    p = boundary.points
-    same_loop = boundary.loop[a] == boundary.loop[b]
-    length = boundary.loop_lengths[boundary.loop[a]]
-    forward_len = np.mod(boundary.arclength[b] - boundary.arclength[a], length)
-    va, vb = p[a] - centre, p[b] - centre
-    phi = np.mod(np.arctan2(va[..., 0] * vb[..., 1] - va[..., 1] * vb[..., 0],
-                            np.einsum("...j,...j->...", va, vb)), TWO_PI)
-    cum, _ = boundary.corner_counts()
-    slack = 1e-12 * boundary.diagonal
-    fwd = (forward_len <= radius * phi * (1 + tol) + slack) & (_corners_between(boundary, cum, a, b) == 0)
-    back = ((length - forward_len) <= radius * (TWO_PI - phi) * (1 + tol) + slack) & (
-        _corners_between(boundary, cum, b, a) == 0)
-    return same_loop & (fwd | back)
-
-
-class _Builder:
-    """One medial axis computation; holds the arrays shared by its steps."""
-
-    def __init__(self, tri: Triangulation, options: Options):
-        self.tri = tri
-        self.b = tri.boundary
-        self.opt = options
-        T = tri.triangles
-        self.T = T
-        self.centre, self.R = _circumcircles(self.b.points[T])
-        # a triangle of (nearly) collinear samples has no finite circle; it
-        # can only be a sliver along a boundary that the jittered
-        # triangulation kept: give it the circle of its longest edge
-        flat = ~np.isfinite(self.R) | (self.R > 1e3 * self.b.diagonal)
-        if flat.any():
-            p = self.b.points[T[flat]]
-            lengths = np.linalg.norm(p - np.roll(p, -1, axis=1), axis=2)
-            j = np.argmax(lengths, axis=1)
-            a = p[np.arange(len(j)), j]
-            c = p[np.arange(len(j)), (j + 1) % 3]
-            self.centre[flat] = 0.5 * (a + c)
-            self.R[flat] = 0.5 * lengths[np.arange(len(j)), j]
-        ea = T[:, [1, 2, 0]]
-        eb = T[:, [2, 0, 1]]
-        nxt = self.b.next_sample
-        self.is_bnd = (nxt[ea] == eb) | (nxt[eb] == ea)
-        m = len(T)
-        contact = np.zeros((m, 3), dtype=bool)
-        inner = ~self.is_bnd
-        rows, cols = np.nonzero(inner)
-        contact[rows, cols] = _same_contact(self.b, ea[rows, cols], eb[rows, cols], self.centre[rows],
-                                            self.R[rows], options.contact_tolerance)
-        # an edge is a gap only if neither of its triangles sees one contact
-        nb = tri.neighbours
-        self.nb = nb
-        has = nb >= 0
-        r2, c2 = np.nonzero(has)
-        u = nb[r2, c2]
-        back = np.argmax(nb[u] == r2[:, None], axis=1)
-        both = contact.copy()
-        both[r2, c2] |= contact[u, back]
-        self.contact = both & inner
-        self.gap = inner & ~self.contact
-        self.diag = self.b.diagonal
-
-    # -- clusters ------------------------------------------------------------
-    def cluster(self):
-        m = len(self.T)
-        rows, cols = np.nonzero(self.nb >= 0)
-        u = self.nb[rows, cols]
-        once = rows < u
-        rows, cols, u = rows[once], cols[once], u[once]
-        # co-circular samples: circumcentres equal to rounding (near-equal
-        # vertices are merged after refinement, see medial_graph._merge_close)
-        close = np.linalg.norm(self.centre[rows] - self.centre[u], axis=1) <= (
-            1e-9 * np.maximum(self.R[rows], self.R[u]) + 1e-12 * self.diag)
-        merge = self.contact[rows, cols] | (self.gap[rows, cols] & close)
-        label = components(m, np.column_stack([rows[merge], u[merge]]))
-        n_clusters = int(label.max()) + 1 if m else 0
-        self.label = label
-        self.n_clusters = n_clusters
-        link = self.gap[rows, cols] & (label[rows] != label[u])
-        self.links = np.column_stack([label[rows[link]], label[u[link]]])
-        self.link_tris = np.column_stack([rows[link], u[link]])
-        self.link_cols = cols[link]
-        # left/right samples of each gap link crossed out of either side: a
-        # counter-clockwise triangle is left across edge j with vertex j+2 on
-        # the left and j+1 on the right
-        t, j, w = rows[link], cols[link], u[link]
-        jw = np.argmax(self.nb[w] == t[:, None], axis=1)
-        self.link_sides_x = np.column_stack([self.T[t, (j + 2) % 3], self.T[t, (j + 1) % 3]])
-        self.link_sides_y = np.column_stack([self.T[w, (jw + 2) % 3], self.T[w, (jw + 1) % 3]])
-        self.cdeg = np.bincount(self.links.ravel(), minlength=n_clusters)
-        # hugging extent: boundary segments on a cluster's circle
-        b = self.b
-        seg_mid, seg_len = _segment_midpoints(b)
-        self.seg_len = seg_len
-        tr, tc = np.nonzero(self.is_bnd)
-        ea = self.T[tr, (tc + 1) % 3]
-        eb = self.T[tr, (tc + 2) % 3]
-        seg = np.where(b.next_sample[ea] == eb, ea, eb)
-        dev = np.abs(np.linalg.norm(seg_mid[seg] - self.centre[tr], axis=1) - self.R[tr])
-        hug = dev <= 1e-3 * self.opt.contact_tolerance * self.R[tr] + 1e-13 * self.diag
-        extent = np.bincount(label[tr[hug]], weights=seg_len[seg[hug]], minlength=n_clusters)
-        rmax = np.zeros(n_clusters)
-        np.maximum.at(rmax, label, self.R)
-        self.extent = np.where(rmax > 0, extent / np.maximum(rmax, 1e-300), 0.0)
-        self.hug_tris, self.hug_segs = tr[hug], seg[hug]
-        # ears at convex corners
-        corner_of_sample = np.full(len(b.points), -1, dtype=np.int64)
-        corner_of_sample[b.corners.sample] = np.arange(len(b.corners))
-        nbnd = self.is_bnd.sum(axis=1)
-        ear = np.nonzero(nbnd >= 2)[0]
-        ear_corner = np.full(n_clusters, -1, dtype=np.int64)
-        for t in ear:
-            for j in range(3):
-                v = self.T[t, j]
-                ci = corner_of_sample[v]
-                # vertex j is between the two boundary edges j+1 and j+2
-                if ci >= 0 and b.corners.convex[ci] and self.is_bnd[t, (j + 1) % 3] and self.is_bnd[t, (j + 2) % 3]:
-                    ear_corner[label[t]] = ci
-        self.ear_corner = ear_corner
-        self.corner_of_sample = corner_of_sample
-
-    # -- refinement ---------------------------------------------------------
-    def project(self, points, samples):
-        """Closest exact point near each sample, with distance and unit direction."""
-        foot, curve, param = self.b.closest(points, samples)
-        vec = foot - points
-        dist = np.linalg.norm(vec, axis=1)
-        unit = vec / np.maximum(dist, 1e-300)[:, None]
-        return foot, curve, param, dist, unit
-
-    def contacts(self, foot, curve, param) -> Contacts:
-        curve, param = np.asarray(curve), np.asarray(param)
-        return Contacts(np.asarray(foot), curve, param, self.b.corner_at(curve, param))
-
-
-def _segment_midpoints(b: Boundary) -> tuple[np.ndarray, np.ndarray]:
-    """Exact midpoint (n, 2) and length (n,) of every boundary segment i -> next(i)."""
-    nxt = b.next_sample
-    mid = np.zeros_like(b.points)
-    length = np.zeros(len(b.points))
-    for ci, crv in enumerate(b.curves):
-        sel = np.nonzero(b.curve == ci)[0]
-        ta = b.param[sel]
-        tb = np.where(b.curve[nxt[sel]] == ci, b.param[nxt[sel]], crv.t1)
-        # a loop of one curve: the last segment ends at t1
-        tb = np.where(tb <= ta, crv.t1, tb)
-        mid[sel] = crv.evaluate(0.5 * (ta + tb))
-        length[sel] = crv.length_between(ta, tb)
-    return mid, length
-
-
 def medial_axis(boundary: Boundary, options: Options | None = None) -> MedialAxis:
     """The medial axis of a sampled face.
 
@@ -364,11 +182,12 @@ def medial_axis(boundary: Boundary, options: Options | None = None) -> MedialAxi
         Its ``boundary`` is the boundary actually triangulated (the input,
         refined where the triangulation needed extra samples).
     """
+    from .medial_build import Builder
     from .medial_graph import build_graph
 
     options = boundary.options if options is None else options
     tri = triangulate(boundary, options.backend)
-    builder = _Builder(tri, options)
+    builder = Builder(tri, options)
     builder.cluster()
     vertices, edges = build_graph(builder)
     axis = MedialAxis(tri.boundary, tuple(vertices), tuple(edges), tri)

@@ -64,81 +64,95 @@ def half_link_ends(links: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return tail, head
 
 
+def _dfs(succ: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """Half-links in the order of following ``succ`` from each of ``starts``
+    in turn (each start's run contiguous, runs in some order; a run stops
+    at a half-link without successor or already visited)."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import depth_first_order
+
+    n = len(succ)
+    has = succ >= 0
+    # a root (node n) joined to every start; every other node has at most
+    # one successor, so the graph's rows are built directly
+    indptr = np.concatenate([[0], np.cumsum(has), [int(has.sum()) + len(starts)]])
+    indices = np.concatenate([succ[has], starts])
+    graph = csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n + 1, n + 1))
+    return depth_first_order(graph, n, directed=True, return_predecessors=False)[1:].astype(np.int64)
+
+
+def _runs(visit: np.ndarray, is_start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Split a visit order at its starts: (first, last position) of every run."""
+    cut = np.nonzero(is_start[visit])[0]
+    return cut, np.append(cut[1:], len(visit))[:len(cut)] - 1
+
+
 def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
     """The chains of ``links`` (L, 2) between clusters with ``is_vertex``
     (see the module docstring)."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import connected_components, depth_first_order
-
     links = np.asarray(links, dtype=np.int64).reshape(-1, 2)
     n_links = len(links)
     empty = np.zeros(0, dtype=np.int64)
     if n_links == 0:
         return Chains(empty, empty, empty, empty, np.zeros(1, np.int64), empty, empty, empty)
     tail, head = half_link_ends(links)
-    half = np.arange(2 * n_links)
-    # the two links at each plain cluster, in increasing order
-    ends = links.ravel()  # end 2k + j is cluster links[k, j]
-    order = np.lexsort((half >> 1, ends))
-    by_cluster = ends[order]
-    plain_end = ~is_vertex[by_cluster]
-    # plain clusters have exactly two ends: consecutive in this order
-    first_of_pair = np.nonzero(plain_end[:-1] & (by_cluster[1:] == by_cluster[:-1]))[0]
-    ea, eb = order[first_of_pair], order[first_of_pair + 1]  # ends (2k + j) at one plain cluster
+    # end e = 2k + j is cluster links[k, j]; a plain cluster has two ends
+    ends = links.ravel()
+    pe = np.nonzero(~is_vertex[ends])[0]
+    lo = np.full(is_vertex.size, 2 * n_links, dtype=np.int64)
+    hi = np.full(is_vertex.size, -1, dtype=np.int64)
+    np.minimum.at(lo, ends[pe], pe)
+    np.maximum.at(hi, ends[pe], pe)
+    plain = np.nonzero(hi >= 0)[0]
+    ea, eb = lo[plain], hi[plain]
     # successor of a half-link arriving at a plain cluster: the other link
     # leaving it. Arriving at end e = 2k + j means half-link 2k + (1 - j);
     # leaving from end e' = 2k' + j' is half-link 2k' + j'
     succ = np.full(2 * n_links, -1, dtype=np.int64)
     succ[ea ^ 1] = eb
     succ[eb ^ 1] = ea
-    # chains: components of links joined at plain clusters
-    if len(ea):
-        graph = csr_matrix((np.ones(len(ea)), (ea >> 1, eb >> 1)), shape=(n_links, n_links))
-        label = connected_components(graph, directed=False)[1]
-    else:
-        label = np.arange(n_links)
-    n_chains = int(label.max()) + 1
-    # an open chain starts at its end whose (vertex, link) comes first
+    # every open chain is run from both ends; it starts at the end whose
+    # (vertex, link) comes first
     cand = np.nonzero(is_vertex[tail])[0]
-    key = tail[cand] * n_links + (cand >> 1)
-    best = np.full(n_chains, np.iinfo(np.int64).max)
-    np.minimum.at(best, label[cand >> 1], key)
-    is_open = best < np.iinfo(np.int64).max
-    start_half = np.full(n_chains, -1, dtype=np.int64)
-    chosen = cand[key == best[label[cand >> 1]]]
-    start_half[label[chosen >> 1]] = chosen
-    # a closed loop starts on its lowest link, from that link's first cluster
-    lowest = np.full(n_chains, n_links, dtype=np.int64)
-    np.minimum.at(lowest, label, np.arange(n_links))
-    start_half[~is_open] = 2 * lowest[~is_open]
-    # chain order: open chains by their start key, then loops by lowest link
-    rank_key = np.where(is_open, best, n_links * (np.int64(is_vertex.size) + 1) + lowest)
-    chain_order = np.argsort(rank_key, kind="stable")
-    starts = start_half[chain_order]
-    # one depth-first pass from a root joined to every start
-    root = 2 * n_links
-    has = succ >= 0
-    rows = np.concatenate([np.full(len(starts), root), half[has]])
-    cols = np.concatenate([starts, succ[has]])
-    graph = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(root + 1, root + 1))
-    visit = depth_first_order(graph, root, directed=True, return_predecessors=False)[1:]
-    # split into chains at the starts and put them in chain order
+    key = np.full(2 * n_links, np.iinfo(np.int64).max)
+    key[cand] = tail[cand] * n_links + (cand >> 1)
     is_start = np.zeros(2 * n_links, dtype=bool)
-    is_start[starts] = True
-    cut = np.nonzero(is_start[visit])[0]
-    rank_of_start = np.empty(2 * n_links, dtype=np.int64)
-    rank_of_start[starts] = np.arange(len(starts))
-    seg_rank = rank_of_start[visit[cut]]
-    seg_of = np.cumsum(is_start[visit]) - 1
-    seq = visit[np.argsort(seg_rank[seg_of], kind="stable")]
-    seg_len = np.diff(np.append(cut, len(visit)))[np.argsort(seg_rank)]
+    is_start[cand] = True
+    visit = _dfs(succ, cand)
+    a, z = _runs(visit, is_start)
+    keep = np.nonzero(key[visit[a]] < key[visit[z] ^ 1])[0]
+    keep = keep[np.argsort(key[visit[a[keep]]], kind="stable")]
+    runs = [(a[keep], z[keep], visit)]
+    # closed loops of plain clusters: each from its lowest link, from that
+    # link's first cluster, in order of that link
+    seen = np.zeros(2 * n_links, dtype=bool)
+    seen[visit] = True
+    rest = np.nonzero(~seen[0::2])[0]  # links on no open chain
+    if len(rest):
+        lowest = _lowest_links(rest, succ)
+        is_start_loop = np.zeros(2 * n_links, dtype=bool)
+        is_start_loop[2 * lowest] = True
+        loop_visit = _dfs(succ, 2 * lowest)
+        a, z = _runs(loop_visit, is_start_loop)
+        o = np.argsort(loop_visit[a], kind="stable")
+        runs.append((a[o], z[o], loop_visit))
+    n_open = len(runs[0][0])
+    seqs, lengths = [], []
+    for a, z, vis in runs:
+        # the runs in chain order, each a slice of its visit order
+        ln = z - a + 1
+        idx = np.repeat(a - np.concatenate([[0], np.cumsum(ln)[:-1]]), ln) + np.arange(int(ln.sum()))
+        seqs.append(vis[idx])
+        lengths.append(ln)
+    seq = np.concatenate(seqs)
+    seg_len = np.concatenate(lengths)
+    n_chains = len(seg_len)
+    closed = np.arange(n_chains) >= n_open
     seg_off = np.concatenate([[0], np.cumsum(seg_len)])
-    closed = ~is_open[chain_order]
-    first_h = seq[seg_off[:-1]]
-    last_h = seq[seg_off[1:] - 1]
+    first_h, last_h = seq[seg_off[:-1]], seq[seg_off[1:] - 1]
     # path entries: the cluster after each half-link but the last of its
     # chain; a loop also starts with its first cluster
-    chain_of = np.repeat(np.arange(len(seg_len)), seg_len)
+    chain_of = np.repeat(np.arange(n_chains), seg_len)
     inner = np.ones(len(seq), dtype=bool)
     inner[seg_off[1:] - 1] = False
     pos = np.nonzero(inner)[0]
@@ -156,8 +170,24 @@ def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
         e_rank = np.concatenate([np.full(len(loops), -1), pos])
         o = np.lexsort((e_rank, e_chain))
         e_cluster, e_in, e_out, e_chain = e_cluster[o], e_in[o], e_out[o], e_chain[o]
-    offsets = np.searchsorted(e_chain, np.arange(len(seg_len) + 1))
+    offsets = np.searchsorted(e_chain, np.arange(n_chains + 1))
     start = np.where(closed, -1, tail[first_h])
     end = np.where(closed, -1, head[last_h])
     return Chains(start.astype(np.int64), end.astype(np.int64), first_h, last_h,
                   offsets.astype(np.int64), e_cluster, e_in, e_out)
+
+
+def _lowest_links(links_left: np.ndarray, succ: np.ndarray) -> np.ndarray:
+    """The lowest link of every closed loop among ``links_left`` (sorted)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    k = links_left
+    # the links on either side of each (round the loop both ways)
+    rows = np.concatenate([k, k])
+    cols = np.concatenate([succ[2 * k], succ[2 * k + 1]]) >> 1
+    n = int(max(k.max(), cols.max())) + 1
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+    label = connected_components(graph, directed=False)[1][k]
+    _, first = np.unique(label, return_index=True)
+    return np.sort(k[first])

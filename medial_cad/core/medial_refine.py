@@ -9,11 +9,15 @@ per group.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .curve_table import ARC, LINE
 
-__all__ = ["project", "project_pair", "refine_edges", "refine_junctions", "monotone"]
+TWO_PI = 2 * math.pi
+
+__all__ = ["project", "project_pair", "distances", "refine_edges", "refine_junctions", "monotone"]
 
 
 def project(b, points, samples):
@@ -36,11 +40,13 @@ def _hint_free(b, samples_a, samples_b) -> np.ndarray:
     return (samples_a == samples_b) | ((ca == cb) & ((kind == LINE) | ((kind == ARC) & ~table.full[ca])))
 
 
-def project_pair(b, points, hints):
+def project_pair(b, points, hints, todo=None):
     """Project each point from both of its hint samples (k, 2) and keep the
-    nearer foot (the first on a tie)."""
+    nearer foot (the first on a tie). ``todo``: the rows whose two hints may
+    give different feet (default: from :func:`_hint_free`)."""
     r1 = project(b, points, hints[:, 0])
-    todo = np.nonzero(~_hint_free(b, hints[:, 0], hints[:, 1]))[0]
+    if todo is None:
+        todo = np.nonzero(~_hint_free(b, hints[:, 0], hints[:, 1]))[0]
     if len(todo) == 0:
         return r1
     r2 = project(b, points[todo], hints[todo, 1])
@@ -54,6 +60,65 @@ def project_pair(b, points, hints):
     return tuple(out)
 
 
+def distances(b, points, samples):
+    """Distance (k,) and unit direction (k, 2) from each point to its closest
+    exact boundary point near each sample: :func:`project`'s, computed
+    directly where the closest point is inside a line or an arc (the same
+    numbers for lines; to rounding for arcs), by :func:`project` elsewhere."""
+    table = b.curve_table
+    curve = b.curve[samples]
+    kind = table.kind[curve]
+    k = len(samples)
+    dist = np.empty(k)
+    vx, vy = np.empty(k), np.empty(k)
+    slow = np.ones(k, dtype=bool)
+    px, py = points[:, 0], points[:, 1]
+    lines = np.nonzero(kind == LINE)[0]
+    if len(lines):
+        c, x, y = curve[lines], px[lines], py[lines]
+        ax, ay, bx, by = table.ax[c], table.ay[c], table.bx[c], table.by[c]
+        t = ((x - ax) * bx + (y - ay) * by) / table.dd[c]
+        inner = (t > 0.0) & (t < 1.0)
+        rows = lines[inner]
+        t, x, y = t[inner], x[inner], y[inner]
+        vx[rows] = (ax[inner] + t * bx[inner]) - x
+        vy[rows] = (ay[inner] + t * by[inner]) - y
+        slow[rows] = False
+    arcs = np.nonzero(kind == ARC)[0]
+    if len(arcs):
+        c, x, y = curve[arcs], px[arcs], py[arcs]
+        ox, oy, sweep = table.ax[c], table.ay[c], table.sweep[c]
+        rx, ry = x - ox, y - oy
+        off = np.mod((np.arctan2(ry, rx) - table.start[c]) * np.copysign(1.0, sweep), TWO_PI)
+        norm = np.sqrt(rx * rx + ry * ry)
+        inner = (off > 0.0) & (off < np.abs(sweep)) & (norm > 0.0)
+        rows = arcs[inner]
+        scale = table.radius[c[inner]] / norm[inner] - 1.0
+        vx[rows] = scale * rx[inner]
+        vy[rows] = scale * ry[inner]
+        slow[rows] = False
+    fast = ~slow
+    dist[fast] = np.sqrt(vx[fast] * vx[fast] + vy[fast] * vy[fast])
+    unit = np.column_stack([vx, vy])
+    unit[fast] /= np.maximum(dist[fast], 1e-300)[:, None]
+    rest = np.nonzero(slow)[0]
+    if len(rest):
+        _, _, _, dist[rest], unit[rest] = project(b, points[rest], samples[rest])
+    return dist, unit
+
+
+def _distance_pair(b, points, hints, todo):
+    """:func:`distances` from the nearer of two hints (as :func:`project_pair`)."""
+    d, u = distances(b, points, hints[:, 0])
+    if len(todo):
+        d2, u2 = distances(b, points[todo], hints[todo, 1])
+        pick = d2 < d[todo]
+        rows = todo[pick]
+        d[rows] = d2[pick]
+        u[rows] = u2[pick]
+    return d, u
+
+
 def refine_edges(b, c, left, right, group, n_groups):
     """Newton's method on d_left(c) - d_right(c) = 0 along u_left - u_right
     for medial points ``c`` (k, 2) with left and right hint samples (k, 2)
@@ -65,12 +130,14 @@ def refine_edges(b, c, left, right, group, n_groups):
     c = c.copy()
     tol = 1e-13 * b.diagonal
     rows = np.arange(len(c))
+    two_l = ~_hint_free(b, left[:, 0], left[:, 1])
+    two_r = ~_hint_free(b, right[:, 0], right[:, 1])
     for _ in range(8):
         if len(rows) == 0:
             break
         p = c[rows]
-        _, _, _, da, ua = project_pair(b, p, left[rows])
-        _, _, _, db, ub = project_pair(b, p, right[rows])
+        da, ua = _distance_pair(b, p, left[rows], np.nonzero(two_l[rows])[0])
+        db, ub = _distance_pair(b, p, right[rows], np.nonzero(two_r[rows])[0])
         diff = ua - ub
         nn = diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1]
         ok = nn > 1e-12
@@ -80,8 +147,8 @@ def refine_edges(b, c, left, right, group, n_groups):
         going = np.zeros(n_groups, dtype=bool)
         going[group[rows[big]]] = True
         rows = rows[going[group[rows]]]
-    fa, ca, pa, da, ua = project_pair(b, c, left)
-    fb, cb, pb, db, ub = project_pair(b, c, right)
+    fa, ca, pa, da, ua = project_pair(b, c, left, np.nonzero(two_l)[0])
+    fb, cb, pb, db, ub = project_pair(b, c, right, np.nonzero(two_r)[0])
     angle = np.arccos(np.clip(ua[:, 0] * ub[:, 0] + ua[:, 1] * ub[:, 1], -1.0, 1.0))
     return c, 0.5 * (da + db), angle, (fa, ca, pa), (fb, cb, pb)
 
@@ -156,17 +223,17 @@ def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
     inside = j < offsets[edge_of + 1]
     bad[edge_of[inside & ~ok]] = True
     sizes = np.diff(offsets)
-    SL, SR, LL, LR, L = sl.tolist(), sr.tolist(), ll.tolist(), lr.tolist(), lengths.tolist()
+    L = lengths.tolist()
     for e in np.nonzero(bad & (sizes >= 3))[0]:
-        keep[offsets[e]:offsets[e + 1]] = _monotone_walk(SL, SR, LL, LR, L, tol, int(offsets[e]),
-                                                         int(sizes[e]), bool(fixed_ends[e]))
+        a, z = offsets[e], offsets[e + 1]
+        keep[a:z] = _monotone_walk(sl[a:z].tolist(), sr[a:z].tolist(), ll[a:z].tolist(), lr[a:z].tolist(),
+                                   L, tol, int(z - a), bool(fixed_ends[e]))
     return keep
 
 
-def _monotone_walk(SL, SR, LL, LR, lengths, tol, base, n, ends_fixed) -> np.ndarray:
+def _monotone_walk(SL, SR, LL, LR, lengths, tol, n, ends_fixed) -> np.ndarray:
     """The slow path of :func:`monotone` for one edge: walk in plain floats."""
     def ok(i, j):
-        i, j = base + i, base + j
         if LL[i] != LL[j] or LR[i] != LR[j]:
             return False
         len_l, len_r = lengths[LL[i]], lengths[LR[i]]

@@ -43,16 +43,28 @@ class Triangulation:
 
 
 def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend) -> np.ndarray:
+    """(m, 3) triangles of a Delaunay triangulation of ``points`` (n, 2):
+    constrained by ``segments`` with the Triangle backend, of the points
+    alone with Qhull (see :func:`triangulate`)."""
+    return _delaunay(points, segments, backend)[0]
+
+
+def _delaunay(points: np.ndarray, segments: np.ndarray, backend: TriangulationBackend):
+    """Triangles (m, 3) int64, their neighbours (m, 3) int64 (across the edge
+    opposite each vertex, -1 for none) and the coordinates the triangulator
+    saw (n, 2)."""
+    backend = TriangulationBackend(backend)
     if backend is TriangulationBackend.TRIANGLE:
         try:
             import triangle
         except ImportError as exc:  # pragma: no cover - depends on the extra
             raise MedialAxisError("the 'triangle' backend needs the optional package "
                                   "'triangle' (pip install 'medial_cad[fast]')") from exc
-        out = triangle.triangulate({"vertices": points, "segments": segments}, "pQ")
+        out = triangle.triangulate({"vertices": points, "segments": segments}, "pQn")
         if len(out["vertices"]) != len(points):
             raise MedialAxisError("Triangle inserted points; the boundary intersects itself")
-        return np.asarray(out["triangles"], dtype=np.int64)
+        return (np.asarray(out["triangles"], dtype=np.int64), np.asarray(out["neighbors"], dtype=np.int64),
+                points)
     from scipy.spatial import Delaunay
 
     # Regularly spaced samples are full of co-circular quadruples and
@@ -75,7 +87,11 @@ def delaunay_simplices(points: np.ndarray, segments: np.ndarray, backend: Triang
     except Exception as exc:  # Qhull errors (degenerate input)
         raise MedialAxisError(f"Delaunay triangulation failed: {exc}") from exc
     simplices = np.asarray(tri.simplices, dtype=np.int64)
-    return simplices[np.all(simplices < len(points), axis=1)]
+    keep = np.all(simplices < len(points), axis=1)
+    new_index = np.full(len(simplices) + 1, -1, dtype=np.int64)
+    new_index[:-1][keep] = np.arange(int(keep.sum()))
+    neighbours = new_index[np.asarray(tri.neighbors, dtype=np.int64)[keep]]  # -1 stays -1
+    return simplices[keep], neighbours, jittered
 
 
 def _jittered(points: np.ndarray) -> np.ndarray:
@@ -85,10 +101,6 @@ def _jittered(points: np.ndarray) -> np.ndarray:
     return points + rng.uniform(-1e-9, 1e-9, points.shape) * size
 
 
-def _edge_keys(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
-    return np.minimum(a, b) * n + np.maximum(a, b)
-
-
 def triangulate(boundary: Boundary, backend: TriangulationBackend = TriangulationBackend.SCIPY,
                 max_rounds: int = 30) -> Triangulation:
     """Triangulate the samples so every boundary segment is an edge; keep the inside."""
@@ -96,19 +108,20 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     first = len(boundary.points)
     for _ in range(max_rounds):
         n = len(boundary.points)
-        seg_a = np.arange(n)
         seg_b = boundary.next_sample
-        tris = delaunay_simplices(boundary.points, np.column_stack([seg_a, seg_b]), backend)
+        tris, nbrs, p = _delaunay(boundary.points, np.column_stack([np.arange(n), seg_b]), backend)
         # orient counter-clockwise in the coordinates the triangulator saw, so
         # that nearly collinear triples keep a consistent orientation
-        p = _jittered(boundary.points) if backend is TriangulationBackend.SCIPY else boundary.points
-        e1 = p[tris[:, 1]] - p[tris[:, 0]]
-        e2 = p[tris[:, 2]] - p[tris[:, 0]]
-        area2 = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-        tris = np.where((area2 < 0)[:, None], tris[:, [0, 2, 1]], tris)
-        edge_a = tris[:, [1, 2, 0]].ravel()  # edge j runs from vertex j+1 to j+2 (opposite j)
-        edge_b = tris[:, [2, 0, 1]].ravel()
-        keys = _edge_keys(edge_a, edge_b, n)
+        a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
+        px, py = p[:, 0], p[:, 1]
+        e1x, e1y = px[b] - px[a], py[b] - py[a]
+        e2x, e2y = px[c] - px[a], py[c] - py[a]
+        flip = e1x * e2y - e1y * e2x < 0
+        if flip.any():
+            tris = np.where(flip[:, None], tris[:, [0, 2, 1]], tris)
+            nbrs = np.where(flip[:, None], nbrs[:, [0, 2, 1]], nbrs)
+        edge_a = tris[:, [1, 2, 0]]  # edge j runs from vertex j+1 to j+2 (opposite j)
+        edge_b = tris[:, [2, 0, 1]]
         # a half-edge a -> b is boundary segment a (forward) or b (backward)
         forward = seg_b[edge_a] == edge_b
         backward = seg_b[edge_b] == edge_a
@@ -131,20 +144,13 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         raise MedialAxisError("could not recover every boundary segment in the triangulation; "
                               "the boundary may nearly touch itself")
     # inside: the triangle on the left of a boundary segment a -> next(a) holds it as a -> b
-    inside_seed = forward.reshape(-1, 3).any(axis=1)
-    outside_seed = backward.reshape(-1, 3).any(axis=1)
+    inside_seed = forward.any(axis=1)
+    outside_seed = backward.any(axis=1)
     m = len(tris)
-    # triangle adjacency across non-boundary edges
-    order = np.argsort(keys, kind="stable")
-    sk = keys[order]
-    pair = np.nonzero(sk[1:] == sk[:-1])[0]
-    h1, h2 = order[pair], order[pair + 1]
-    is_seg = forward[h1] | backward[h1]
-    neighbours = np.full(3 * m, -1, dtype=np.int64)
-    neighbours[h1] = h2 // 3
-    neighbours[h2] = h1 // 3
-    keep = ~is_seg
-    label = components(m, np.column_stack([h1[keep] // 3, h2[keep] // 3]))
+    # triangles joined across edges that are not boundary segments
+    is_seg = forward | backward
+    rows, cols = np.nonzero((nbrs > np.arange(m)[:, None]) & ~is_seg)
+    label = components(m, np.column_stack([rows, nbrs[rows, cols]]))
     inside_labels = np.unique(label[inside_seed])
     if np.intersect1d(inside_labels, np.unique(label[outside_seed])).size:
         raise MedialAxisError("inside/outside classification is inconsistent; the boundary "
@@ -152,9 +158,7 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     is_inside_label = np.zeros(label.max() + 1, dtype=bool)
     is_inside_label[inside_labels] = True
     inside = is_inside_label[label]
-    new_index = np.full(m, -1, dtype=np.int64)
-    new_index[inside] = np.arange(inside.sum())
-    nb = neighbours.reshape(m, 3)[inside]
-    nb = np.where(nb >= 0, new_index[np.maximum(nb, 0)], -1)
-    # neighbours across boundary segments are outside: already -1 via new_index
-    return Triangulation(boundary, tris[inside], nb)
+    new_index = np.full(m + 1, -1, dtype=np.int64)
+    new_index[:-1][inside] = np.arange(int(inside.sum()))
+    # neighbours outside (across boundary segments) become -1
+    return Triangulation(boundary, tris[inside], new_index[nbrs[inside]])

@@ -1,0 +1,96 @@
+"""Queries on a :class:`~medial_cad.core.boundary.Boundary`'s exact curves
+for many points at once: closest points that slide across smooth joins,
+and the position of boundary points along their loop. The Boundary's
+``closest_near`` and ``locate`` methods call these."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["closest_near", "locate", "sample_keys"]
+
+
+def closest_near(b, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Closest points on the exact curves to ``points`` (k, 2), each searched
+    on its hinted curve from its hinted parameter; a closest point at a
+    curve's end where the next curve joins smoothly continues on that curve
+    (up to three curves on). Returns (foot (k, 2), curve (k,), param (k,))."""
+    table = b.curve_table
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
+    param = table.closest(points, curve, np.asarray(param, dtype=float).reshape(-1))
+    prev_c, next_c = b._curve_neighbours
+    smooth_start = b._smooth_start
+    t0_all, t1_all = table.t0, table.t1
+    for _ in range(3):
+        # only points at an end of their curve can move on
+        end = np.nonzero((param >= t1_all[curve]) | (param <= t0_all[curve]))[0]
+        if len(end) == 0:
+            break
+        c, t = curve[end], param[end]
+        at_end = (t >= t1_all[c]) & smooth_start[next_c[c]]
+        at_start = (t <= t0_all[c]) & smooth_start[c]
+        moved = at_end | at_start
+        if not moved.any():
+            break
+        rows = end[moved]
+        cand = np.where(at_end, next_c[c], prev_c[c])[moved]
+        hint = np.where(at_end[moved], t0_all[cand], t1_all[cand])
+        p = points[rows]
+        t_new = table.closest(p, cand, hint)
+        old = table.evaluate(curve[rows], param[rows])
+        new = table.evaluate(cand, t_new)
+        better = (np.linalg.norm(new - p, axis=1)
+                  < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        if not better.any():
+            break
+        idx = rows[better]
+        curve[idx] = cand[better]
+        param[idx] = t_new[better]
+    return table.evaluate(curve, param), curve, param
+
+
+def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:
+    """For points given by curve and parameter: the sample at or before
+    each on its curve (its first sample if before all), and the exact
+    arclength from the loop's first sample."""
+    curve = np.asarray(curve, dtype=np.int64).reshape(-1)
+    param = np.asarray(param, dtype=float).reshape(-1)
+    keys, first, last, inv_span = b._sample_keys
+    lo, hi = first[curve], last[curve]
+    if len(curve):
+        # samples are sorted by (curve, parameter): search one increasing
+        # float key, then settle the last few ulps with exact comparisons
+        t0 = b.curve_t0[curve]
+        i = np.searchsorted(keys, (param - t0) * inv_span[curve] + 2.0 * curve, side="right") - 1
+        i = np.clip(i, lo, hi)
+        sp = b.param
+        top = len(sp) - 1
+        for _ in range(64):
+            up = (i < hi) & (sp[np.minimum(i + 1, top)] <= param)
+            down = (i > lo) & (sp[i] > param)
+            step = up.astype(np.int64) - down
+            if not step.any():
+                break
+            i = i + step
+        else:  # pragma: no cover - float keys far off: search exactly
+            i = np.clip(np.searchsorted(b.curve + 1j * b.param, curve + 1j * param, side="right") - 1, lo, hi)
+    else:
+        i = np.zeros(0, dtype=np.int64)
+    return i, b.arclength[i] + b.curve_table.length_between(curve, b.param[i], param)
+
+
+def sample_keys(b):
+    """Increasing float keys of the samples (their curve's parameter range
+    mapped onto [2c, 2c + 1]), the first and last sample of every curve, and
+    1 / parameter span of every curve (for :func:`locate`)."""
+    n_curves = len(b.curves)
+    if len(b.curve) > 1 and not (np.all(b.curve[1:] >= b.curve[:-1])
+                                 and np.all((b.param[1:] > b.param[:-1]) | (b.curve[1:] > b.curve[:-1]))):
+        raise AssertionError("boundary samples are not ordered by curve and parameter")  # pragma: no cover
+    span = b.curve_t1 - b.curve_t0
+    inv_span = 1.0 / np.where(span > 0, span, 1.0)
+    keys = (b.param - b.curve_t0[b.curve]) * inv_span[b.curve] + 2.0 * b.curve
+    first = np.searchsorted(b.curve, np.arange(n_curves), side="left")
+    last = np.searchsorted(b.curve, np.arange(n_curves), side="right") - 1
+    return keys, first, last, inv_span
