@@ -1,7 +1,7 @@
 """Failures the robustness runs found (issue 8), each kept as a test with
-the face inline. Those marked ``xfail(strict=True)`` are open in stages 3–4
-(``core/singularities.py``, ``core/decompose.py``): they start passing when
-fixed, and then the mark must go."""
+the face inline. Those marked ``xfail(strict=True)`` are open (the reason
+names the stage and what must change): they start passing when fixed, and
+then the mark must go."""
 
 import math
 
@@ -123,7 +123,17 @@ SLIVER_3799 = [(0.4439840179703043, 1.891715857883193), (1.4439840179703043, 1.8
                (1.4579110921477865, 1.8965094945045515), (0.4579110921477864, 1.8965094945045515)]
 
 
-@pytest.mark.xfail(strict=True, reason="core/singularities.py: flow switch points of a thin sliver lie outside it")
+# stage 2 (medial_graph._make_edge): the flare edge's first circumcentre
+# refines onto a point 2e-3 outside the sliver whose right touching point is
+# the 19 degree corner itself (r = 5.4e-3) and whose left one is 7e-6 from
+# it on the other side: it passes the "touching points apart" filter (by
+# 1.6e-6) though a convex corner is only ever touched at r = 0. Dropping edge
+# points that touch a convex corner with r > 0 puts both switches inside.
+_STAGE2_CONVEX = ("core/medial_graph.py: an edge point touching a convex corner with r > 0 is kept "
+                  "(it lies outside the face); stage 3 places the switch there")
+
+
+@pytest.mark.xfail(strict=True, reason=_STAGE2_CONVEX)
 def test_sliver_singularities_lie_inside_the_face():
     result = partition(Shape("sliver_3799", _polygon(SLIVER_3799)), options=STRICT)
     inside = shapely.contains_xy(result.boundary.polygon.buffer(1e-9), *result.singularities.positions.T)
@@ -161,11 +171,227 @@ def test_three_holes_tilted_decompose_or_refuse():
 
 
 # hypothesis, shrunk (polygon_with_holes at 40 examples): a thin wedge with
-# micro-edges at the origin; a singularity lands outside the face
+# micro-edges at the origin; a singularity lands outside the face. (Passes
+# since stage 3 brackets D's crossing to the end, ``singularities._crossing``:
+# the sliver's far end is a stage-2 point outside the face as described
+# above, and regula falsi ended next to it; the crossing itself is inside.)
 WEDGE = [(2.86102295e-06, 9.53679085e-01), (4.34875488e-04, 9.72268105e-01), (2.93598175e-01, 9.53674316e-07),
          (2.86102295e-06, 9.53674316e-07), (9.53674316e-07, 0.0), (0.0, 0.0), (1.90734863e-06, 4.76837158e-06)]
 
 
-@pytest.mark.xfail(strict=True, reason="core/singularities.py: a singularity of a thin wedge lies outside it")
 def test_wedge_singularities_lie_inside_the_face():
     run_face(Shape("wedge", _polygon(WEDGE)), mesh=False)
+
+
+def _moved_by_restart(points_per_loop, shifts, reverse=None):
+    """'' when the polygon face with its loops started ``shifts`` edges later
+    (and reversed where ``reverse``) has the same singularities, to the long
+    run's tolerance (1e-3 of the diagonal)."""
+    face = Shape("face", _polygon(points_per_loop[0]), tuple(_polygon(h) for h in points_per_loop[1:]))
+    moved = restarted(face, shifts, reverse or [False] * len(shifts))
+    return same_singularities(partition(face, options=STRICT), partition(moved, options=STRICT), tol=1e-3)
+
+
+# long run faces 20093 (spiky star) and 20125 (spiky star at 1e4): a flow
+# switch in the sliver next to a junction whose touching point sits on a
+# concave corner at the loop's first sample. Ψ is unwrapped from that
+# sample, so D = Ψ(L) − Ψ(R) at the sliver's two ends came out on branches a
+# loop's total turn apart, |D1 − D0| > π/2, and the switch went to the
+# sliver's middle instead of the crossing (0.12 and 1 010 away: 5 % and 4 %
+# of the diagonal)
+FACE_20093 = [
+    [(2.45263430169092, 1.3635135280811927), (1.7919688050770735, 1.4184621525278005),
+     (1.7142370128599729, 1.9920779285573227), (1.2842412125994662, 1.4859569577438452),
+     (0.7031673707869655, 1.2277908763617786), (1.1596420066211413, 0.8888531257968992),
+     (1.0652374435119372, 0.2379659175981168), (1.6032031483651015, 0.6328673834983148),
+     (1.9529446974446576, 0.3232234188277201), (1.9654353462540803, 0.8687035953728843)],
+]
+FACE_20125 = [
+    [(23945.663568348667, 15390.723896455953), (20167.791381899875, 10721.718725706634),
+     (18423.872912494546, 15608.366908802143), (18299.816023767722, 10287.146278672913),
+     (13871.514181690585, 15203.47424412584), (16861.44040685703, 9276.742698039176),
+     (10839.6780763212, 11200.994995377758), (15656.911083860045, 7559.7319667336915),
+     (10179.026464030054, 5954.956662520896), (15651.428494049662, 5591.097117618445),
+     (11214.844896214303, 2292.1161242254366), (17018.56646886806, 4447.069428759044),
+     (15013.026201855904, -1350.0224758541299), (18415.643700172433, 3195.5814949274004),
+     (19877.33272208879, -2487.4111920445484), (20044.26231398983, 3481.7822384594465),
+     (24364.532208208275, -281.52784674341274), (22356.477672501558, 4168.449239325957),
+     (27860.704291532275, 2514.1585171641145), (22501.6999922477, 6190.471746098493),
+     (27743.54856082578, 6964.418313375175), (22753.887840793843, 7757.233702416304),
+     (26772.41928180447, 10991.724868341462), (22080.684763747126, 9940.3047358976)],
+]
+
+
+@pytest.mark.parametrize("face, shift", [(FACE_20093, 7), (FACE_20125, 1)], ids=["face_20093", "face_20125"])
+def test_switch_point_takes_d_on_one_branch_across_the_loop_start(face, shift):
+    assert _moved_by_restart(face, [shift]) == ""
+
+
+# long run face 20162 (rectangle, octagon and triangle holes, at 1e4): in one
+# sliver the left touching point leaves a concave corner and the right one
+# reaches another, so D along it is a step function. Regula falsi stalled
+# on the step and, out of iterations, fell back to the sliver's middle in
+# one numbering of the loops but not in the other (85.7 apart, 0.7 %)
+FACE_20162 = [
+    [(2853.6167167230396, -17392.495394586054), (12853.61671672304, -17392.495394586054),
+     (12853.61671672304, -10931.756792009868), (2853.6167167230396, -10931.756792009868)],
+    [(8155.174867314357, -13790.15306016445), (8354.375590246978, -13610.148566484391),
+     (8622.514170375121, -13623.72235036209), (8802.51866405518, -13822.923073294713),
+     (8788.944880177482, -14091.061653422854), (8589.744157244857, -14271.066147102914),
+     (8321.605577116716, -14257.492363225214), (8141.601083436657, -14058.291640292591)],
+    [(4311.380576271702, -14727.420805515678), (5027.03654995777, -15213.215839534354),
+     (4248.497722622238, -15590.09457610724)],
+]
+
+
+def test_switch_point_brackets_a_step_in_d():
+    assert _moved_by_restart(FACE_20162, [3, 6, 1]) == ""
+
+
+def test_switch_point_of_a_step_lies_on_the_step():
+    """The switch of a step in D is where the touching point leaves the
+    corner: within 1e-7 of the diagonal of the same point found from the
+    other numbering (the corner test's own tolerance is 1e-9 of a curve's
+    length), not merely inside the long run's 1e-3."""
+    face = Shape("face", _polygon(FACE_20162[0]), tuple(_polygon(h) for h in FACE_20162[1:]))
+    a = partition(face, options=STRICT)
+    b = partition(restarted(face, [3, 6, 1], [False] * 3), options=STRICT)
+    assert same_singularities(a, b, tol=1e-7) == ""
+
+
+# stage 2 (medial_graph: bd.project / Boundary.closest_near never cross a
+# corner): an edge point near a concave corner whose hint sample lies on the
+# curve after the corner gets the corner itself as its touching point
+# although the curve before it is nearer (its circle is not empty: by 1e-4 of
+# the diagonal). Its D is the corner's, so the flux lands one or more slivers
+# away from the true switch, and which points are wrong depends on the
+# samples, i.e. on where the loop starts. Long run faces 21093 (spiky star,
+# 39.1 apart) and 21332 (random polygon, 46.4 apart) at 1e4; projecting
+# across a concave corner (the nearer of the two curves meeting there)
+# makes both pass.
+_STAGE2_CONCAVE = ("core/medial_graph.py: a touching point clamps onto a concave corner though the curve "
+                   "across it is nearer (the circle is not empty), so the flux moves between slivers")
+FACE_21093 = [
+    [(6624.253535168129, 8664.235922144078), (2606.575223527165, 6763.054071743996),
+     (3508.6369652146423, 10987.82655631352), (621.5354018349635, 7365.788294108532),
+     (-1286.717887986417, 12003.937431419949), (-1941.9912334351643, 6909.428091293372),
+     (-4449.384470295126, 9534.868424668639), (-4167.377868095906, 5912.248951597678),
+     (-7865.222757822829, 7082.417297250743), (-5330.438044297722, 4088.4961304271073),
+     (-8734.809571267007, 2862.1287131485146), (-4475.127457636051, 1342.7924994953776),
+     (-7548.091328482412, -1127.3876364412113), (-3142.8815640991197, -342.1052910082999),
+     (-5251.0742822864295, -5296.836103760851), (-1566.589817830695, -1645.2042987340792),
+     (-1312.0801571180732, -6114.749702522862), (290.289788464617, -2362.191881927637),
+     (3232.808345870547, -6470.008054881275), (2261.932284562836, -1252.0946878612717),
+     (6395.653113662421, -3421.5467815541288), (3658.369973028319, 622.922348048316),
+     (9214.562075510827, 415.55822033102277), (4707.324595745078, 2117.6220564894697),
+     (8374.171560471077, 4044.2671207811136), (3913.768639291723, 4674.095651314681)],
+]
+FACE_21332 = [
+    [(14462.342823124905, -5365.133314271695), (11700.896411150774, -4920.040117681116),
+     (14998.522727317704, -4929.070486861978), (17697.21341634062, -4581.028151889953),
+     (17452.96200260495, -9538.282721441748), (14116.941415756164, -10592.87242921536),
+     (14168.21586855649, -10820.620579113645), (13501.175039379214, -9747.7088978448),
+     (13426.813268414408, -9153.136794278606), (13289.975686266942, -8100.2625458620805)],
+]
+
+
+@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
+@pytest.mark.parametrize("face, shift", [(FACE_21093, 5), (FACE_21332, 1)], ids=["face_21093", "face_21332"])
+def test_touching_points_near_concave_corners_do_not_depend_on_the_loop_start(face, shift):
+    assert _moved_by_restart(face, [shift]) == ""
+
+
+# long run face 20018 (rectangle with a hexagon and a triangle hole at 1e-3,
+# as an OCC face in a tilted plane): the loops OCC hands back, mapped to the
+# flat frame, differ from the flat face's by 1e-17 and are sampled and
+# triangulated differently; one junction's cluster then has no sample on the
+# curve before the triangle's 300 degree corner, Gauss–Newton solves for a
+# circle through the corner, and that circle is not empty (by 1.1e-4 of the
+# diagonal). The flat face has a +1 switch and a -1 junction 6e-6 apart
+# there, the OCC face neither: types [1, -1, -1] against [-1]
+FACE_20018 = [
+    [(0.0014462425508650664, 0.0007389390788694211), (0.0024462425508650666, 0.0007389390788694211),
+     (0.0024462425508650666, 0.00135256718167655), (0.0014462425508650664, 0.00135256718167655)],
+    [(0.0018863470054062573, 0.0012158527425406586), (0.0019492697614998831, 0.0013240713904398745),
+     (0.0020744512377906203, 0.0013236880091362707), (0.0021367099579877318, 0.0012150859799334507),
+     (0.002073787201894106, 0.0011068673320342348), (0.001948605725603369, 0.0011072507133378388)],
+    [(0.0023701173259893012, 0.0010655239670636983), (0.002259793484474182, 0.0010868096835929377),
+     (0.002333389376483817, 0.0011717100747234996)],
+]
+FACE_20018_FROM_OCC = [
+    [(0.001446242550857608, 0.0007389390788755366), (0.0024462425508619736, 0.0007389390788746152),
+     (0.0024462425508680196, 0.0013525671816826301), (0.0014462425508646405, 0.001352567181679059)],
+    [(0.0018863470054042882, 0.0012158527425388446), (0.0019492697614977817, 0.001324071390446654),
+     (0.0020744512377973592, 0.0013236880091240695), (0.002136709957993163, 0.0012150859799228179),
+     (0.0020737872018961124, 0.0011068673320463662), (0.0019486057256005852, 0.0011072507133353465)],
+    [(0.0023701173259889517, 0.0010655239670766098), (0.002259793484476527, 0.001086809683592377),
+     (0.002333389376484444, 0.001171710074714752)],
+]
+
+
+def _face(points_per_loop):
+    return Shape("face", _polygon(points_per_loop[0]), tuple(_polygon(h) for h in points_per_loop[1:]))
+
+
+@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
+def test_junction_next_to_a_concave_corner_does_not_depend_on_rounding():
+    flat = partition(_face(FACE_20018), options=STRICT)
+    from_occ = partition(_face(FACE_20018_FROM_OCC), options=STRICT)
+    assert same_singularities(flat, from_occ, tol=1e-3) == ""
+
+
+@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
+def test_medial_circles_are_empty():
+    """Every medial point's circle holds no boundary point (to 1e-6 of the
+    diagonal): the stage-2 invariant the failures above break."""
+    for points in (FACE_20018_FROM_OCC, FACE_21093, FACE_21332):
+        result = partition(_face(points), options=STRICT)
+        b, axis = result.boundary, result.singularities.medial_axis
+        ring = shapely.Polygon(points[0], points[1:]).boundary
+        for e in axis.edges:
+            assert np.all(e.radius - shapely.distance(ring, shapely.points(e.points)) <= 1e-6 * b.diagonal)
+        for v in axis.vertices:
+            assert v.radius - shapely.distance(ring, shapely.Point(v.position)) <= 1e-6 * b.diagonal
+
+
+# long run faces 21738 (an 11-gon at 1e-3) and 21882 (a rectangle with a
+# pentagon and two circular holes): a −1 and a +1 close together on one
+# medial edge, where D crosses π/4 + jπ/2 and steps back as a touching point
+# reaches or leaves a concave corner. With an edge point between the two
+# crossings each was a sliver's flux; with none, the sliver's flux was 0 and
+# the pair was gone (types [1, -1, -1, -1] against [-1, -1]); the slivers
+# are now cut at their steps
+FACE_21738 = [
+    [(0.0006382328042204367, 0.0004202126708008217), (0.0007557665522127142, 0.0007986990102162436),
+     (0.0007823972323215209, 0.0007623437273493504), (0.0010695488352759912, 0.00025149666142408546),
+     (0.0013044758746679377, 0.0006573370532486943), (0.0014981419541006142, 0.0008137364403388764),
+     (0.0013191223045878383, 0.00034354353035768266), (0.00140634291351987, 0.00020870209075573944),
+     (0.0011318435216844227, 9.281168658888483e-05), (0.0009894910881500473, -4.977332633349385e-05),
+     (0.000964690541345797, 0.00018187317150316975)],
+]
+
+
+def test_a_pair_of_switches_in_one_sliver_is_found():
+    assert _moved_by_restart(FACE_21738, [1]) == ""
+    assert sorted(partition(_face(FACE_21738), options=STRICT).singularities.types.tolist()) == [-1, -1, -1, 1]
+
+
+def _plate_21882():
+    outer = _polygon([(0.9686169382092524, 1.5427720611081273), (1.9686169382092524, 1.5427720611081273),
+                      (1.9686169382092524, 2.5381516122549774), (0.9686169382092524, 2.5381516122549774)])
+    holes = (_polygon([(1.3522268583257817, 2.1733472228632973), (1.3856178019031689, 2.072966131586555),
+                       (1.300468079955232, 2.0101899939936207), (1.2144517140814168, 2.07177329855549),
+                       (1.2464403983305896, 2.172610011507196)]),
+             (Arc([1.3582170156110702, 1.7083049912546335], 0.0372453525426518, 2.714581157999575,
+                  -6.283185307179586),),
+             (Arc([1.7742066524777766, 2.086722295727055], 0.07732918817734985, 3.9614226765791916,
+                  -6.283185307179586),))
+    return Shape("plate_21882", outer, holes)
+
+
+def test_a_pair_of_switches_next_to_a_corner_contact_is_found():
+    # the pentagon's corner at its loop's start and a circle hole: the +1 is
+    # a smooth crossing, the -1 the step where the touching point leaves the corner
+    face = _plate_21882()
+    moved = restarted(face, [2, 7, 2, 2], [False] * 4)
+    assert same_singularities(partition(face, options=STRICT), partition(moved, options=STRICT), tol=1e-3) == ""
