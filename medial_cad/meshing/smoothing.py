@@ -392,8 +392,8 @@ def relax(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: fl
     """The ``movable`` nodes moved to minimise :class:`_Energy` (L-BFGS):
     regular, unstretched cells, every corner pushed above ``target``; the
     start is ``warm`` plain Laplacian sweeps of ``points`` (or ``points``
-    when those fold a quad). Returns the old points when the result would
-    fold a quad they did not."""
+    when those fold a quad). Returns that start when the result would fold
+    a quad the points did not."""
     points = np.array(points, float)
     free = np.asarray(movable, bool)
     if not free.any() or not len(quads):
@@ -408,5 +408,5 @@ def relax(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: fl
     out = start.copy()
     out[free] = origin + scale * moved
     if corner_jacobians(out, quads).min() <= 0 < corner_jacobians(points, quads).min():
-        return points
+        return start  # the Laplacian start (it folds nothing the points did not)
     return out
