@@ -44,7 +44,8 @@ def run_one(n: int) -> dict:
 
     shape = shapes.plate_with_holes()
     perimeter = 2 * (200 + 100) + 2 * 2 * np.pi * 20
-    repeat = 5 if n <= 10_000 else (2 if n <= 100_000 else 1)
+    # best of several: this machine is shared, single runs are noisy
+    repeat = 9 if n <= 10_000 else (3 if n <= 100_000 else 1)
     t_b, b = _best(lambda: shape.boundary(spacing=perimeter / n), repeat)
     row = {"target": n, "samples": len(b), "boundary_s": t_b}
     t, axis = _best(lambda: medial_axis(b), repeat)
@@ -83,17 +84,19 @@ def main(argv=None) -> int:
         return 0
     cols = ["samples", "boundary_s", "medial_scipy_s", "medial_triangle_s", "bare_triangle_s",
             "bare_scipy_s", "bare_shapely_s", "peak_rss_mb"]
-    print("| " + " | ".join(cols) + " | stage / bare Triangle |")
-    print("|" + "---|" * (len(cols) + 1))
+    print("| " + " | ".join(cols) + " | stage / bare Triangle (Triangle) | (default) |")
+    print("|" + "---|" * (len(cols) + 2))
     for n in args.sizes:
         out = subprocess.run([sys.executable, __file__, "--one", str(n)], capture_output=True, text=True)
         if out.returncode:
             print(out.stderr, file=sys.stderr)
             return 1
         row = json.loads(out.stdout)
-        ratio = ""
+        ratio = " | "
         if "medial_triangle_s" in row:
-            ratio = f"{(row['boundary_s'] + row['medial_triangle_s']) / row['bare_triangle_s']:.1f}x"
+            bare = row["bare_triangle_s"]
+            ratio = (f"{(row['boundary_s'] + row['medial_triangle_s']) / bare:.1f}x | "
+                     f"{(row['boundary_s'] + row['medial_scipy_s']) / bare:.1f}x")
         cells = []
         for c in cols:
             v = row.get(c, "")

@@ -69,7 +69,6 @@ def distances(b, points, samples):
     curve = b.curve[samples]
     kind = table.kind[curve]
     k = len(samples)
-    dist = np.empty(k)
     vx, vy = np.empty(k), np.empty(k)
     slow = np.ones(k, dtype=bool)
     px, py = points[:, 0], points[:, 1]
@@ -97,26 +96,38 @@ def distances(b, points, samples):
         vx[rows] = scale * rx[inner]
         vy[rows] = scale * ry[inner]
         slow[rows] = False
-    fast = ~slow
-    dist[fast] = np.sqrt(vx[fast] * vx[fast] + vy[fast] * vy[fast])
-    unit = np.column_stack([vx, vy])
-    unit[fast] /= np.maximum(dist[fast], 1e-300)[:, None]
     rest = np.nonzero(slow)[0]
+    vx[rest] = 0.0
+    vy[rest] = 0.0
+    dist = np.sqrt(vx * vx + vy * vy)
+    d = np.maximum(dist, 1e-300)
+    unit = np.empty((k, 2))
+    unit[:, 0] = vx / d
+    unit[:, 1] = vy / d
     if len(rest):
         _, _, _, dist[rest], unit[rest] = project(b, points[rest], samples[rest])
     return dist, unit
 
 
-def _distance_pair(b, points, hints, todo):
-    """:func:`distances` from the nearer of two hints (as :func:`project_pair`)."""
-    d, u = distances(b, points, hints[:, 0])
-    if len(todo):
-        d2, u2 = distances(b, points[todo], hints[todo, 1])
-        pick = d2 < d[todo]
-        rows = todo[pick]
-        d[rows] = d2[pick]
-        u[rows] = u2[pick]
-    return d, u
+def _both_sides(fn, b, points, left, right, two_l, two_r):
+    """``fn`` (:func:`distances` or :func:`project`) from the nearer of the
+    two left hints and of the two right hints of each point, in one call;
+    ``two_l``, ``two_r``: the rows whose two hints may differ. Returns
+    (left results, right results), each as :func:`project_pair` would."""
+    k = len(points)
+    tl, tr = np.nonzero(two_l)[0], np.nonzero(two_r)[0]
+    pts = np.concatenate([points, points, points[tl], points[tr]])
+    hints = np.concatenate([left[:, 0], right[:, 0], left[tl, 1], right[tr, 1]])
+    out = fn(b, pts, hints)
+    dist = out[-2]
+    sides = []
+    for first, todo, off in ((0, tl, 2 * k), (k, tr, 2 * k + len(tl))):
+        best = first + np.arange(k)
+        if len(todo):
+            pick = dist[off:off + len(todo)] < dist[first + todo]
+            best[todo[pick]] = off + np.nonzero(pick)[0]
+        sides.append(tuple(x[best] for x in out))
+    return sides
 
 
 def refine_edges(b, c, left, right, group, n_groups):
@@ -136,8 +147,7 @@ def refine_edges(b, c, left, right, group, n_groups):
         if len(rows) == 0:
             break
         p = c[rows]
-        da, ua = _distance_pair(b, p, left[rows], np.nonzero(two_l[rows])[0])
-        db, ub = _distance_pair(b, p, right[rows], np.nonzero(two_r[rows])[0])
+        (da, ua), (db, ub) = _both_sides(distances, b, p, left[rows], right[rows], two_l[rows], two_r[rows])
         diff = ua - ub
         nn = diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1]
         ok = nn > 1e-12
@@ -147,8 +157,7 @@ def refine_edges(b, c, left, right, group, n_groups):
         going = np.zeros(n_groups, dtype=bool)
         going[group[rows[big]]] = True
         rows = rows[going[group[rows]]]
-    fa, ca, pa, da, ua = project_pair(b, c, left, np.nonzero(two_l)[0])
-    fb, cb, pb, db, ub = project_pair(b, c, right, np.nonzero(two_r)[0])
+    (fa, ca, pa, da, ua), (fb, cb, pb, db, ub) = _both_sides(project, b, c, left, right, two_l, two_r)
     angle = np.arccos(np.clip(ua[:, 0] * ub[:, 0] + ua[:, 1] * ub[:, 1], -1.0, 1.0))
     return c, 0.5 * (da + db), angle, (fa, ca, pa), (fb, cb, pb)
 
@@ -204,8 +213,9 @@ def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
     ``fl``, ``fr`` are the (foot, curve, param) touching points of all edges
     one after the other, edge ``i`` at ``offsets[i]:offsets[i + 1]``;
     ``fixed_ends`` (E,) whether its end points are kept (open edges)."""
-    _, sl = b.locate(fl[1], fl[2])
-    _, sr = b.locate(fr[1], fr[2])
+    n = len(fl[1])
+    _, s = b.locate(np.concatenate([fl[1], fr[1]]), np.concatenate([fl[2], fr[2]]))
+    sl, sr = s[:n], s[n:]
     ll, lr = b.curve_loop[fl[1]], b.curve_loop[fr[1]]
     tol = 1e-12 * b.diagonal
     lengths = b.loop_lengths

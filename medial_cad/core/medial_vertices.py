@@ -21,8 +21,11 @@ def make_vertices(bd, clusters, mean_c, sides) -> list:
     ``sides`` (2L, 2): left and right sample of every half-link."""
     b = bd.b
     deg, finite = bd.cdeg[clusters], bd.extent[clusters] > FINITE_EXTENT
-    # the triangles of each cluster, in increasing order
-    order = np.argsort(bd.label, kind="stable")
+    # the triangles of each of these clusters, in increasing order
+    wanted = np.zeros(bd.n_clusters, dtype=bool)
+    wanted[clusters] = True
+    tris = np.nonzero(wanted[bd.label])[0]
+    order = tris[np.argsort(bd.label[tris], kind="stable")]
     lo = np.searchsorted(bd.label[order], clusters, side="left")
     hi = np.searchsorted(bd.label[order], clusters, side="right")
     out = [None] * len(clusters)

@@ -147,6 +147,10 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     inside_seed = forward.any(axis=1)
     outside_seed = backward.any(axis=1)
     m = len(tris)
+    if backend is TriangulationBackend.TRIANGLE and not outside_seed.any():
+        # Triangle removed everything outside the segments and there are no
+        # holes: every region of triangles left holds an inside seed
+        return Triangulation(boundary, tris, nbrs)
     # triangles joined across edges that are not boundary segments
     is_seg = forward | backward
     rows, cols = np.nonzero((nbrs > np.arange(m)[:, None]) & ~is_seg)
