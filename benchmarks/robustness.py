@@ -121,8 +121,11 @@ def _cli_twice(face_input, folder) -> str:
     return ""
 
 
-def run_one(index: int, step_every: int) -> dict:
-    """Everything about face ``index``; never raises."""
+def run_one(index: int, step_every: int, restart_every: int = 1) -> dict:
+    """Everything about face ``index``; never raises. The loop start /
+    orientation / tilt checks run on the faces among every ``restart_every``-th
+    eight (all of them by default), the CLI twice on those among every
+    ``step_every``-th eight (0: none)."""
     import contextlib
     import io
 
@@ -143,8 +146,9 @@ def run_one(index: int, step_every: int) -> dict:
             outcome = run_face(face)
         record.update(category="valid" if outcome.kind == "valid" else "refused", label=outcome.label)
         problems = []
-        if outcome.result is not None:
+        if outcome.result is not None and (index // 8) % restart_every == 0:
             problems += _restart_checks(shape, outcome.result, src, frame)
+            record["restart_checked"] = True
         if step_every and (index // 8) % step_every == 0 and outcome.kind == "valid":
             with tempfile.TemporaryDirectory() as folder, contextlib.redirect_stdout(io.StringIO()):
                 diff = _cli_twice(shape, folder)
@@ -164,25 +168,25 @@ def run_one(index: int, step_every: int) -> dict:
     return record
 
 
-def _worker(conn, step_every):
+def _worker(conn, step_every, restart_every):
     while True:
         index = conn.recv()
         if index is None:
             return
-        conn.send(run_one(index, step_every))
+        conn.send(run_one(index, step_every, restart_every))
 
 
 class _Pool:
     """Worker processes fed one face at a time; one that overruns the limit is killed."""
 
-    def __init__(self, workers: int, limit: float, step_every: int):
-        self.limit, self.step_every = limit, step_every
+    def __init__(self, workers: int, limit: float, step_every: int, restart_every: int = 1):
+        self.limit, self.step_every, self.restart_every = limit, step_every, restart_every
         self.ctx = mp.get_context("fork")
         self.slots = [self._start() for _ in range(workers)]
 
     def _start(self):
         parent, child = self.ctx.Pipe()
-        proc = self.ctx.Process(target=_worker, args=(child, self.step_every), daemon=True)
+        proc = self.ctx.Process(target=_worker, args=(child, self.step_every, self.restart_every), daemon=True)
         proc.start()
         return {"proc": proc, "conn": parent, "task": None, "since": 0.0}
 
@@ -240,6 +244,7 @@ def summarise(records, seconds: float) -> dict:
         "invariance_examples": [{"index": r["index"], "family": r.get("family"), "problems": r["invariance"]}
                                 for r in records if r.get("invariance")][:50],
         "step_checked": sum(1 for r in records if r.get("step_checked")),
+        "restart_checked": sum(1 for r in records if r.get("restart_checked")),
         "by_family": {f: dict(collections.Counter(r["category"] for r in records if r.get("family") == f))
                       for f in sorted({r.get("family") for r in records if r.get("family")})},
         "seconds_per_face": {"mean": sum(times) / max(len(times), 1),
@@ -258,7 +263,8 @@ def _print_summary(s: dict) -> None:
     for row in s["by_kind"]:
         print(f"  {row['count']:6d}  {row['category']}: {row['label']}")
     print(f"loop start / orientation / determinism violations: {s['invariance_violations'] or 'none'}"
-          f" (STEP + report checked twice on {s['step_checked']} faces)")
+          f" (loops restarted on {s.get('restart_checked', 0)} faces, STEP + report checked twice on "
+          f"{s['step_checked']} faces)")
     t = s["seconds_per_face"]
     print(f"seconds per face: mean {t['mean']:.3f}, median {t['median']:.3f}, p99 {t['p99']:.2f}, max {t['max']:.2f}")
 
@@ -283,6 +289,8 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, default=2, help="at most 2 on a shared 2-core machine")
     p.add_argument("--time-limit", type=float, default=120.0, help="seconds per face before it counts as a hang")
     p.add_argument("--step-every", type=int, default=50, help="run the CLI twice on the valid faces among every N-th eight")
+    p.add_argument("--restart-every", type=int, default=1,
+                   help="loop start / orientation / tilt checks on the faces among every N-th eight")
     p.add_argument("--json", help="write the summary (and every failure) here")
     p.add_argument("--replay", type=int, help="print one face's coordinates and outcome")
     args = p.parse_args(argv)
@@ -301,7 +309,7 @@ def main(argv=None) -> int:
         if len(records) % 500 == 0:
             print(f"... {len(records)} faces, {time.perf_counter() - t0:.0f} s", flush=True)
 
-    pool = _Pool(min(args.workers, 2), args.time_limit, args.step_every)
+    pool = _Pool(min(args.workers, 2), args.time_limit, args.step_every, args.restart_every)
     try:
         pool.run(range(args.start, args.start + args.faces), report)
     finally:

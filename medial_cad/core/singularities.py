@@ -315,15 +315,15 @@ def _sliver_switches(axis: MedialAxis, e: MedialEdge, i: int, cross: CrossAngles
     length = float(np.linalg.norm(p1 - p0))
     if length <= 1e-12 * b.diagonal:
         return [(p0.copy(), k)] if k else []
-    tol = 1e-10 * b.diagonal / length
+    tol = 1e-9 * b.diagonal / length
     d = _SliverD(b, cross, e, i)
     q0, d0, s0 = d(0.0)
     q1, d1, s1 = d(1.0)
     # at a flare's end both radii run into the corner and D there is the
     # corner's own cross, on no branch of D along the edge: no crossing
     collapsed = any(np.linalg.norm(e.left.points[j] - e.right.points[j]) <= 1e-9 * b.diagonal for j in (i, i + 1))
-    if steps and not collapsed and s0 != s1:
-        cuts = [0.0] + [x for bracket in _steps(d, 0.0, s0, 1.0, s1, 1e-7) for x in bracket] + [1.0]
+    if steps and not collapsed and s0 != s1 and _may_turn_back(cross, e, i, d0, d1):
+        cuts = [0.0] + [x for bracket in _steps(d, 0.0, s0, 1.0, s1, 1e-2) for x in bracket] + [1.0]
         values = [(q0, d0)] + [d(x)[:2] for x in cuts[1:-1]] + [(q1, d1)]
         parts = [(cuts[j], cuts[j + 1], values[j], values[j + 1]) for j in range(len(cuts) - 1)]
         counts = [_crossings(va[1], vc[1]) for _, _, va, vc in parts]
@@ -395,8 +395,27 @@ def _crossings(d0, d1) -> int:
     return int(np.floor((d1 + QUARTER / 2) / QUARTER) - np.floor((d0 + QUARTER / 2) / QUARTER))
 
 
+def _may_turn_back(cross, e, i, d0, d1) -> bool:
+    """Whether D can cross a value π/4 + jπ/2 inside the sliver that it
+    does not cross from end to end: only within half the corner jumps of
+    the concave corners touched at its ends (each step of D is half a
+    corner's jump; the smooth parts of a sliver are monotone)."""
+    corners = {int(c) for side in (e.left.corner, e.right.corner) for c in side[i:i + 2] if c >= 0}
+    reach = 0.5 * sum(abs(float(cross.corner_jump[c])) for c in corners) + 1e-9
+    lo, hi = min(d0, d1), max(d0, d1)
+    first = math.floor((lo - reach - QUARTER / 2) / QUARTER)
+    for j in range(first, first + 64):
+        t = QUARTER / 2 + j * QUARTER
+        if t >= hi + reach:
+            return False
+        if t < lo or t > hi:
+            if lo - reach < t < hi + reach:
+                return True
+    return False
+
+
 def _steps(d, lo, s_lo, hi, s_hi, tol):
-    """Brackets (x, x') no wider than ``tol`` round every place in [lo, hi]
+    """Brackets (x, x') no wider than ``tol`` round the places in [lo, hi]
     where the touching points change between corners and curves (where D
     may step), by bisection on which corner or curve each touches."""
     if s_lo == s_hi:
