@@ -73,6 +73,27 @@ def _plane_frame(face) -> Frame:
     return Frame(origin, tuple(xd), tuple(yd))
 
 
+def _vertex_points(edge, frame: Frame, p_first, p_last):
+    """The 2-D points of an edge's first and last vertex (in the curve's own
+    direction), each only if it lies within its tolerance of the curve's
+    end there; else the curve's end."""
+    from OCP.BRep import BRep_Tool
+    from OCP.TopExp import TopExp
+
+    # without the edge's orientation: the vertices at the curve's first and
+    # last parameter (the caller reverses the curve of a reversed edge)
+    v_first, v_last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
+    out = []
+    for v, end in ((v_first, p_first), (v_last, p_last)):
+        if v.IsNull():
+            out.append(end)
+            continue
+        p = BRep_Tool.Pnt_s(v)
+        q = frame.to_2d([[p.X(), p.Y(), p.Z()]])[0]
+        out.append(q if np.hypot(*(q - end)) <= 2 * BRep_Tool.Tolerance_s(v) else end)
+    return out
+
+
 def _edge_curve(edge, frame: Frame):
     from OCP.BRep import BRep_Tool
     from OCP.BRepAdaptor import BRepAdaptor_Curve
@@ -91,7 +112,10 @@ def _edge_curve(edge, frame: Frame):
         return frame.to_2d([[p.X(), p.Y(), p.Z()]])[0]
 
     if kind == GeomAbs_Line:
-        curve = Line(pt(first), pt(last))
+        # from its vertices: neighbours share them exactly, where the line's
+        # own ends may stray up to the vertex tolerance (a STEP reader that
+        # dropped a tiny edge leaves such a gap, closed in OCC's sense)
+        curve = Line(*_vertex_points(edge, frame, pt(first), pt(last)))
     elif kind == GeomAbs_Ellipse:
         el = adaptor.Ellipse()
         pos = el.Position()

@@ -110,9 +110,15 @@ class _Snapper:
     """Boundary points (curve, param) of a Boundary as points on the OCC face's edges."""
 
     def __init__(self, boundary, face):
+        from OCP.BRep import BRep_Tool
+
         self.boundary = boundary
         self.edges = _face_edges(face)
-        self.tol = 1e-6 * boundary.diagonal
+        # relative to the face, or the edges' own tolerance (at 1e-3 scale
+        # OCC's 1e-7 is larger: a line taken between its vertices may stray
+        # that far from the edge's curve)
+        edge_tol = max((BRep_Tool.Tolerance_s(e) for e in self.edges), default=0.0)
+        self.tol = max(1e-6 * boundary.diagonal, 2 * edge_tol)
 
     def point(self, curve: int, param: float):
         b = self.boundary

@@ -550,3 +550,29 @@ OPEN_OUTSIDE = [
 def test_open_switch_outside_the_face(index, shifts, loops):
     # long run face 21212 (random polygon at 1e4): a switch outside the face
     run_face(Shape(f"face_{index}", _loop(loops[0]), tuple(_loop(h) for h in loops[1:])), mesh=False)
+
+
+# long run face 403 (short_edges at 1e-3 scale): written to STEP and read
+# back, OCC's reader drops the 9.5e-7 edge and leaves its neighbours 9.4e-8
+# apart, closed within their shared vertex's tolerance (1.5e-7) — the CLI
+# refused the read-back face as an open loop, then could not place a split
+# end on the edge it came from
+FACE_403 = [(-0.0020821032596725518, 7.366959604657207e-06), (-0.0002123715717149776, 0.00013539594682807703),
+            (-0.00021332592354435373, 0.00013542454403480826), (-0.0013394241414271986, 0.0007417795859823928),
+            (-0.001339884691850939, 0.000740423283659759)]
+
+
+def test_a_step_file_whose_reader_dropped_a_tiny_edge_partitions(tmp_path):
+    from medial_cad.cad.build import as_occ_face
+    from medial_cad.cad.step import write_step
+    from medial_cad.cli import main
+
+    src = tmp_path / "in.step"
+    write_step(as_occ_face(Shape("short_edges_403", _polygon(FACE_403))), str(src))
+    out = []
+    for run in (1, 2):
+        step, report = tmp_path / f"out{run}.step", tmp_path / f"out{run}.json"
+        assert main(["partition", str(src), "-o", str(step), "--report", str(report), "--reproducible"]) == 0
+        # the report names its output file: the same name in both
+        out.append((step.read_bytes(), report.read_bytes().replace(f"out{run}".encode(), b"out")))
+    assert out[0] == out[1]
