@@ -86,7 +86,15 @@ def _edge_curve(edge, frame: Frame):
         return frame.to_2d([_xyz(edge.valueAt(u))])[0]
 
     if isinstance(geom, (Part.Line, Part.LineSegment)):
-        return Line(pt(first), pt(last))
+        # from its vertices (at the curve's first and last parameter), each if
+        # within its tolerance of the curve's end: neighbours then share them
+        # exactly (a STEP reader that dropped a tiny edge leaves a gap that
+        # is closed in OCC's sense, as in the OCP adapter)
+        ends = []
+        for vertex, end in ((edge.firstVertex(False), pt(first)), (edge.lastVertex(False), pt(last))):
+            q = frame.to_2d([_xyz(vertex.Point)])[0]
+            ends.append(q if np.hypot(*(q - end)) <= 2 * vertex.Tolerance else end)
+        return Line(*ends)
     if isinstance(geom, Part.Circle):
         centre = frame.to_2d([_xyz(geom.Center)])[0]
         sign = math.copysign(1.0, float(_xyz(geom.Axis) @ normal))
@@ -235,7 +243,8 @@ class _Snapper:
     def __init__(self, boundary, face):
         self.boundary = boundary
         self.edges = face.Edges
-        self.tol = 1e-6 * boundary.diagonal
+        # relative to the face, or the edges' own tolerance (as in the OCP adapter)
+        self.tol = max(1e-6 * boundary.diagonal, 2 * max((e.Tolerance for e in self.edges), default=0.0))
 
     def _project(self, edge, xyz):
         dist, pairs, _ = edge.distToShape(_part().Vertex(_vec(xyz)))
