@@ -108,6 +108,7 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     n_goals = len(targets)
     n_var = n_int + n_goals + 1  # x, d, z
     rows, lo, hi = [], [], []
+    rule_block = []  # the block of each template rule (the rows before the goal rows)
 
     def row():
         r = np.zeros(n_var)
@@ -126,6 +127,7 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
                 rows.append(side_rows[a] - side_rows[b])
                 lo.append(0.0)
                 hi.append(0.0)
+                rule_block.append(sides.block)
         else:
             s = spoke_at[sides.block]
             m = sides.m
@@ -138,6 +140,7 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
                     rows.append(r)
                     lo.append(0.0)
                     hi.append(0.0)
+                    rule_block.append(sides.block)
     for j, (x, g, sc) in enumerate(zip(unknown, goals, scale)):  # d_j >= ±(x - g)/scale ; z >= d_j
         r = row()
         r[x], r[n_int + j] = -1.0 / sc, 1.0
@@ -181,12 +184,37 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     result = solve(list(fixed_rows))
     if result.status == 2 or result.x is None:
         if not fixed_rows:
-            raise MeshingError(f"the interval assignment has no solution ({result.message})")
+            blocks = _rules_in_conflict(np.array(rows[:len(rule_block)]), np.array(rule_block), n_int,
+                                        integrality[:n_int], bounds.lb[:n_int])
+            raise MeshingError(
+                f"the interval assignment has no solution: the template rules of blocks {blocks} (opposite "
+                "sides equal in a 4-sided block, side i = s(i-1) + s(i+1) in a midpoint one) cannot all hold "
+                "with at least one interval on every edge (and the curvature minimum on curved ones)")
         raise IntervalAssignmentError(_explain(graph, templates, counts, fixed_rows, solve))
     x = np.rint(result.x[:n_int]).astype(np.int64)
     spokes = {blk: x[idx] for blk, idx in spoke_at.items()}
     deviation = float(np.max(np.abs(x[unknown] - goals) / scale)) if n_goals else 0.0
     return IntervalAssignment(x[:n_edges], spokes, deviation)
+
+
+def _rules_in_conflict(rules, rule_block, n_int, integrality, lower) -> list:
+    """The blocks whose template rules an infeasible assignment breaks: the
+    rules left unmet when every rule may be broken at a cost (the least total
+    breach, counts integral and at least their lower bounds)."""
+    from scipy.optimize import Bounds, LinearConstraint, milp
+
+    m = len(rules)
+    if not m:
+        return []
+    a = np.hstack([rules[:, :n_int], np.eye(m), -np.eye(m)])  # rule + over − under = 0
+    cost = np.concatenate([np.zeros(n_int), np.ones(2 * m)])
+    res = milp(cost, constraints=LinearConstraint(a, 0.0, 0.0),
+               integrality=np.concatenate([integrality, np.zeros(2 * m)]),
+               bounds=Bounds(np.concatenate([lower, np.zeros(2 * m)]), np.inf))
+    if res.x is None:  # pragma: no cover - breaking every rule is always allowed
+        return sorted({int(b) for b in rule_block})
+    breach = res.x[n_int:n_int + m] + res.x[n_int + m:]
+    return sorted({int(b) for b in rule_block[breach > 1e-9]}) or sorted({int(b) for b in rule_block})
 
 
 def _explain(graph, templates, counts, fixed_rows, solve) -> str:

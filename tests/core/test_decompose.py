@@ -273,11 +273,8 @@ def test_fillets_are_quarter_o_grids():
     np.testing.assert_allclose(threes, expected, atol=1e-6)
 
 
-def test_a_concave_corner_whose_arms_meet_a_split_obliquely_is_cut_square_to_it():
-    # generated face 20058 (a plate with a square, a circular and a pentagonal
-    # hole): both cross arms of a corner of the pentagon meet an earlier
-    # split 40-50 degrees off perpendicular; the corner used to stay uncut
-    # (two logically concave corners), now a cut square to that split ends it
+def plate_20058():
+    """Generated face 20058: a plate with a square, a circular and a pentagonal hole."""
     from medial_cad.core.geometry import Arc, Line
 
     def loop(points):
@@ -294,8 +291,15 @@ def test_a_concave_corner_whose_arms_meet_a_split_obliquely_is_cut_square_to_it(
     pentagon = loop([(1.2449114589892127, -0.016389923954337915), (1.1895662871485206, 0.015078259597765264),
                      (1.2023917095163446, 0.07743884942204055), (1.265663428300425, 0.08451162993983041),
                      (1.291942078667788, 0.02652225887051729)])
-    face = shapes.Shape("plate_20058", outer, (square, circle, pentagon))
-    result = partition(face)
+    return shapes.Shape("plate_20058", outer, (square, circle, pentagon))
+
+
+def test_a_concave_corner_whose_arms_meet_a_split_obliquely_is_cut_square_to_it():
+    # both cross arms of a corner of the pentagon of face 20058 meet an
+    # earlier split 40-50 degrees off perpendicular; the corner used to stay
+    # uncut (two logically concave corners), now a cut square to that split
+    # ends it
+    result = partition(plate_20058())
     d = result.decompose()
     assert d.valid, d.problems
     b = result.boundary

@@ -100,3 +100,29 @@ def test_invalid_decomposition_is_refused():
 def test_errors_are_medial_cad_errors():
     assert issubclass(IntervalAssignmentError, medial_cad.MedialCadError)
     assert issubclass(MeshingError, medial_cad.MedialCadError)
+
+
+def test_rules_in_conflict_names_the_blocks_that_break():
+    from medial_cad.meshing.intervals import _rules_in_conflict
+
+    # unknowns x0, x1, x2 >= 1: block 0 asks x0 = x1, block 1 asks x1 = x0 + x2
+    # (impossible with x2 >= 1), block 2 asks x2 = x2 (always holds)
+    rules = np.array([[1.0, -1.0, 0.0], [-1.0, 1.0, -1.0], [0.0, 0.0, 0.0]])
+    blocks = _rules_in_conflict(rules, np.array([0, 1, 2]), 3, np.ones(3), np.ones(3))
+    assert blocks and set(blocks) <= {0, 1} and 2 not in blocks
+
+
+def test_a_decomposition_whose_rules_cannot_close_names_its_blocks():
+    # the plate with three holes of tests/core/test_decompose.py (generated
+    # face 20058): every block passes the template checks, but the interval
+    # rules of three 5-sided blocks cannot hold together
+    import re
+
+    from tests.core.test_decompose import plate_20058
+
+    d = medial_cad.partition(plate_20058()).decompose()
+    assert d.valid
+    with pytest.raises(MeshingError, match="template rules of blocks") as err:
+        medial_cad.mesh(d)
+    named = [int(x) for x in re.search(r"blocks \[([\d, ]+)\]", str(err.value)).group(1).split(",")]
+    assert named and all(0 <= b < len(d.blocks) for b in named) and len(named) < len(d.blocks)
