@@ -304,32 +304,36 @@ class Boundary:
             out_cvx.append(np.concatenate([[0], np.cumsum(convex[a:b])]))
         return np.concatenate(out_all), np.concatenate(out_cvx)
 
-    def closest(self, points, samples) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def closest(self, points, samples, across_concave: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Closest points on the exact curves near given samples.
 
         Each query searches the curve of its hinted sample; when the closest
         point there is a curve end at a smooth (non-corner) join, the search
         continues on the neighbouring curve, so a touching point can slide
-        along tangent-continuous chains but never jumps across a corner.
+        along tangent-continuous chains but never jumps across a corner;
+        with ``across_concave`` it also continues across concave corners
+        (the nearer point is kept), so a touching point on one side of a
+        concave corner can move onto the curve on its other side.
 
         Returns
         -------
         foot : (k, 2) closest points; curve : (k,) their curve; param : (k,)
         """
         samples = np.asarray(samples, dtype=np.int64)
-        return self.closest_near(points, self.curve[samples], self.param[samples])
+        return self.closest_near(points, self.curve[samples], self.param[samples], across_concave)
 
-    def closest_near(self, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def closest_near(self, points, curve, param,
+                     across_concave: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Like :meth:`closest`, hinted by a curve index and parameter per query."""
-        return boundary_queries.closest_near(self, points, curve, param)
+        return boundary_queries.closest_near(self, points, curve, param, across_concave)
 
-    def closest_among(self, point, curves, params) -> tuple:
+    def closest_among(self, point, curves, params, across_concave: bool = False) -> tuple:
         """The closest exact boundary point to one ``point`` over several
         hints (curve and parameter each): (foot (2,), curve, param, distance)."""
         point = np.asarray(point, dtype=float).reshape(1, 2)
         best = None
         for c, t in zip(np.atleast_1d(curves), np.atleast_1d(params)):
-            foot, crv, par = self.closest_near(point, [c], [t])
+            foot, crv, par = self.closest_near(point, [c], [t], across_concave)
             dist = float(np.linalg.norm(foot[0] - point[0]))
             if best is None or dist < best[3]:
                 best = (foot[0], int(crv[0]), float(par[0]), dist)
@@ -392,6 +396,37 @@ class Boundary:
         smooth = np.ones(len(self.curves), dtype=bool)
         smooth[self.curve[self.corners.sample]] = False
         return smooth
+
+    @functools.cached_property
+    def _kinked_start(self) -> np.ndarray:
+        """(E,) whether each curve's start is a smooth join (no corner) at
+        which the tangent still turns (by more than 1e-12 rad): from inside
+        a convex kink both curves can have a closest point, neither at the
+        join."""
+        kinked = np.zeros(len(self.curves), dtype=bool)
+        prev_c, _ = self._curve_neighbours
+        for c in np.nonzero(self._smooth_start)[0].tolist():
+            p = self.curves[prev_c[c]]
+            if p is self.curves[c]:
+                continue
+            t_in = p.tangent(p.t1)[0]
+            t_out = self.curves[c].tangent(self.curves[c].t0)[0]
+            kinked[c] = abs(math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))) > 1e-12
+        return kinked
+
+    @functools.cached_property
+    def _kink_ends(self) -> np.ndarray:
+        """(E,) whether either end of each curve is a kinked smooth join."""
+        _, next_c = self._curve_neighbours
+        return self._kinked_start | self._kinked_start[next_c]
+
+    @functools.cached_property
+    def _concave_start(self) -> np.ndarray:
+        """(E,) whether each curve's start is a concave corner."""
+        concave = np.zeros(len(self.curves), dtype=bool)
+        s = self.corners.sample[~self.corners.convex]
+        concave[self.curve[s]] = True
+        return concave
 
     @functools.cached_property
     def _curve_neighbours(self) -> tuple[np.ndarray, np.ndarray]:

@@ -10,17 +10,31 @@ import numpy as np
 __all__ = ["closest_near", "locate", "sample_keys"]
 
 
-def closest_near(b, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Closest points on the exact curves to ``points`` (k, 2), each searched
     on its hinted curve from its hinted parameter; a closest point at a
     curve's end where the next curve joins smoothly continues on that curve
-    (up to three curves on). Returns (foot (k, 2), curve (k,), param (k,))."""
+    (up to three curves on). With ``across_concave`` a closest point at a
+    concave corner is also searched on the curve across the corner, and the
+    nearer of the two kept: seen from inside the face, the corner is the
+    closest point of the two curves only inside the fan between their
+    normals there; and at a smooth join where the tangent turns a little
+    (a kink below the corner tolerance) the curve across it is searched
+    too, wherever the closest point is, the nearer kept: from inside a
+    convex kink both curves have a closest point, neither at the join.
+    Returns (foot (k, 2), curve (k,), param (k,))."""
     table = b.curve_table
     points = np.atleast_2d(np.asarray(points, dtype=float))
     curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
     param = table.closest(points, curve, np.asarray(param, dtype=float).reshape(-1))
     prev_c, next_c = b._curve_neighbours
+    if across_concave:
+        kinked = b._kinked_start
+        if kinked.any():
+            _across_kinks(b, points, curve, param, kinked, prev_c, next_c)
     smooth_start = b._smooth_start
+    if across_concave:
+        smooth_start = smooth_start | b._concave_start
     t0_all, t1_all = table.t0, table.t1
     for _ in range(3):
         # only points at an end of their curve can move on
@@ -48,6 +62,25 @@ def closest_near(b, points, curve, param) -> tuple[np.ndarray, np.ndarray, np.nd
         curve[idx] = cand[better]
         param[idx] = t_new[better]
     return table.evaluate(curve, param), curve, param
+
+
+def _across_kinks(b, points, curve, param, kinked, prev_c, next_c) -> None:
+    """Move each closest point (``curve``, ``param``, updated in place) onto
+    the curve across a kinked smooth join at either end of its curve where
+    that curve is nearer."""
+    table = b.curve_table
+    for at_start in (True, False):
+        rows = np.nonzero(kinked[curve] if at_start else kinked[next_c[curve]])[0]
+        if len(rows) == 0:
+            continue
+        cand = prev_c[curve[rows]] if at_start else next_c[curve[rows]]
+        p = points[rows]
+        t_new = table.closest(p, cand, table.t1[cand] if at_start else table.t0[cand])
+        old = table.evaluate(curve[rows], param[rows])
+        new = table.evaluate(cand, t_new)
+        better = (np.linalg.norm(new - p, axis=1) < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        curve[rows[better]] = cand[better]
+        param[rows[better]] = t_new[better]
 
 
 def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:

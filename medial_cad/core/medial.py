@@ -43,6 +43,7 @@ import numpy as np
 from ..errors import MedialAxisError
 from ..options import Options
 from .boundary import Boundary
+from .curve_table import LINE
 from .triangulate import Triangulation, triangulate
 
 __all__ = ["VertexKind", "Contacts", "MedialVertex", "MedialEdge", "MedialAxis", "medial_axis"]
@@ -199,9 +200,10 @@ def medial_axis(boundary: Boundary, options: Options | None = None) -> MedialAxi
 def check_medial_axis(axis: MedialAxis) -> None:
     """Self-checks (strict mode): radii equal distances to both touching points,
     touching points on the boundary, angles in range, ends at corners or
-    curvature maxima."""
+    curvature maxima, every medial circle empty."""
     diag = axis.boundary.diagonal
     tol = 1e-6 * diag
+    _check_empty_circles(axis, tol)
     for i, e in enumerate(axis.edges):
         dl = np.linalg.norm(e.left.points - e.points, axis=1)
         dr = np.linalg.norm(e.right.points - e.points, axis=1)
@@ -215,3 +217,60 @@ def check_medial_axis(axis: MedialAxis) -> None:
             raise MedialAxisError(f"medial vertex {i}: a flare end away from a convex corner")
         if v.kind == VertexKind.JUNCTION and deg[i] < 3:
             raise MedialAxisError(f"medial vertex {i}: a junction of degree {deg[i]}")
+
+
+def _check_empty_circles(axis: MedialAxis, tol: float) -> None:
+    """Raise MedialAxisError if a medial point's circle holds a boundary
+    point: its distance to the boundary is below r − ``tol``. The nearest
+    boundary segment of every point comes from one STRtree query; on a line
+    the chord is the curve, elsewhere the exact closest point on that
+    segment's curve stands in (a real boundary point, so whatever is
+    reported is a real violation)."""
+    import shapely
+
+    b = axis.boundary
+    pts = [e.points for e in axis.edges] + [np.array([v.position for v in axis.vertices]).reshape(-1, 2)]
+    rad = [e.radius for e in axis.edges] + [np.array([v.radius for v in axis.vertices], dtype=float)]
+    where = np.concatenate([np.full(len(e.points), i) for i, e in enumerate(axis.edges)]
+                           + [-1 - np.arange(len(axis.vertices))]).astype(np.int64)
+    points, radius = np.concatenate(pts), np.concatenate(rad)
+    # a finite contact is the circle of its arc (centre and radius), and a
+    # curvature contact its curve's circle of curvature, which a curve
+    # meeting that one at a turn δ cuts into by up to r (1 − cos δ): their
+    # vertices and the edge ends there are allowed that
+    n_v = len(axis.vertices)
+    cut = np.zeros(n_v)
+    starts, ends = b._curve_end_corners
+    for i, v in enumerate(axis.vertices):
+        if v.kind in (VertexKind.FINITE_CONTACT, VertexKind.CURVATURE_CONTACT) and len(v.contacts):
+            corner = np.concatenate([starts[v.contacts.curve], ends[v.contacts.curve]])
+            angle = b.corners.angle[np.maximum(corner, 0)] if len(b.corners) else np.full(len(corner), math.pi)
+            turn = np.where(corner >= 0, np.abs(math.pi - angle), b.options.corner_tolerance)
+            cut[i] = 1.0 - math.cos(min(float(turn.max()), math.pi / 2))
+    slack = np.full(len(points), tol)
+    slack[len(points) - n_v:] += cut * radius[len(points) - n_v:]
+    at = 0
+    for e in axis.edges:
+        for end, k in ((e.start, at), (e.end, at + len(e.points) - 1)):
+            if end >= 0 and cut[end] > 0:
+                slack[k] += cut[end] * radius[k]
+        at += len(e.points)
+    # only circles that can hold anything: r > tol
+    rows = np.nonzero(radius > tol)[0]
+    if len(rows) == 0:
+        return
+    segs = shapely.linestrings(np.stack([b.points, b.points[b.next_sample]], axis=1))
+    tree = shapely.STRtree(segs)
+    (qi, si), dist = tree.query_nearest(shapely.points(points[rows]), return_distance=True, all_matches=False)
+    rows, dist = rows[qi], np.asarray(dist, dtype=float)
+    curved = b.curve_table.kind[b.curve[si]] != LINE
+    if curved.any():
+        foot, _, _ = b.closest(points[rows[curved]], si[curved])
+        dist[curved] = np.linalg.norm(foot - points[rows[curved]], axis=1)
+    bad = np.nonzero(dist < radius[rows] - slack[rows])[0]
+    if len(bad):
+        k = bad[np.argmax(radius[rows[bad]] - dist[bad])]
+        w = int(where[rows[k]])
+        what = f"medial edge {w}" if w >= 0 else f"medial vertex {-1 - w}"
+        raise MedialAxisError(f"{what}: a circle holds a boundary point (by "
+                              f"{(radius[rows[k]] - dist[k]) / b.diagonal:.3g} of the diagonal)")

@@ -13,7 +13,7 @@ import numpy as np
 from .graphs import components
 from .medial import Contacts, MedialEdge, MedialVertex, VertexKind
 from .medial_chains import walk_chains
-from .medial_refine import monotone, project, refine_edges
+from .medial_refine import monotone, nearer_across_convex, project, refine_edges
 from .medial_vertices import FINITE_EXTENT, contact_range_ends, make_vertices, max_gap_complement
 
 __all__ = ["build_graph", "FINITE_EXTENT"]
@@ -61,6 +61,20 @@ def _make_edges(bd, ch, mean_c, vid, vertices, sides) -> list:
     # touching points clamp onto the tip: not a medial point, drop it
     gap = fl[0] - fr[0]
     good = np.sqrt(gap[:, 0] * gap[:, 0] + gap[:, 1] * gap[:, 1]) > 1e-3 * radius + 1e-12 * bd.diag
+    # a convex corner is touched only at r = 0 (the flare end): a point
+    # whose touching point is one while r > 0 refined off the axis (next
+    # to a flare, where one side clamps onto the corner from outside the
+    # face) even when its two touching points are apart
+    convex = b.corners.convex
+    for foot in (fl, fr):
+        corner = b.corner_at(foot[1], foot[2])
+        at = corner >= 0
+        at[at] = convex[corner[at]]
+        good &= ~(at & (radius > 1e-12 * bd.diag))
+        # likewise a point whose circle holds the curve across a convex
+        # corner next to its touching point (its samples missed the branch
+        # of that corner's flare)
+        good &= ~nearer_across_convex(b, c, foot[1], radius, 1e-9 * bd.diag)
     if not good.all():
         c, radius, angle, group = c[good], radius[good], angle[good], group[good]
         fl = tuple(x[good] for x in fl)
@@ -140,10 +154,24 @@ def _put_ends(bd, ch, vid, vertices, sides, put, off, inner, inner_off, c, fl, f
         at = np.array([x[0] for x in proj], dtype=np.int64)
         p = np.array([x[1] for x in proj], dtype=float).reshape(-1, 2)
         h = np.array([x[2] for x in proj], dtype=np.int64)
-        fl_v = project(b, p, sides[h, 0])
-        fr_v = project(b, p, sides[h, 1])
+        fl_v, fr_v = (_project_end(b, p, sides[h, k]) for k in (0, 1))
         cos = fl_v[4][:, 0] * fr_v[4][:, 0] + fl_v[4][:, 1] * fr_v[4][:, 1]
         put(at, (p, 0.5 * (fl_v[3] + fr_v[3]), np.arccos(np.clip(cos, -1.0, 1.0))) + fl_v[:3] + fr_v[:3])
+
+
+def _project_end(b, p, samples):
+    """Touching points of edge ends at junctions ``p`` from their link's
+    samples; where the curve across a convex corner is nearer (the
+    junction's own contact there, see medial_vertices._junctions) from
+    that curve."""
+    out = project(b, p, samples)
+    near, other = nearer_across_convex(b, p, out[1], out[3], 1e-9 * b.diagonal, which=True)
+    if near.any():
+        again = project(b, p[near], other[near])
+        out = tuple(x.copy() for x in out)
+        for x, y in zip(out, again):
+            x[near] = y
+    return out
 
 
 def _prune(vertices, edges, spurious):

@@ -17,17 +17,60 @@ from .curve_table import ARC, LINE
 
 TWO_PI = 2 * math.pi
 
-__all__ = ["project", "project_pair", "distances", "refine_edges", "refine_junctions", "monotone"]
+__all__ = ["project", "project_pair", "distances", "refine_edges", "refine_junctions", "monotone",
+           "nearer_across_convex"]
 
 
 def project(b, points, samples):
     """Closest exact boundary points near each sample: (foot, curve, param,
-    distance, unit direction from the point to the foot)."""
-    foot, curve, param = b.closest(points, samples)
+    distance, unit direction from the point to the foot). A touching point
+    never rounds a convex corner but does cross a concave one when the
+    curve across it is nearer (clamped onto the corner, the circle would
+    hold the other curve)."""
+    foot, curve, param = b.closest(points, samples, across_concave=True)
     vec = foot - points
     dist = np.sqrt(vec[:, 0] * vec[:, 0] + vec[:, 1] * vec[:, 1])
     unit = vec / np.maximum(dist, 1e-300)[:, None]
     return foot, curve, param, dist, unit
+
+
+def nearer_across_convex(b, points, curve, dist, tol, which=False):
+    """(k,) whether a curve across a convex corner at either end of each
+    touching point's curve ``curve`` (k,) is nearer to ``points`` (k, 2)
+    than its distance ``dist`` (k,) by more than ``tol``: the circle then
+    holds that curve, and the point is not on the axis of its touching
+    points (a touching point never rounds a convex corner, so a point next
+    to a flare whose samples lie across the corner refines onto the wrong
+    curve). With ``which`` also the sample (k,) on that curve next to the
+    corner (-1 where none is nearer)."""
+    starts, ends = b._curve_end_corners
+    prev_c, next_c = b._curve_neighbours
+    convex = b.corners.convex
+    out = np.zeros(len(curve), dtype=bool)
+    rows, cand, hint = [], [], []
+    for corner, neighbour, t_hint in ((starts, prev_c, b.curve_t1), (ends, next_c, b.curve_t0)):
+        ci = corner[curve]
+        r = np.nonzero(ci >= 0)[0]
+        r = r[convex[ci[r]]]
+        rows.append(r)
+        cand.append(neighbour[curve[r]])
+        hint.append(t_hint[neighbour[curve[r]]])
+    n_start = len(rows[0])
+    rows, cand, hint = np.concatenate(rows), np.concatenate(cand), np.concatenate(hint)
+    sample = np.full(len(curve), -1, dtype=np.int64)
+    if len(rows):
+        table = b.curve_table
+        p = points[rows]
+        q = table.evaluate(cand, table.closest(p, cand, hint))
+        d = np.sqrt((q[:, 0] - p[:, 0]) ** 2 + (q[:, 1] - p[:, 1]) ** 2)
+        near = d < dist[rows] - tol
+        out[rows[near]] = True
+        if which:
+            _, first, last, _ = b._sample_keys
+            # the previous curve's last sample, or the next curve's first
+            at = np.where(np.arange(len(rows)) < n_start, last[cand], first[cand])
+            sample[rows[near]] = at[near]
+    return (out, sample) if which else out
 
 
 def _hint_free(b, samples_a, samples_b) -> np.ndarray:
@@ -60,18 +103,28 @@ def project_pair(b, points, hints, todo=None):
     return tuple(out)
 
 
-def distances(b, points, samples):
+def distances(b, points, samples, signed=False):
     """Distance (k,) and unit direction (k, 2) from each point to its closest
     exact boundary point near each sample: :func:`project`'s, computed
     directly where the closest point is inside a line or an arc (the same
-    numbers for lines; to rounding for arcs), by :func:`project` elsewhere."""
+    numbers for lines; to rounding for arcs), by :func:`project` elsewhere.
+
+    With ``signed`` also the side (k,): -1 where the point lies behind the
+    line or arc of its closest point there (outside the face, which is on
+    the left of every curve), else +1 (and +1 wherever :func:`project`
+    answered)."""
     table = b.curve_table
     curve = b.curve[samples]
     kind = table.kind[curve]
     k = len(samples)
     vx, vy = np.empty(k), np.empty(k)
+    side = np.ones(k) if signed else None
     slow = np.ones(k, dtype=bool)
     px, py = points[:, 0], points[:, 1]
+    # next to a kinked smooth join the closest point may lie across it: project
+    kink = b._kink_ends
+    if kink.any():
+        kind = np.where(kink[curve], -1, kind)
     lines = np.nonzero(kind == LINE)[0]
     if len(lines):
         c, x, y = curve[lines], px[lines], py[lines]
@@ -83,6 +136,8 @@ def distances(b, points, samples):
         vx[rows] = (ax[inner] + t * bx[inner]) - x
         vy[rows] = (ay[inner] + t * by[inner]) - y
         slow[rows] = False
+        if signed:  # behind the line: the foot is to the point's left of travel
+            side[rows[bx[inner] * vy[rows] - by[inner] * vx[rows] > 0.0]] = -1.0
     arcs = np.nonzero(kind == ARC)[0]
     if len(arcs):
         c, x, y = curve[arcs], px[arcs], py[arcs]
@@ -96,6 +151,8 @@ def distances(b, points, samples):
         vx[rows] = scale * rx[inner]
         vy[rows] = scale * ry[inner]
         slow[rows] = False
+        if signed:  # the face is inside a counter-clockwise arc, outside a clockwise one
+            side[rows[scale * sweep[inner] < 0.0]] = -1.0
     rest = np.nonzero(slow)[0]
     vx[rest] = 0.0
     vy[rest] = 0.0
@@ -105,21 +162,48 @@ def distances(b, points, samples):
     unit[:, 0] = vx / d
     unit[:, 1] = vy / d
     if len(rest):
-        _, _, _, dist[rest], unit[rest] = project(b, points[rest], samples[rest])
-    return dist, unit
+        foot, crv, par, dist[rest], unit[rest] = project(b, points[rest], samples[rest])
+        if signed:
+            side[rest] = _side(table, points[rest], foot, crv, par)
+    return (dist, unit, side) if signed else (dist, unit)
 
 
-def _both_sides(fn, b, points, left, right, two_l, two_r):
+def _side(table, points, foot, curve, param) -> np.ndarray:
+    """(k,) -1 where each point lies behind the line or arc of its closest
+    point ``foot`` on ``curve`` at ``param`` (strictly inside the curve),
+    else +1."""
+    side = np.ones(len(curve))
+    kind = table.kind[curve]
+    inner = (param > table.t0[curve]) & (param < table.t1[curve])
+    vx, vy = foot[:, 0] - points[:, 0], foot[:, 1] - points[:, 1]
+    r = np.nonzero(inner & (kind == LINE))[0]
+    c = curve[r]
+    side[r[table.bx[c] * vy[r] - table.by[c] * vx[r] > 0.0]] = -1.0
+    r = np.nonzero(inner & (kind == ARC))[0]
+    c = curve[r]
+    rx, ry = points[r, 0] - table.ax[c], points[r, 1] - table.ay[c]
+    outward = rx * vx[r] + ry * vy[r] > 0.0  # the foot lies further from the centre
+    side[r[outward == (table.sweep[c] < 0.0)]] = -1.0
+    return side
+
+
+def signed_distances(b, points, samples):
+    """:func:`distances` with ``signed``: (distance, unit, side)."""
+    return distances(b, points, samples, signed=True)
+
+
+def _both_sides(fn, b, points, left, right, two_l, two_r, at=-2):
     """``fn`` (:func:`distances` or :func:`project`) from the nearer of the
     two left hints and of the two right hints of each point, in one call;
-    ``two_l``, ``two_r``: the rows whose two hints may differ. Returns
-    (left results, right results), each as :func:`project_pair` would."""
+    ``two_l``, ``two_r``: the rows whose two hints may differ; ``at``: the
+    distance's place in ``fn``'s results. Returns (left results, right
+    results), each as :func:`project_pair` would."""
     k = len(points)
     tl, tr = np.nonzero(two_l)[0], np.nonzero(two_r)[0]
     pts = np.concatenate([points, points, points[tl], points[tr]])
     hints = np.concatenate([left[:, 0], right[:, 0], left[tl, 1], right[tr, 1]])
     out = fn(b, pts, hints)
-    dist = out[-2]
+    dist = out[at]
     sides = []
     for first, todo, off in ((0, tl, 2 * k), (k, tr, 2 * k + len(tl))):
         best = first + np.arange(k)
@@ -134,7 +218,11 @@ def refine_edges(b, c, left, right, group, n_groups):
     """Newton's method on d_left(c) - d_right(c) = 0 along u_left - u_right
     for medial points ``c`` (k, 2) with left and right hint samples (k, 2)
     each; a group (an edge) stops when every step of its points is below
-    1e-13 of the diagonal (at most 8 steps).
+    1e-13 of the diagonal (at most 8 steps). The distances are signed
+    (negative behind a line or arc, :func:`distances`): a circumcentre
+    outside the face (a thin flare sampled coarser than its width puts
+    them there) sees both distances grow alike, and only their signs
+    point it back inside.
 
     Returns the points, r_m, θ_m and the left and right touching points
     (foot, curve, param)."""
@@ -147,7 +235,10 @@ def refine_edges(b, c, left, right, group, n_groups):
         if len(rows) == 0:
             break
         p = c[rows]
-        (da, ua), (db, ub) = _both_sides(distances, b, p, left[rows], right[rows], two_l[rows], two_r[rows])
+        (da, ua, sa), (db, ub, sb) = _both_sides(signed_distances, b, p, left[rows], right[rows],
+                                                 two_l[rows], two_r[rows], at=0)
+        if (sa < 0).any() or (sb < 0).any():
+            da, ua, db, ub = sa * da, sa[:, None] * ua, sb * db, sb[:, None] * ub
         diff = ua - ub
         nn = diff[:, 0] * diff[:, 0] + diff[:, 1] * diff[:, 1]
         ok = nn > 1e-12

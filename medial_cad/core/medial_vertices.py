@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .medial import Contacts, MedialVertex, VertexKind
-from .medial_refine import project, refine_junctions
+from .medial_refine import nearer_across_convex, project, refine_junctions
 
 __all__ = ["FINITE_EXTENT", "make_vertices", "max_gap_complement", "contact_range_ends"]
 
@@ -90,6 +90,18 @@ def _junctions(bd, clusters, mean_c, sides, order, lo, hi) -> list:
     group, hint = group[rows], hint[rows]
     centre, _ = refine_junctions(b, centre, r_first, hint, group)
     foot, crv, par, dist, unit = project(b, centre[group], hint)
+    # a touching point never rounds a convex corner: where the curve across
+    # one is nearer than a touching point, the circle holds it and that
+    # curve is the contact (its samples missed the corner's flare); solve
+    # those junctions again with it
+    radius = np.bincount(group, weights=dist, minlength=nj) / np.maximum(np.bincount(group, minlength=nj), 1)
+    near, other = nearer_across_convex(b, centre[group], crv, radius[group], 1e-9 * bd.diag, which=True)
+    if near.any():
+        hint = np.where(near, other, hint)
+        js = np.unique(group[near])
+        sub = np.nonzero(np.isin(group, js))[0]
+        centre[js], _ = refine_junctions(b, centre[js], radius[js], hint[sub], np.searchsorted(js, group[sub]))
+        foot, crv, par, dist, unit = project(b, centre[group], hint)
     cont = bd.contacts(foot, crv, par)
     angles = np.arctan2(unit[:, 1], unit[:, 0])
     start = np.searchsorted(group, np.arange(nj + 1))

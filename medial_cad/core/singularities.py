@@ -483,7 +483,7 @@ def _medial_point(b, cross, guess, hint_l, hint_r, raw=False):
     c = np.asarray(guess, float)[None]
 
     def side(hint):
-        foot, curve, param, dist = b.closest_among(c[0], *hint)
+        foot, curve, param, dist = b.closest_among(c[0], *hint, across_concave=True)
         return dist, foot, curve, param
 
     for _ in range(20):

@@ -1,6 +1,6 @@
 """Failures the robustness runs found (issue 8), each kept as a test with
-the face inline. Those marked ``xfail(strict=True)`` are open (the reason
-names the stage and what must change): they start passing when fixed, and
+the face inline. Any marked ``xfail(strict=True)`` is open (the reason
+names the stage and what must change): it starts passing when fixed, and
 then the mark must go."""
 
 import math
@@ -123,17 +123,13 @@ SLIVER_3799 = [(0.4439840179703043, 1.891715857883193), (1.4439840179703043, 1.8
                (1.4579110921477865, 1.8965094945045515), (0.4579110921477864, 1.8965094945045515)]
 
 
-# stage 2 (medial_graph._make_edge): the flare edge's first circumcentre
-# refines onto a point 2e-3 outside the sliver whose right touching point is
+# stage 2 (medial_graph._make_edges): the flare edge's first circumcentre
+# refined onto a point 2e-3 outside the sliver whose right touching point is
 # the 19 degree corner itself (r = 5.4e-3) and whose left one is 7e-6 from
-# it on the other side: it passes the "touching points apart" filter (by
-# 1.6e-6) though a convex corner is only ever touched at r = 0. Dropping edge
-# points that touch a convex corner with r > 0 puts both switches inside.
-_STAGE2_CONVEX = ("core/medial_graph.py: an edge point touching a convex corner with r > 0 is kept "
-                  "(it lies outside the face); stage 3 places the switch there")
-
-
-@pytest.mark.xfail(strict=True, reason=_STAGE2_CONVEX)
+# it on the other side: it passed the "touching points apart" filter (by
+# 1.6e-6) though a convex corner is only ever touched at r = 0. (Fixed: edge
+# points that touch a convex corner with r > 0 are dropped; both switches
+# are inside.)
 def test_sliver_singularities_lie_inside_the_face():
     result = partition(Shape("sliver_3799", _polygon(SLIVER_3799)), options=STRICT)
     inside = shapely.contains_xy(result.boundary.polygon.buffer(1e-9), *result.singularities.positions.T)
@@ -259,18 +255,16 @@ def test_switch_point_of_a_step_lies_on_the_step():
     assert same_singularities(a, b, tol=1e-7) == ""
 
 
-# stage 2 (medial_graph: bd.project / Boundary.closest_near never cross a
+# stage 2 (medial_refine.project / Boundary.closest_near never crossed a
 # corner): an edge point near a concave corner whose hint sample lies on the
-# curve after the corner gets the corner itself as its touching point
-# although the curve before it is nearer (its circle is not empty: by 1e-4 of
-# the diagonal). Its D is the corner's, so the flux lands one or more slivers
-# away from the true switch, and which points are wrong depends on the
-# samples, i.e. on where the loop starts. Long run faces 21093 (spiky star,
-# 39.1 apart) and 21332 (random polygon, 46.4 apart) at 1e4; projecting
-# across a concave corner (the nearer of the two curves meeting there)
-# makes both pass.
-_STAGE2_CONCAVE = ("core/medial_graph.py: a touching point clamps onto a concave corner though the curve "
-                   "across it is nearer (the circle is not empty), so the flux moves between slivers")
+# curve after the corner got the corner itself as its touching point
+# although the curve before it is nearer (its circle was not empty: by 1e-4
+# of the diagonal). Its D was the corner's, so the flux landed one or more
+# slivers away from the true switch, and which points were wrong depended on
+# the samples, i.e. on where the loop starts. Long run faces 21093 (spiky
+# star, 39.1 apart) and 21332 (random polygon, 46.4 apart) at 1e4. (Fixed:
+# stage 2's touching points of edge points, edge ends and junctions, and
+# stage 3's, are also searched across a concave corner, the nearer kept.)
 FACE_21093 = [
     [(6624.253535168129, 8664.235922144078), (2606.575223527165, 6763.054071743996),
      (3508.6369652146423, 10987.82655631352), (621.5354018349635, 7365.788294108532),
@@ -295,7 +289,6 @@ FACE_21332 = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
 @pytest.mark.parametrize("face, shift", [(FACE_21093, 5), (FACE_21332, 1)], ids=["face_21093", "face_21332"])
 def test_touching_points_near_concave_corners_do_not_depend_on_the_loop_start(face, shift):
     assert _moved_by_restart(face, [shift]) == ""
@@ -308,7 +301,8 @@ def test_touching_points_near_concave_corners_do_not_depend_on_the_loop_start(fa
 # curve before the triangle's 300 degree corner, Gauss–Newton solves for a
 # circle through the corner, and that circle is not empty (by 1.1e-4 of the
 # diagonal). The flat face has a +1 switch and a -1 junction 6e-6 apart
-# there, the OCC face neither: types [1, -1, -1] against [-1]
+# there, the OCC face neither: types [1, -1, -1] against [-1]. (Fixed with
+# the concave corner projection above.)
 FACE_20018 = [
     [(0.0014462425508650664, 0.0007389390788694211), (0.0024462425508650666, 0.0007389390788694211),
      (0.0024462425508650666, 0.00135256718167655), (0.0014462425508650664, 0.00135256718167655)],
@@ -333,14 +327,12 @@ def _face(points_per_loop):
     return Shape("face", _polygon(points_per_loop[0]), tuple(_polygon(h) for h in points_per_loop[1:]))
 
 
-@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
 def test_junction_next_to_a_concave_corner_does_not_depend_on_rounding():
     flat = partition(_face(FACE_20018), options=STRICT)
     from_occ = partition(_face(FACE_20018_FROM_OCC), options=STRICT)
     assert same_singularities(flat, from_occ, tol=1e-3) == ""
 
 
-@pytest.mark.xfail(strict=True, reason=_STAGE2_CONCAVE)
 def test_medial_circles_are_empty():
     """Every medial point's circle holds no boundary point (to 1e-6 of the
     diagonal): the stage-2 invariant the failures above break."""
@@ -397,11 +389,11 @@ def test_a_pair_of_switches_next_to_a_corner_contact_is_found():
     assert same_singularities(partition(face, options=STRICT), partition(moved, options=STRICT), tol=1e-3) == ""
 
 
-# open, from the long runs of 2026-12-14 (loops started elsewhere give
-# other singularities; stage-2 clamps of touching points onto corners, or
-# not explained yet): each face with the shifts of its loops that the run
-# used
-OPEN_RESTARTS = [
+# from the long runs of 2026-12-14: loops started elsewhere gave other
+# singularities (stage-2 touching points clamped onto concave corners, or
+# edge points touching convex ones; all pass since both are fixed): each
+# face with the shifts of its loops that the run used
+RESTARTS = [
     # face 21383: thin_slivers, scale 1, loops started [7] curves later
     (21383, [7], [[("L", [1.2163679772065525, 1.6814069513266188], [2.2163679772065525, 1.6814069513266188]),
       ("L", [2.2163679772065525, 1.6814069513266188], [2.160996835138187, 1.6969877042199726]),
@@ -521,15 +513,14 @@ OPEN_RESTARTS = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason="open: singularities move when the loops start elsewhere (stage 2 or 3)")
-@pytest.mark.parametrize("index, shifts, loops", OPEN_RESTARTS, ids=[f"face_{f[0]}" for f in OPEN_RESTARTS])
-def test_open_restart_failures_of_the_long_run(index, shifts, loops):
+@pytest.mark.parametrize("index, shifts, loops", RESTARTS, ids=[f"face_{f[0]}" for f in RESTARTS])
+def test_restart_failures_of_the_long_run(index, shifts, loops):
     face = Shape(f"face_{index}", _loop(loops[0]), tuple(_loop(h) for h in loops[1:]))
     moved = restarted(face, shifts, [False] * len(shifts))
     assert same_singularities(partition(face, options=STRICT), partition(moved, options=STRICT), tol=1e-3) == ""
 
 
-OPEN_OUTSIDE = [
+OUTSIDE = [
     # face 21212: simple_polygon, scale 10000, loops started [3] curves later
     (21212, [3], [[("L", [-4412.570153744975, 19169.252777726644], [-3000.5375991177584, 20770.439030598616]),
       ("L", [-3000.5375991177584, 20770.439030598616], [916.1803052557116, 18272.151909731267]),
@@ -545,10 +536,10 @@ OPEN_OUTSIDE = [
 ]
 
 
-@pytest.mark.xfail(strict=True, reason=_STAGE2_CONVEX)
-@pytest.mark.parametrize("index, shifts, loops", OPEN_OUTSIDE, ids=[f"face_{f[0]}" for f in OPEN_OUTSIDE])
-def test_open_switch_outside_the_face(index, shifts, loops):
+@pytest.mark.parametrize("index, shifts, loops", OUTSIDE, ids=[f"face_{f[0]}" for f in OUTSIDE])
+def test_switch_outside_the_face(index, shifts, loops):
     # long run face 21212 (random polygon at 1e4): a switch outside the face
+    # (fixed with the convex corner filter above)
     run_face(Shape(f"face_{index}", _loop(loops[0]), tuple(_loop(h) for h in loops[1:])), mesh=False)
 
 
