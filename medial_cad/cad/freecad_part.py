@@ -91,9 +91,10 @@ def _edge_curve(edge, frame: Frame):
         # exactly (a STEP reader that dropped a tiny edge leaves a gap that
         # is closed in OCC's sense, as in the OCP adapter)
         ends = []
+        reach = 1e-3 * float(np.hypot(*(pt(last) - pt(first))))  # not a vertex a repair moved far
         for vertex, end in ((edge.firstVertex(False), pt(first)), (edge.lastVertex(False), pt(last))):
             q = frame.to_2d([_xyz(vertex.Point)])[0]
-            ends.append(q if np.hypot(*(q - end)) <= 2 * vertex.Tolerance else end)
+            ends.append(q if np.hypot(*(q - end)) <= min(2 * vertex.Tolerance, reach) else end)
         return Line(*ends)
     if isinstance(geom, Part.Circle):
         centre = frame.to_2d([_xyz(geom.Center)])[0]
@@ -244,7 +245,8 @@ class _Snapper:
         self.boundary = boundary
         self.edges = face.Edges
         # relative to the face, or the edges' own tolerance (as in the OCP adapter)
-        self.tol = max(1e-6 * boundary.diagonal, 2 * max((e.Tolerance for e in self.edges), default=0.0))
+        self.tol = max(1e-6 * boundary.diagonal,
+                       min(2 * max((e.Tolerance for e in self.edges), default=0.0), 1e-4 * boundary.diagonal))
 
     def _project(self, edge, xyz):
         dist, pairs, _ = edge.distToShape(_part().Vertex(_vec(xyz)))

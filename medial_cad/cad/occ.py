@@ -76,7 +76,9 @@ def _plane_frame(face) -> Frame:
 def _vertex_points(edge, frame: Frame, p_first, p_last):
     """The 2-D points of an edge's first and last vertex (in the curve's own
     direction), each only if it lies within its tolerance of the curve's
-    end there; else the curve's end."""
+    end there and within 1e-3 of the edge's length (a reader's repair can
+    swell a tolerance over a vertex moved far off its edge); else the
+    curve's end."""
     from OCP.BRep import BRep_Tool
     from OCP.TopExp import TopExp
 
@@ -84,13 +86,15 @@ def _vertex_points(edge, frame: Frame, p_first, p_last):
     # last parameter (the caller reverses the curve of a reversed edge)
     v_first, v_last = TopExp.FirstVertex_s(edge), TopExp.LastVertex_s(edge)
     out = []
+    reach = 1e-3 * float(np.hypot(*(p_last - p_first)))
     for v, end in ((v_first, p_first), (v_last, p_last)):
         if v.IsNull():
             out.append(end)
             continue
         p = BRep_Tool.Pnt_s(v)
         q = frame.to_2d([[p.X(), p.Y(), p.Z()]])[0]
-        out.append(q if np.hypot(*(q - end)) <= 2 * BRep_Tool.Tolerance_s(v) else end)
+        gap = np.hypot(*(q - end))
+        out.append(q if gap <= min(2 * BRep_Tool.Tolerance_s(v), reach) else end)
     return out
 
 

@@ -116,9 +116,10 @@ class _Snapper:
         self.edges = _face_edges(face)
         # relative to the face, or the edges' own tolerance (at 1e-3 scale
         # OCC's 1e-7 is larger: a line taken between its vertices may stray
-        # that far from the edge's curve)
+        # that far from the edge's curve) up to 1e-4 of the face (a reader's
+        # repair can swell tolerances over a corrupted edge)
         edge_tol = max((BRep_Tool.Tolerance_s(e) for e in self.edges), default=0.0)
-        self.tol = max(1e-6 * boundary.diagonal, 2 * edge_tol)
+        self.tol = max(1e-6 * boundary.diagonal, min(2 * edge_tol, 1e-4 * boundary.diagonal))
 
     def point(self, curve: int, param: float):
         b = self.boundary
