@@ -68,6 +68,10 @@ class Decomposition:
     resolved : tuple of int — singularities realised by the splits' nodes
         rather than by a template's centre (a disc's k = −4 becomes the
         O-grid's four valence-3 nodes)
+    cancelled : tuple of int — members of clusters whose types sum to zero
+        (a ± pair closer than ``Options.singularity_merge`` × r_m) that step
+        2 could not cut off from another cluster in their block: no template
+        realises them, the block is meshed as if they were not there
     """
 
     blocks: tuple
@@ -75,6 +79,7 @@ class Decomposition:
     problems: tuple
     singularities: Singularities
     resolved: tuple = ()
+    cancelled: tuple = ()
 
     @property
     def valid(self) -> bool:
@@ -212,10 +217,11 @@ def _clusters(sing, fraction, resolved) -> list:
     return sorted(groups.values())
 
 
-def _problems(blocks, sing, resolved=(), clusters=None) -> list:
+def _problems(blocks, sing, resolved=(), clusters=None, cancelled=()) -> list:
     out = []
     for i, blk in enumerate(blocks):
-        inside = np.array([j for j in blk.singularities if j not in resolved], dtype=np.int64)
+        inside = np.array([j for j in blk.singularities if j not in resolved and j not in cancelled],
+                          dtype=np.int64)
         k = int(sing.types[inside].sum()) if len(inside) else 0
         groups = [c for c in (clusters or [[j] for j in inside]) if set(c) & set(inside.tolist())]
         if not blk.is_disc:
@@ -286,7 +292,25 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     total = sum(blk.area for blk in blocks)
     if abs(total - b.area) > 1e-9 * abs(b.area):
         raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
-    problems = _problems(blocks, singularities, resolved, clusters)
+    cancelled = _cancelled(blocks, singularities, resolved, clusters)
+    problems = _problems(blocks, singularities, resolved, clusters, cancelled)
     if strict and problems:
         raise DecompositionError("; ".join(problems))
-    return Decomposition(blocks, tuple(splits), tuple(problems), singularities, tuple(sorted(resolved)))
+    return Decomposition(blocks, tuple(splits), tuple(problems), singularities, tuple(sorted(resolved)),
+                         tuple(sorted(cancelled)))
+
+
+def _cancelled(blocks, sing, resolved, clusters) -> set:
+    """Members of zero-sum clusters sharing a block with another cluster:
+    such a pair cancels (it changes no block's index), so it need not be
+    cut off — the block's other cluster, if any, is its template's centre."""
+    out = set()
+    for blk in blocks:
+        inside = {int(j) for j in blk.singularities} - set(resolved)
+        groups = [sorted(set(c) & inside) for c in clusters if set(c) & inside]  # the parts in this block
+        if len(groups) < 2:
+            continue
+        zero = [c for c in groups if int(sing.types[c].sum()) == 0]
+        if len(groups) - len(zero) <= 1:
+            out |= {j for c in zero for j in c}
+    return out

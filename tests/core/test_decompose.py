@@ -307,3 +307,36 @@ def test_a_concave_corner_whose_arms_meet_a_split_obliquely_is_cut_square_to_it(
     for k in np.nonzero(b.corners.n_c >= 3)[0]:  # every concave corner has a split ending at it
         assert np.linalg.norm(ends - b.corners.position[k], axis=1).min() <= 1e-9 * b.diagonal
     assert sum(blk.area for blk in d.blocks) == pytest.approx(b.area, rel=1e-9)
+
+
+def test_pairs_that_cancel_need_not_be_cut_off():
+    # generated face 30046 (a star polygon, given as a shapely polygon): two
+    # +1/-1 pairs, each closer than the merge distance (a cluster summing to
+    # zero), end in one 4-sided block that step 2 cannot cut in two; the block
+    # was refused for holding two clusters, now the pairs cancel and it is a
+    # grid with no irregular vertex
+    import medial_cad
+    from medial_cad.core.decompose import _clusters
+
+    star = shapely.Polygon([(-0.24647020947891873, -0.7349829887084485), (-0.161328617748555, -0.3457352829915971),
+                            (-0.618753580436157, -0.1987808256509344), (-0.7977122897529816, 0.22391999351066005),
+                            (-1.0849130214877205, 0.21674752102107286), (-1.7754376208551799, 0.002823459628131464),
+                            (-2.002227924232576, -0.6509374769569903), (-1.1996147802207715, -0.8186276469409217),
+                            (-0.7958070693517338, -1.4329266528811337), (-0.41031129577634784, -1.1959593200449847)])
+    result = partition(star)
+    d = result.decompose()
+    assert d.valid, d.problems
+    sing = result.singularities
+    assert d.cancelled
+    clusters = _clusters(sing, result.boundary.options.singularity_merge, set(d.resolved))
+    for c in clusters:  # a cluster is cancelled whole or not at all, and only if it sums to zero
+        gone = set(c) & set(d.cancelled)
+        assert not gone or (gone == set(c) and int(sing.types[c].sum()) == 0)
+    for blk in d.blocks:  # what is left in a block is what its sides ask for
+        left = [j for j in blk.singularities if j not in d.cancelled and j not in d.resolved]
+        assert blk.sides == 4 + int(sing.types[left].sum())
+    mesh = medial_cad.mesh(d)
+    q = medial_cad.quality(mesh, result.boundary)
+    kept = [j for j in range(len(sing)) if j not in d.cancelled]
+    assert len(q.irregular) == sum(abs(int(sing.types[j])) > 0 for j in kept)
+    assert q.inverted == 0
