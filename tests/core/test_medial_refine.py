@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from medial_cad.core import shapes
 from medial_cad.core.medial_build import same_contact
@@ -77,3 +78,71 @@ def test_monotone_drops_a_point_out_of_order():
                     tuple(np.concatenate([v[:3], v[:3]]) for v in fr), np.array([0, 3, 6]),
                     np.array([True, True]))
     assert keep.all()
+
+
+def _l_shape():
+    import shapely
+
+    from medial_cad.core.boundary import Boundary
+
+    return Boundary.from_polygon(shapely.Polygon([(0, 0), (4, 0), (4, 1), (1, 1), (1, 3), (0, 3)]))
+
+
+def test_projection_crosses_a_concave_corner_to_the_nearer_curve():
+    from medial_cad.core.medial_refine import project
+
+    b = _l_shape()
+    concave = b.corners.sample[~b.corners.convex][0]  # (1, 1)
+    assert np.allclose(b.points[concave], (1, 1))
+    nxt = concave + 1  # a sample on the curve after the corner (up the inner wall x = 1)
+    # a point below the corner's level: its closest point on the curve
+    # after the corner is the corner, the curve before it (y = 1) is nearer
+    point = np.array([[2.0, 0.7]])
+    foot, _, _ = b.closest(point, [nxt])
+    assert np.allclose(foot, (1, 1))  # the plain search stops at the corner
+    foot, _, _, dist, _ = project(b, point, np.array([nxt]))
+    assert np.allclose(foot, (2, 1)) and dist[0] == pytest.approx(0.3)
+
+
+def test_projection_never_rounds_a_convex_corner():
+    from medial_cad.core.medial_refine import nearer_across_convex, project
+
+    b = _l_shape()
+    on_bottom = np.nonzero((b.points[:, 1] == 0) & (b.points[:, 0] > 3))[0][0]
+    point = np.array([[3.9, 0.5]])  # nearer the right side x = 4 than the bottom
+    foot, curve, _, dist, _ = project(b, point, np.array([on_bottom]))
+    assert np.allclose(foot, (3.9, 0))
+    assert nearer_across_convex(b, point, curve, dist, 1e-12).tolist() == [True]
+    assert nearer_across_convex(b, np.array([[3.5, 0.2]]), curve, np.array([0.2]), 1e-12).tolist() == [False]
+
+
+def test_refinement_brings_a_circumcentre_outside_a_sliver_back():
+    from medial_cad.core.boundary import Boundary
+    from medial_cad.core.medial_refine import refine_edges
+    import shapely
+
+    b = Boundary.from_polygon(shapely.Polygon([(0, 0), (1, 0), (1, 0.01), (0, 0.01)]))
+    bottom = np.nonzero((b.points[:, 1] == 0) & (b.points[:, 0] > 0.3) & (b.points[:, 0] < 0.7))[0][:2]
+    top = np.nonzero((b.points[:, 1] == 0.01) & (b.points[:, 0] > 0.3) & (b.points[:, 0] < 0.7))[0][:2]
+    c = np.array([[0.5, 0.03]])  # above the sliver: both distances grow alike
+    point, radius, _, _, _ = refine_edges(b, c, top[None, :], bottom[None, :], np.array([0]), 1)
+    assert point[0] == pytest.approx([0.5, 0.005], abs=1e-12) and radius[0] == pytest.approx(0.005)
+
+
+def test_strict_mode_refuses_a_medial_circle_that_is_not_empty():
+    import dataclasses
+
+    from medial_cad.core.medial import check_medial_axis, medial_axis
+    from medial_cad.errors import MedialAxisError
+
+    axis = medial_axis(_l_shape())
+    check_medial_axis(axis)
+    e = max(axis.edges, key=lambda e: len(e.points))
+    grown = dataclasses.replace(e, radius=e.radius * 1.001)
+    # radius and touching distances stay within the other checks' 1e-6
+    # tolerance only if the change is small: check the circles alone
+    from medial_cad.core.medial import _check_empty_circles
+
+    bad = dataclasses.replace(axis, edges=tuple(grown if x is e else x for x in axis.edges))
+    with pytest.raises(MedialAxisError, match="circle holds a boundary point"):
+        _check_empty_circles(bad, 1e-6 * axis.boundary.diagonal)
