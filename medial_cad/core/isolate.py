@@ -411,14 +411,24 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
 # -- step 4 -----------------------------------------------------------------
 
 def _concave_nodes(blk, b):
-    """(index, point, arm directions) of the block's concave corners (n = 3)
-    that are not corners of the face (those were split in step 1)."""
+    """(index, point, arm directions, start) of the block's concave corners
+    (n = 3): split nodes (start None) and corners of the face that step 1
+    left uncut (start: the corner's (curve, param); their two cross arms
+    only — a boundary node cannot be a valence-3 node)."""
+    from .cuts import arms as face_arms
+
     pts = np.concatenate([pc.points[:1] for pc in blk.pieces])
     out = []
     for ci in np.nonzero(blk.corner_quads == 3)[0]:
         q = blk.corner_points[ci]
-        if len(b.corners) and np.linalg.norm(b.corners.position - q, axis=1).min() <= 1e-9 * b.diagonal:
-            continue
+        if len(b.corners):
+            gap = np.linalg.norm(b.corners.position - q, axis=1)
+            kf = int(np.argmin(gap))
+            if gap[kf] <= 1e-9 * b.diagonal:
+                if b.corners.n_c[kf] == 3:  # nothing ends at it: the face's own corner, uncut
+                    s = b.corners.sample[kf]
+                    out.append((ci, q, [(d, False) for d in face_arms(b, kf)], (int(b.curve[s]), float(b.param[s]))))
+                continue
         k = int(np.argmin(np.linalg.norm(pts - q, axis=1)))
         prev_pc, next_pc = blk.pieces[k - 1], blk.pieces[k]
         t_in = prev_pc.points[-1] - prev_pc.points[-2]
@@ -429,7 +439,7 @@ def _concave_nodes(blk, b):
         bisector = a_out + sweep / 2
         arms = [(np.array([math.cos(bisector + s), math.sin(bisector + s)]), s == 0)
                 for s in (0.0, -QUARTER / 2, QUARTER / 2)]
-        out.append((ci, q, arms))
+        out.append((ci, q, arms, None))
     return out
 
 
@@ -441,15 +451,15 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
     for _ in range(4 * len(blocks) + 4):
         work = None
         for blk in blocks:
-            for _, q, arms in _concave_nodes(blk, b):
+            for _, q, arms, start in _concave_nodes(blk, b):
                 if (round(q[0] / b.diagonal, 9), round(q[1] / b.diagonal, 9)) not in done:
-                    work = (blk, q, arms)
+                    work = (blk, q, arms, start)
                     break
             if work:
                 break
         if work is None:
             break
-        blk, q, arms = work
+        blk, q, arms, start = work
         done.add((round(q[0] / b.diagonal, 9), round(q[1] / b.diagonal, 9)))
         import shapely
 
@@ -465,7 +475,7 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
             hit = _perpendicular_hit(b, q, d, splits, limit=math.radians(35))
             if hit is not None:
                 point, end, where, dev = hit
-                options.append((dev, Split(np.array([q, point]), None, end, "convex"), where, bisects))
+                options.append((dev, Split(np.array([q, point]), start, end, "convex"), where, bisects))
         for _, sp, where, bisects in sorted(options, key=lambda o: o[0])[:tries]:
             trial = with_cut(splits, sp, where)
             now = resolved | ({absorbed} if bisects else set())

@@ -340,3 +340,23 @@ def test_pairs_that_cancel_need_not_be_cut_off():
     kept = [j for j in range(len(sing)) if j not in d.cancelled]
     assert len(q.irregular) == sum(abs(int(sing.types[j])) > 0 for j in kept)
     assert q.inverted == 0
+
+
+def test_a_face_corner_step_1_leaves_uncut_is_projected_from_in_step_4():
+    # generated face 30092 (a hexagon at 1e4 scale): step 1 finds no
+    # balanced cut from one of its two concave corners; step 4 projects from
+    # it once step 2's cuts give it a side to meet square
+    import medial_cad
+
+    hexagon = shapely.Polygon([(20606.683205641453, -2587.693443249358), (20310.364450296704, -978.6366710642924),
+                               (23415.86875438431, -1938.6546023314804), (23981.355555052425, -5270.62184854197),
+                               (21365.858439498094, -4617.738380714883), (17300.807663497846, -7350.696896212984)])
+    result = partition(hexagon)
+    d = result.decompose()
+    assert d.valid, d.problems
+    b = result.boundary
+    ends = np.array([sp.points[0] for sp in d.splits] + [sp.points[-1] for sp in d.splits])
+    for k in np.nonzero(b.corners.n_c >= 3)[0]:
+        assert np.linalg.norm(ends - b.corners.position[k], axis=1).min() <= 1e-9 * b.diagonal
+    assert sum(blk.area for blk in d.blocks) == pytest.approx(b.area, rel=1e-9)
+    assert medial_cad.quality(medial_cad.mesh(d), b).inverted == 0
