@@ -23,6 +23,7 @@ import numpy as np
 from ..core.frame import Frame
 from ..core.geometry import Arc, EllipticArc, Line, Nurbs, Reversed
 from ..errors import InvalidFaceError, MedialCadError, UnsupportedInputError
+from .joins import close_joins
 
 __all__ = ["plane_frame", "face_loops", "boundary_of", "face_area", "face_from_loops", "split_edges",
            "PartSplit", "split_faces", "block_of_faces"]
@@ -164,7 +165,10 @@ def face_loops(face):
         edges = wire.OrderedEdges
         if not edges:
             raise InvalidFaceError("a wire of the face has no edges")
-        loops.append(_chain([_edge_curve(e, frame) for e in edges], diag))
+        loop = _chain([_edge_curve(e, frame) for e in edges], diag)
+        # joins within their vertices' tolerance made exact (as the OCP adapter does)
+        tols = [max(v.Tolerance for v in edges[k].Vertexes + edges[k - 1].Vertexes) for k in range(len(edges))]
+        loops.append(close_joins(loop, tols))
         for e in edges:
             index = next((i for i, other in enumerate(all_edges) if other.isSame(e)), -1)
             ids.append(index)

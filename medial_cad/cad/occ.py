@@ -15,6 +15,7 @@ import numpy as np
 
 from ..core.boundary import Frame
 from ..core.geometry import Arc, EllipticArc, Line, Nurbs
+from .joins import close_joins
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 
@@ -186,16 +187,20 @@ def face_loops(face, options: Options = DEFAULT_OPTIONS):
         if not w.IsSame(outer_wire):
             wires.append(w)
         explorer.Next()
+    from OCP.BRep import BRep_Tool
+
     loops, ids = [], []
     for wire in wires:
-        loop = []
+        loop, tols = [], []
         walker = BRepTools_WireExplorer(wire, face)
         while walker.More():
             edge = walker.Current()
             loop.append(_edge_curve(edge, frame))
+            vertex = walker.CurrentVertex()  # where this edge starts along the wire
+            tols.append(0.0 if vertex.IsNull() else BRep_Tool.Tolerance_s(vertex))
             ids.append(edge_map.FindIndex(edge) - 1)
             walker.Next()
         if not loop:
             raise InvalidFaceError("a wire of the face has no edges")
-        loops.append(loop)
+        loops.append(close_joins(loop, tols))
     return loops[0], loops[1:], frame, ids

@@ -171,3 +171,33 @@ def test_unwritable_step_leaves_nothing(tmp_path):
 def test_faces_come_in_map_order(plate_step):
     shape = read_step(plate_step)
     assert len(shape_faces(shape)) == len(sub_shapes(shape, TopAbs_FACE)) == 8
+
+
+def test_small_rounded_face_read_back_from_step_partitions(tmp_path):
+    # long-run face 1601: a rounded rectangle of lines and quarter circles at
+    # 1e-3 scale; read back from STEP, a line and its arc end up 5e-8 apart,
+    # within their shared vertex's tolerance (OCC counts them joined) but
+    # more than 1e-6 of the face: the loop was refused as open
+    from medial_cad.core.geometry import Arc, Line
+    from medial_cad.cad.occ import face_loops
+
+    r = 0.00014615178074924397
+    sweep = 1.5700834059263735
+    outer = (Arc([-0.0014461644607859665, -0.00024768044800412134], r, -3.1412361931555317, sweep),
+             Line([-0.001446216558112097, -0.0003938322194680475], [-0.0007384159063876881, -0.00039383221946804746]),
+             Arc([-0.0007384680037138187, -0.00024768044800412134], r, -1.5704398663606354, sweep),
+             Line([-0.0005923162322498926, -0.00024773254533025206], [-0.0005923162322498926, -7.35328713203457e-05]),
+             Arc([-0.0007384680037138187, -7.358496864647636e-05], 0.000146151780749244, 0.000356460434261654, sweep),
+             Line([-0.0007384159063876881, 7.256680281744976e-05], [-0.001446216558112097, 7.256680281744976e-05]),
+             Arc([-0.0014461644607859665, -7.358496864647631e-05], r, 1.5711527872291582, sweep),
+             Line([-0.0015923162322498926, -7.353287132034564e-05], [-0.0015923162322498926, -0.00024773254533025206]))
+    face = shapes.Shape("rounded_1601", outer)
+    path = str(tmp_path / "rounded.step")
+    write_step(as_occ_face(face), path)
+    back = shape_faces(read_step(path))[0]
+    loop, holes, frame, ids = face_loops(back)
+    for a, b in zip(loop, loop[1:] + loop[:1]):  # every join exact again
+        assert np.hypot(*(a.end - b.start)) <= 1e-12 * 2e-3
+    result = partition_shape(read_step(path))
+    assert list(result.partitions) == [1] and result.partitions[1].decomposition.valid
+    assert len(result.block_faces[1]) == len(result.partitions[1].decomposition.blocks)
