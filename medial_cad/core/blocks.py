@@ -349,7 +349,7 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
         loops.append((None, pieces, sum(_green(b.curves[c], b.curve_t0[c], b.curve_t1[c]) for c in members)))
     outer = [x for x in loops if x[2] > 0]
     inner = [x for x in loops if x[2] <= 0]
-    polys = [shapely.Polygon(np.concatenate([pc.points for pc in x[1]])) for x in outer]
+    polys = [shapely.Polygon(_ring(x[1], graph.tol)) for x in outer]
     holes_of = [[] for _ in outer]
     for x in inner:
         probe = shapely.Point(x[1][0].points[len(x[1][0].points) // 2])
@@ -364,7 +364,7 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
         for key, n in (node_quads or {}).items():
             at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
             quads[at] = n
-        ring_holes = [np.concatenate([pc.points for pc in h[1]]) for h in holes]
+        ring_holes = [_ring(h[1], graph.tol) for h in holes]
         polygon = shapely.Polygon(poly.exterior.coords, ring_holes)
         inside = np.zeros(0, dtype=np.int64)
         if singularities is not None and len(singularities):
@@ -379,6 +379,20 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
             + (round(blk.polygon.centroid.x / scale, 9), round(blk.polygon.centroid.y / scale, 9))
             for blk in blocks]
     return tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
+
+
+def _ring(pieces, tol) -> np.ndarray:
+    """The points of a cycle of pieces without the near-duplicates where one
+    piece ends and the next starts (or a curve's end and the next curve's
+    start): a vertex 1e-12 off its twin makes a zero-length edge that GEOS
+    calls a self-intersection, and ``make_valid`` then tears the block."""
+    pts = np.concatenate([pc.points for pc in pieces])
+    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    keep = np.concatenate([[True], step > tol])
+    pts = pts[keep]
+    if len(pts) > 3 and np.linalg.norm(pts[-1] - pts[0]) <= tol:
+        pts = pts[:-1]
+    return pts
 
 
 def _lowest_left(points) -> np.ndarray:

@@ -112,3 +112,24 @@ def test_block_order_is_deterministic():
     sp = [_split(b, (40, 40), (20, 40), (0, 40))]
     first = [blk.area for blk in blocks_from_splits(b, sp)]
     assert first == [blk.area for blk in blocks_from_splits(b, sp)]
+
+
+def test_block_rings_drop_near_duplicate_joins():
+    # where one piece ends and the next starts the two points can differ by
+    # 1e-12: kept, the zero-length edge is a "self-intersection" to GEOS and
+    # make_valid tore such a block (long-run face 2498: two blocks then
+    # seemed to overlap by 3 % of the face)
+    import shapely
+
+    from medial_cad.core.blocks import Piece, _ring
+
+    eps = 1e-12
+    pieces = (Piece(np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]), ((0, 0.0, 1.0),)),
+              Piece(np.array([[1.0 + eps, 1.0], [0.0, 1.0], [0.0, eps]]), (), 0))
+    raw = shapely.Polygon(np.concatenate([pc.points for pc in pieces]))
+    assert not raw.is_valid  # the spike back past (1, 1)
+    ring = _ring(pieces, 1e-9)
+    assert len(ring) == 4
+    poly = shapely.Polygon(ring)
+    assert poly.is_valid and abs(poly.area - 1.0) < 1e-9
+    assert abs(raw.area - poly.area) < 1e-9  # the same block, only valid now

@@ -72,16 +72,21 @@ def check_decomposition(result) -> None:
     # the curves by up to ``band``: a gap or an overlap must be wider than
     # that (what remains after shrinking it by ``band``)
     band = 1e-3 * b.diagonal
+    # overlays on a fixed grid far below the band: GEOS's floating overlay
+    # of two blocks sharing a long, nearly flat split once gave a whole
+    # block as their "intersection"
+    grid = 1e-12 * b.diagonal
     polys = [shapely.make_valid(blk.polygon) for blk in dec.blocks]
     tree = shapely.STRtree(polys)
     left, right = tree.query(polys, predicate="intersects")
     for i, j in zip(left.tolist(), right.tolist()):
         if i < j:
-            overlap = shapely.intersection(polys[i], polys[j]).buffer(-band)
+            overlap = shapely.intersection(polys[i], polys[j], grid_size=grid).buffer(-band)
             if not overlap.is_empty:
                 raise InvariantViolation(f"blocks {i} and {j} overlap by {overlap.area:.3g} "
                                          f"(face area {b.area:.3g})")
-    uncovered = shapely.difference(shapely.make_valid(b.polygon), shapely.union_all(polys)).buffer(-band)
+    uncovered = shapely.difference(shapely.make_valid(b.polygon), shapely.union_all(polys, grid_size=grid),
+                                   grid_size=grid).buffer(-band)
     if not uncovered.is_empty:
         raise InvariantViolation(f"the blocks leave {uncovered.area:.3g} of the face uncovered")
 
