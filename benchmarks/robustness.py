@@ -101,8 +101,14 @@ def _cli_twice(face_input, folder) -> str:
     from medial_cad.cad.step import write_step
     from medial_cad.cli import main
 
+    from medial_cad import MedialCadError
+
     src = os.path.join(folder, "in.step")
-    write_step(as_occ_face(face_input), src)
+    try:
+        occ_face = as_occ_face(face_input)
+    except MedialCadError:
+        return ""  # OCC will not make a valid face of these loops: there is no STEP to partition
+    write_step(occ_face, src)
     outputs = []
     for run in (1, 2):
         step, report = os.path.join(folder, f"out{run}.step"), os.path.join(folder, f"out{run}.json")
