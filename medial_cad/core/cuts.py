@@ -99,22 +99,28 @@ def _boundary_hit(boundary, origin, direction):
     return best
 
 
+def _per_split_set(cache: dict, splits, make):
+    """``make(splits)``, remembered for the last few sets of splits (kept
+    with the splits, so their ids stay theirs): step 2 asks again for every
+    pair of clusters, pass and ray."""
+    key = tuple(id(sp) for sp in splits)
+    if key not in cache:
+        if len(cache) >= 8:
+            cache.pop(next(iter(cache)))
+        cache[key] = (tuple(splits), make(splits))
+    return cache[key][1]
+
+
 _SEGMENTS: dict = {}
 
 
 def _segments(splits):
-    """(start, end, owning split, segment index) of every split segment; the
-    last few sets are kept (with their splits, so their ids stay theirs)."""
-    key = tuple(id(sp) for sp in splits)
-    if key not in _SEGMENTS:
-        if len(_SEGMENTS) >= 8:
-            _SEGMENTS.pop(next(iter(_SEGMENTS)))
-        _SEGMENTS[key] = (tuple(splits), (
-            np.concatenate([sp.points[:-1] for sp in splits]),
-            np.concatenate([sp.points[1:] for sp in splits]),
-            np.concatenate([np.full(len(sp.points) - 1, si) for si, sp in enumerate(splits)]),
-            np.concatenate([np.arange(len(sp.points) - 1) for sp in splits])))
-    return _SEGMENTS[key][1]
+    """(start, end, owning split, segment index) of every split segment."""
+    return _per_split_set(_SEGMENTS, splits, lambda sps: (
+        np.concatenate([sp.points[:-1] for sp in sps]),
+        np.concatenate([sp.points[1:] for sp in sps]),
+        np.concatenate([np.full(len(sp.points) - 1, si) for si, sp in enumerate(sps)]),
+        np.concatenate([np.arange(len(sp.points) - 1) for sp in sps])))
 
 
 def _split_hit(origin, direction, splits, far, tol):
@@ -346,17 +352,11 @@ _SHAPES: dict = {}
 
 def split_shapes(splits) -> tuple:
     """(:func:`split_lines` of the splits, an object array of one LineString
-    per split); the last few sets are kept (with their splits, so their ids
-    stay theirs): step 2 asks again for every pair of clusters and pass."""
+    per split), remembered for the last few sets of splits."""
     import shapely
 
-    key = tuple(id(sp) for sp in splits)
-    if key not in _SHAPES:
-        if len(_SHAPES) >= 8:
-            _SHAPES.pop(next(iter(_SHAPES)))
-        _SHAPES[key] = (tuple(splits), split_lines(splits),
-                        np.array([shapely.LineString(sp.points) for sp in splits], dtype=object))
-    return _SHAPES[key][1:]
+    return _per_split_set(_SHAPES, splits, lambda sps: (
+        split_lines(sps), np.array([shapely.LineString(sp.points) for sp in sps], dtype=object)))
 
 
 def split_lines(splits):
