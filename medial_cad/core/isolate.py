@@ -36,6 +36,7 @@ import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import QUARTER
+from .cuts import arms as face_arms
 from .cuts import clear_mask, crosses_any, ray_hit, sample_cut, split_shapes, straightest_cut
 from .singularities import Host
 
@@ -415,8 +416,6 @@ def _concave_nodes(blk, b):
     (n = 3): split nodes (start None) and corners of the face that step 1
     left uncut (start: the corner's (curve, param); their two cross arms
     only — a boundary node cannot be a valence-3 node)."""
-    from .cuts import arms as face_arms
-
     pts = np.concatenate([pc.points[:1] for pc in blk.pieces])
     out = []
     for ci in np.nonzero(blk.corner_quads == 3)[0]:

@@ -76,7 +76,7 @@ def choose_templates(decomposition, graph) -> tuple:
     import shapely
 
     sing = decomposition.singularities
-    resolved = set(decomposition.resolved) | set(getattr(decomposition, "cancelled", ()))
+    resolved = set(decomposition.resolved) | set(decomposition.cancelled)  # neither is a template centre
     out = []
     for sides, blk in zip(graph.blocks, decomposition.blocks):
         i, m = sides.block, sides.m
