@@ -448,7 +448,11 @@ class Boundary:
         for s, k in zip(segments.tolist(), pieces.tolist()):
             c = self.curve[s]
             t_a = self.param[s]
-            t_b = self.param[nxt[s]] if self.curve[nxt[s]] == c else self.curves[c].t1
+            # the segment runs to the next sample on this curve, or to the
+            # curve's end (the next curve's, or a closed curve's own start)
+            t_b = self.param[nxt[s]]
+            if self.curve[nxt[s]] != c or t_b <= t_a:
+                t_b = self.curves[c].t1
             params[c].extend(np.linspace(t_a, t_b, k + 1)[1:-1].tolist())
         params = [np.unique(np.asarray(p)) for p in params]
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,

@@ -123,8 +123,17 @@ class CurveTable:
             t = off / span
             outside = off > span
             if outside.any():
-                # beyond the arc: the nearer end by angular distance
-                t = np.where(outside, np.where(off - span < TWO_PI - off, 1.0, 0.0), t)
+                # beyond the arc: the nearer end by angular distance, unless
+                # the point's antipode on the circle lies on the arc (the
+                # distance then grows from both ends to the antipode): both
+                # ends are closest points locally, and the search stays on
+                # the hint's side (a junction on the axis of two lines
+                # tangent to a fillet's ends would otherwise pick an end by
+                # rounding)
+                nearer = np.where(off - span < TWO_PI - off, 1.0, 0.0)
+                anti = np.mod(off + np.pi, TWO_PI)
+                sided = np.where(hint[arcs] * span < anti, 0.0, 1.0)
+                t = np.where(outside, np.where(anti <= span, sided, nearer), t)
             full = self.full[c]
             if full.any():
                 # full circle: t = 0 and t = 1 coincide; keep the hint's side

@@ -278,10 +278,18 @@ class Arc(Curve):
         t = off / span
         outside = off > span
         if np.any(outside):
-            # beyond the arc: the nearer end by angular distance
+            # beyond the arc: the nearer end by angular distance, unless the
+            # point's antipode lies on the arc (the distance then grows from
+            # both ends to it): both ends are local closest points, and the
+            # hint's side is kept (CurveTable.closest does the same)
             to_end = off - span
             to_start = 2 * math.pi - off
-            t = np.where(outside, np.where(to_end < to_start, 1.0, 0.0), t)
+            nearer = np.where(to_end < to_start, 1.0, 0.0)
+            if t_hint is not None:
+                anti = np.mod(off + math.pi, 2 * math.pi)
+                sided = np.where(_as_t(t_hint) * span < anti, 0.0, 1.0)
+                nearer = np.where(anti <= span, sided, nearer)
+            t = np.where(outside, nearer, t)
         if t_hint is not None and span >= 2 * math.pi - 1e-12:
             # full circle: t = 0 and t = 1 coincide; keep the hint's side
             hint = _as_t(t_hint)

@@ -157,15 +157,15 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         pl, sl = cross.at(e.left.curve, e.left.param, e.left.corner)
         pr, sr = cross.at(e.right.curve, e.right.param, e.right.corner)
         ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
-        rho = wrap_quarter(pl - pr)
+        # slivers between points i and i + 1 (Fig. 7)
+        left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
+        right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
+        rho = _settle_end_ties(wrap_quarter(pl - pr), left_turn + right_turn)
         vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
             np.linalg.norm(e.left.points - e.right.points, axis=1) > 1e-12)
         flow = _continuous_flow(_flow_types(axis, e, cross), rho, vertex_contact)
         flows.append(FlowField(rho, flow, pl, pr))
         states.append(((pl, sl, ll), (pr, sr, lr)))
-        # slivers between points i and i + 1 (Fig. 7)
-        left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
-        right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
         turn = rho[1:] - rho[:-1] + left_turn + right_turn
         k = -turn / QUARTER
         total += float(np.sum(k))
@@ -226,6 +226,31 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
     return Singularities(np.asarray(pos, float).reshape(-1, 2), np.asarray(typ, np.int64),
                          np.asarray(host, np.int64), np.asarray(hidx, np.int64),
                          np.asarray(hseg, np.int64), tuple(flows), index_sum, expected, axis)
+
+
+TIE = 1e-7  #: radians: a ρ this close to ±π/4 has no one wrapped value
+
+
+def _settle_end_ties(rho, turns):
+    """ρ at an edge's end where the two crosses sit half-way between
+    matchings (ρ = ±π/4: a 45° chamfer's flare meeting the inscribed circle
+    of its two neighbours). Which of the two wraps rounding picks decides
+    whether the end sliver holds a switch, the vertex region taking the
+    opposite one: a −1 at the vertex, or a −1 on each flare and a +1 at the
+    vertex, by the last bit of the loop's numbering. The end takes the wrap
+    that leaves its sliver the smaller flux, so the vertex region keeps it."""
+    if len(rho) < 2:
+        return rho
+    rho = rho.copy()
+    for end, inner, sign in ((0, 1, 1.0), (-1, -2, -1.0)):
+        if QUARTER / 2 - abs(rho[end]) > TIE:
+            continue
+        sliver = 0 if end == 0 else len(turns) - 1
+        options = (rho[end], rho[end] - math.copysign(QUARTER, rho[end]))
+        # the sliver's flux k = −(ρ_i+1 − ρ_i + turns)/(π/2), ρ_end on either side
+        flux = [abs(sign * (rho[inner] - r) + turns[sliver]) for r in options]
+        rho[end] = options[int(np.argmin(flux))]
+    return rho
 
 
 def _merge_coincident(pos, typ, host, hidx, hseg, tol):
