@@ -11,7 +11,7 @@ import numpy as np
 
 from .blocks import Split
 from .crossfield import QUARTER
-from .singularities import _medial_point
+from .switches import medial_point
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
@@ -382,7 +382,7 @@ def cut_at(b, cross, e, i, f, kind):
     guess = e.points[j] + f * (e.points[j + 1] - e.points[j])
     hint_l = (e.left.curve[j:j + 2], e.left.param[j:j + 2])
     hint_r = (e.right.curve[j:j + 2], e.right.param[j:j + 2])
-    point, _ = _medial_point(b, cross, guess, hint_l, hint_r)
+    point, _ = medial_point(b, cross, guess, hint_l, hint_r)
     (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
     u, w = fl - point, fr - point
     theta = math.acos(max(-1.0, min(1.0, float(u @ w) / max(np.linalg.norm(u) * np.linalg.norm(w), 1e-300))))

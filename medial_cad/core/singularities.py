@@ -17,7 +17,8 @@ between touching points; in a flat face that total is −k π/2 for the
 singularity of type k inside (eq. 1). So
 
 * a sliver whose ρ jumps (the optimum flow switches) holds a singularity,
-  placed at the switch point, found by bisection on the exact medial axis;
+  placed at the switch point, found on the exact medial axis
+  (:mod:`.switches`);
 * a vertex region holds k = −(Σ ± ρ + Σ boundary turns)/(π/2): k = +2 at a
   regular hexagon's centre, −1 at an equilateral triangle's, −2 at a
   semicircular end (eq. 7), −4 at a disc's centre, from one formula.
@@ -37,6 +38,7 @@ import numpy as np
 from ..errors import MedialCadError
 from .crossfield import QUARTER, CrossAngles, wrap_quarter
 from .medial import MedialAxis, MedialEdge
+from .switches import contact_key, sliver_switches
 
 __all__ = ["Host", "Singularities", "FlowField", "locate_singularities", "expected_index_sum",
            "SingularityError"]
@@ -152,6 +154,7 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
     tol = 1e-9 * max(b.loop_lengths.max(), 1e-300)
     flows, states = [], []
     pos, typ, host, hidx, hseg = [], [], [], [], []
+    slivers = []  # (edge index, edge, sliver, flux, steps) of the slivers that may hold switches
     total = 0.0
     for ei, e in enumerate(axis.edges):
         pl, sl = cross.at(e.left.curve, e.left.param, e.left.corner)
@@ -172,19 +175,23 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         # a sliver in which a touching point reaches or leaves a concave
         # corner holds a step of D, and may hold a ± pair (flux 0) as well as
         # one switch: looked into whatever its flux
-        key_l = _contact_key(b, e.left.corner, e.left.curve)
-        key_r = _contact_key(b, e.right.corner, e.right.curve)
+        key_l = contact_key(b, e.left.corner, e.left.curve)
+        key_r = contact_key(b, e.right.corner, e.right.curve)
         steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
                  | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
-        for i in np.nonzero((np.abs(k) > 0.5) | steps)[0]:
-            for point, kind in _sliver_switches(axis, e, int(i), cross, int(round(k[i])), bool(steps[i])):
-                pos.append(point)
-                typ.append(kind)
-                host.append(Host.EDGE)
-                hidx.append(ei)
-                hseg.append(int(i))
         if strict:
             _check_integral(k, f"medial edge {ei}")
+        slivers.extend((ei, e, int(i), int(round(k[i])), bool(steps[i]))
+                       for i in np.nonzero((np.abs(k) > 0.5) | steps)[0])
+    # the flow switches of all those slivers, searched together
+    found = sliver_switches(axis, cross, [(e, i, ki, st) for _, e, i, ki, st in slivers])
+    for (ei, _, i, _, _), switches in zip(slivers, found):
+        for point, kind in switches:
+            pos.append(point)
+            typ.append(kind)
+            host.append(Host.EDGE)
+            hidx.append(ei)
+            hseg.append(i)
     # vertex regions (Fig. 8)
     for vi, v in enumerate(axis.vertices):
         turn = 0.0
@@ -305,232 +312,3 @@ def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
         total += float(cross.along((np.array([psi_x]), np.array([s_x]), np.array([loop_x])),
                                    (np.array([psi_y]), np.array([s_y]), np.array([loop_y])), tol)[0])
     return total
-
-
-def _sliver_switches(axis: MedialAxis, e: MedialEdge, i: int, cross: CrossAngles, k: int,
-                     steps: bool) -> list:
-    """The flow switches, (point, type), in the sliver between edge points i
-    and i + 1, whose flux is ``k``, on the exact axis.
-
-    ρ is the difference of the cross angles at the two touching points
-    wrapped to [−π/4, π/4); unwrapped, that difference D varies continuously
-    along the edge where both touching points slide along curves, steps
-    where one of them reaches or leaves a concave corner (whose cross is
-    fixed), and
-    ρ jumps where D crosses π/4 + jπ/2: the sliver's flux is the number of
-    such crossings, ⌊(D₁ + π/4)/(π/2)⌋ − ⌊(D₀ + π/4)/(π/2)⌋. A crossing is
-    found by :func:`_crossing` (each evaluation a Newton projection onto the
-    axis); where D crosses no such value inside the sliver (a flare's last
-    sliver, whose flux is the corner's), the sliver's middle.
-
-    Where a touching point reaches or leaves a concave corner in the sliver
-    (``steps``), D is smooth on each side of the step and the parts may
-    cross in opposite directions: a −1 and a +1 that cancel in the sliver's
-    flux. Whether such a pair was seen depended on whether an edge point
-    fell between its two crossings, i.e. on the samples, which depend on
-    where the loops start. So the sliver is cut at its steps
-    (:func:`_steps`) and every part, the steps included, gets its own
-    crossings.
-
-    Ψ is unwrapped along each loop from the loop's first sample, so Ψ of a
-    touching point jumps by the loop's total turn where it passes that
-    sample: D is taken on one branch, see :class:`_SliverD`."""
-    b = axis.boundary
-    p0, p1 = e.points[i], e.points[i + 1]
-    length = float(np.linalg.norm(p1 - p0))
-    if length <= 1e-12 * b.diagonal:
-        return [(p0.copy(), k)] if k else []
-    tol = 1e-9 * b.diagonal / length
-    d = _SliverD(b, cross, e, i)
-    q0, d0, s0 = d(0.0)
-    q1, d1, s1 = d(1.0)
-    # at a flare's end both radii run into the corner and D there is the
-    # corner's own cross, on no branch of D along the edge: no crossing
-    collapsed = any(np.linalg.norm(e.left.points[j] - e.right.points[j]) <= 1e-9 * b.diagonal for j in (i, i + 1))
-    if steps and not collapsed and s0 != s1 and _may_turn_back(cross, e, i, d0, d1):
-        cuts = [0.0] + [x for bracket in _steps(d, 0.0, s0, 1.0, s1, 1e-2) for x in bracket] + [1.0]
-        values = [(q0, d0)] + [d(x)[:2] for x in cuts[1:-1]] + [(q1, d1)]
-        parts = [(cuts[j], cuts[j + 1], values[j], values[j + 1]) for j in range(len(cuts) - 1)]
-        counts = [_crossings(va[1], vc[1]) for _, _, va, vc in parts]
-        if sum(counts) == k:
-            out = []
-            for (a, c, va, vc), n in zip(parts, counts):
-                if n:
-                    point = _switch_in(d, a, c, va[1], vc[1], va[0], tol)
-                    out.append((d(0.5 * (a + c))[0] if point is None else point, n))
-            return out
-    if not k:
-        return []
-    point = None if collapsed else _switch_in(d, 0.0, 1.0, d0, d1, q0, tol)
-    if point is None:
-        # no crossing inside the sliver (its flux comes from the boundary
-        # turning, as in a flare's last sliver where both radii run into the
-        # corner): the switch has no one place, so take the sliver's middle on
-        # the exact axis, the same whichever way the loop is numbered
-        point, _, _ = d(0.5)
-    return [(point, k)]
-
-
-class _SliverD:
-    """D = Ψ(L) − Ψ(R) at fraction x of a sliver, on the exact axis:
-    ``d(x)`` → (medial point, D, which concave corner or curve each
-    touching point is on, :func:`_contact_key`).
-
-    D is kept on one branch: relative to the touching points at x = 0, a
-    touching point that got to x across its loop's start (the same rule as
-    :meth:`CrossAngles.along` for the sliver's flux) has the loop's total
-    turn taken off (left) or added (right). Without that the two ends of a
-    sliver could be a loop's total turn apart, the crossing was missed and
-    the switch went to the sliver's middle, in one numbering of the loops
-    and not in another."""
-
-    def __init__(self, b, cross, e, i):
-        self.b, self.cross = b, cross
-        self.p0, self.p1 = e.points[i], e.points[i + 1]
-        self.hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
-        self.hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
-        self.tol_s = 1e-9 * max(b.loop_lengths.max(), 1e-300)
-        self.ref = None
-
-    def __call__(self, x):
-        point, d, (s_l, loop_l, c_l, cv_l), (s_r, loop_r, c_r, cv_r) = _medial_point(
-            self.b, self.cross, (1 - x) * self.p0 + x * self.p1, self.hint_l, self.hint_r, raw=True)
-        if self.ref is None:
-            self.ref = (s_l, s_r)
-        s_l0, s_r0 = self.ref
-        if s_l0 - s_l < -self.tol_s:  # forward from L(x) to L(0) passes the loop's start
-            d -= float(self.cross.loop_total[loop_l])
-        if s_r - s_r0 < -self.tol_s:  # forward from R(0) to R(x) passes it
-            d -= float(self.cross.loop_total[loop_r])
-        key = _contact_key(self.b, np.array([c_l, c_r]), np.array([cv_l, cv_r]))
-        return point, d, (int(key[0]), int(key[1]))
-
-
-def _contact_key(b, corner, curve) -> np.ndarray:
-    """−1 − the corner for touching points on a concave corner, else the
-    curve (a convex corner is touched only at a flare's end, r = 0)."""
-    concave = corner >= 0
-    if concave.any():
-        concave[concave] = ~b.corners.convex[corner[concave]]
-    return np.where(concave, -1 - corner, curve)
-
-
-def _crossings(d0, d1) -> int:
-    """Signed number of values π/4 + jπ/2 D passes from d0 to d1: the flux."""
-    return int(np.floor((d1 + QUARTER / 2) / QUARTER) - np.floor((d0 + QUARTER / 2) / QUARTER))
-
-
-def _may_turn_back(cross, e, i, d0, d1) -> bool:
-    """Whether D can cross a value π/4 + jπ/2 inside the sliver that it
-    does not cross from end to end: only within half the corner jumps of
-    the concave corners touched at its ends (each step of D is half a
-    corner's jump; the smooth parts of a sliver are monotone)."""
-    corners = {int(c) for side in (e.left.corner, e.right.corner) for c in side[i:i + 2] if c >= 0}
-    reach = 0.5 * sum(abs(float(cross.corner_jump[c])) for c in corners) + 1e-9
-    lo, hi = min(d0, d1), max(d0, d1)
-    first = math.floor((lo - reach - QUARTER / 2) / QUARTER)
-    for j in range(first, first + 64):
-        t = QUARTER / 2 + j * QUARTER
-        if t >= hi + reach:
-            return False
-        if t < lo or t > hi:
-            if lo - reach < t < hi + reach:
-                return True
-    return False
-
-
-def _steps(d, lo, s_lo, hi, s_hi, tol):
-    """Brackets (x, x') no wider than ``tol`` round the places in [lo, hi]
-    where the touching points change between corners and curves (where D
-    may step), by bisection on which corner or curve each touches."""
-    if s_lo == s_hi:
-        return []
-    if hi - lo <= tol:
-        return [(lo, hi)]
-    mid = 0.5 * (lo + hi)
-    s_mid = d(mid)[2]
-    return _steps(d, lo, s_lo, mid, s_mid, tol) + _steps(d, mid, s_mid, hi, s_hi, tol)
-
-
-def _switch_in(d, a, c, da, dc, qa, tol):
-    """The crossing of D between fractions a and c (D(a) = da, D(c) = dc), or
-    None if D crosses no π/4 + jπ/2 there, or more than one."""
-    j = np.floor((max(da, dc) - QUARTER / 2) / QUARTER)
-    target = QUARTER / 2 + j * QUARTER
-    if min(da, dc) <= target <= max(da, dc) and abs(dc - da) < QUARTER:
-        return _crossing(d, target, a, c, da, dc, qa, tol)
-    return None
-
-
-def _crossing(d, target, lo, hi, d_lo, d_hi, q_lo, tol):
-    """Where D (``d(x)`` → (point, D, ...)) crosses ``target`` in x ∈ [lo, hi],
-    D(lo) = d_lo and D(hi) = d_hi on either side. D is smooth where both
-    touching points slide along curves and steps where one of them leaves or
-    reaches a concave corner: regula falsi (Illinois) for the smooth case, a
-    bisection step whenever a step did not halve the bracket, so a step is
-    bracketed to ``tol`` too (regula falsi alone stalled on a step, and
-    whether it got there within its iterations depended on the numbering of
-    the loops)."""
-    f_lo, f_hi = d_lo - target, d_hi - target
-    if f_lo == 0.0:
-        return q_lo
-    g_lo, g_hi, side = f_lo, f_hi, 0
-    point, bisect = q_lo, False
-    for _ in range(200):
-        if hi - lo < tol:
-            break
-        x = 0.5 * (lo + hi)
-        if not bisect and g_hi != g_lo:
-            x = min(max((lo * g_hi - hi * g_lo) / (g_hi - g_lo), lo), hi)
-            if not lo < x < hi:
-                x = 0.5 * (lo + hi)
-        width = hi - lo
-        point, dx, _ = d(x)
-        f = dx - target
-        if abs(f) < 1e-14:
-            return point
-        if np.sign(f) == np.sign(f_lo):
-            lo, f_lo, g_lo = x, f, f
-            g_hi = g_hi * 0.5 if side == -1 else g_hi
-            side = -1
-        else:
-            hi, f_hi, g_hi = x, f, f
-            g_lo = g_lo * 0.5 if side == 1 else g_lo
-            side = 1
-        bisect = hi - lo > 0.5 * width
-    return point
-
-
-def _medial_point(b, cross, guess, hint_l, hint_r, raw=False):
-    """Newton onto the exact medial axis from ``guess``; returns (point, ρ),
-    or with ``raw`` (point, ψ_l − ψ_r unwrapped, (s, loop, corner or −1,
-    curve) of the left and of the right touching point)."""
-    c = np.asarray(guess, float)[None]
-
-    def side(hint):
-        foot, curve, param, dist = b.closest_among(c[0], *hint, across_concave=True)
-        return dist, foot, curve, param
-
-    for _ in range(20):
-        dl, fl, _, _ = side(hint_l)
-        dr, fr, _, _ = side(hint_r)
-        ul = (fl - c[0]) / max(dl, 1e-300)
-        ur = (fr - c[0]) / max(dr, 1e-300)
-        diff = ul - ur
-        nn = float(diff @ diff)
-        if nn < 1e-12:
-            break
-        step = (dl - dr) / nn * diff
-        c = c + step
-        if np.linalg.norm(step) < 1e-13 * b.diagonal:
-            break
-    dl, fl, cl, tl = side(hint_l)
-    dr, fr, cr, tr = side(hint_r)
-    psi_l, s_l = cross.at([cl], [tl], b.corner_at([cl], [tl]))
-    psi_r, s_r = cross.at([cr], [tr], b.corner_at([cr], [tr]))
-    diff = float(psi_l[0] - psi_r[0])
-    if raw:
-        corner_l, corner_r = b.corner_at([cl], [tl])[0], b.corner_at([cr], [tr])[0]
-        return c[0], diff, (float(s_l[0]), int(b.curve_loop[cl]), int(corner_l), int(cl)), \
-            (float(s_r[0]), int(b.curve_loop[cr]), int(corner_r), int(cr))
-    return c[0], float(wrap_quarter(diff))
