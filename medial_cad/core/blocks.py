@@ -331,7 +331,28 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
     incident block takes there, where the geometry alone cannot say: at a
     valence-3 node of an O-grid the angles are 90°, 135°, 135° and every
     block takes one quad. Elsewhere n = round(angle / (π/2)).
+
+    Remembered for the boundary's last few sets of arguments (the
+    decomposition's steps ask again for the blocks they started from, about
+    one call in two); the blocks' arrays are read-only, as they are shared.
     """
+    splits = tuple(splits)
+    quads = tuple(sorted((node_quads or {}).items()))
+    key = ("blocks", tuple(id(sp) for sp in splits), id(singularities), quads)
+    memo = _memo(boundary)
+    recent = memo.setdefault("blocks", {})
+    hit = recent.get(key)
+    # the splits are kept with the blocks, so their ids stay theirs; the
+    # singularities only weakly (they hold the boundary, the memo's key)
+    if hit is None or (singularities is not None and hit[1]() is not singularities):
+        if len(recent) >= 64:
+            recent.pop(next(iter(recent)))
+        ref = weakref.ref(singularities) if singularities is not None else None
+        hit = recent[key] = (splits, ref, _blocks_from_splits(boundary, splits, singularities, node_quads))
+    return hit[2]
+
+
+def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -> tuple:
     import shapely
 
     graph = _Graph(boundary, list(splits))
@@ -370,6 +391,8 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
         if singularities is not None and len(singularities):
             inside = np.nonzero(shapely.contains_xy(polygon, singularities.positions[:, 0],
                                                     singularities.positions[:, 1]))[0]
+        for arr in (pts, angles, quads, inside):
+            arr.setflags(write=False)
         blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
                             float(area + sum(h[2] for h in holes)), polygon, inside))
     # deterministic order, the same at any scale: by the lowest-leftmost point
@@ -378,7 +401,30 @@ def blocks_from_splits(boundary: Boundary, splits, singularities=None, node_quad
     keys = [tuple(np.round(_lowest_left(np.concatenate([pc.points for pc in blk.pieces])) / scale, 9))
             + (round(blk.polygon.centroid.x / scale, 9), round(blk.polygon.centroid.y / scale, 9))
             for blk in blocks]
-    return tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
+    ordered = tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
+    return _claim_on_sides(ordered, singularities, graph.tol) if singularities is not None else ordered
+
+
+def _claim_on_sides(blocks, singularities, tol) -> tuple:
+    """A singularity on a side between blocks (a split through it, as along
+    a face's axis of symmetry) is inside none of them; the first block, in
+    order, whose closure holds it (within ``tol``) takes it. Which block
+    had it used to hang on the last bit of its position."""
+    import shapely
+
+    owned = {int(j) for blk in blocks for j in blk.singularities}
+    loose = [j for j in range(len(singularities)) if j not in owned]
+    if not loose:
+        return blocks
+    blocks = list(blocks)
+    for j, point in zip(loose, shapely.points(singularities.positions[loose])):
+        for bi, blk in enumerate(blocks):
+            if shapely.distance(blk.polygon, point) <= tol:
+                inside = np.sort(np.append(blk.singularities, j))
+                inside.setflags(write=False)
+                blocks[bi] = dataclasses.replace(blk, singularities=inside)
+                break
+    return tuple(blocks)
 
 
 def _ring(pieces, tol) -> np.ndarray:
