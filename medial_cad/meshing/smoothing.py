@@ -381,9 +381,11 @@ def _laplace(points, quads, free, sweeps, rate=0.5):
     """Plain (unguarded) Jacobi Laplacian sweeps of the ``free`` nodes."""
     adj = _adjacency(len(points), quads)
     degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
+    rows = np.nonzero(free)[0]
+    adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
     for _ in range(sweeps):
-        out[free] += rate * ((adj @ out)[free] / degree[free] - out[free])
+        out[rows] += rate * ((adj @ out) / degree - out[rows])
     return out
 
 
