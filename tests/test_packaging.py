@@ -12,7 +12,7 @@ BLOCK_CAD = textwrap.dedent("""
     import importlib.abc, sys
     class Block(importlib.abc.MetaPathFinder):
         def find_spec(self, name, path=None, target=None):
-            if name.split('.')[0] in {'OCP', 'cadquery', 'build123d', 'FreeCAD', 'Part', 'matplotlib'}:
+            if name.split('.')[0] in {'OCP', 'cadquery', 'build123d', 'FreeCAD', 'Part', 'matplotlib', 'numba'}:
                 raise ImportError('blocked: ' + name)
     sys.meta_path.insert(0, Block())
 """)
@@ -29,10 +29,20 @@ def test_core_works_without_ocp():
         from medial_cad.core import shapes
         axis = medial_cad.medial_axis(shapes.plate_with_holes().boundary())
         assert 'OCP' not in sys.modules and 'matplotlib' not in sys.modules
+        # the optional kernels fall back to numpy without numba
+        from medial_cad.core import jit
+        assert not jit.enabled() and 'numba' not in sys.modules
         print(len(axis.vertices), len(axis.edges))
     """))
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["10", "11"]
+
+
+def test_numba_is_imported_on_first_use_only():
+    out = subprocess.run([sys.executable, "-c", "import sys, medial_cad; print('numba' in sys.modules)"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False"]
 
 
 def test_cad_input_without_ocp_is_a_clear_error():

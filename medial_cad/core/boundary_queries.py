@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import jit
+
 __all__ = ["closest_near", "locate", "sample_keys"]
 
 
@@ -90,6 +92,10 @@ def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:
     curve = np.asarray(curve, dtype=np.int64).reshape(-1)
     param = np.asarray(param, dtype=float).reshape(-1)
     keys, first, last, inv_span = b._sample_keys
+    K = jit.kernels()
+    if K is not None and len(b.curve_table.others) == 0:
+        kind, G = b.curve_table.packed
+        return K.locate(curve, param, keys, first, last, inv_span, b.curve_t0, b.param, b.arclength, kind, G)
     lo, hi = first[curve], last[curve]
     if len(curve):
         # samples are sorted by (curve, parameter): search one increasing

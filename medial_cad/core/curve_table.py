@@ -12,6 +12,7 @@ face has.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -61,6 +62,15 @@ class CurveTable:
                 self.full[i] = abs(c.sweep) >= TWO_PI - 1e-12
         self.others = np.nonzero(self.kind == OTHER)[0]
         self.all_lines = bool(np.all(self.kind == LINE))
+
+    @functools.cached_property
+    def packed(self) -> tuple[np.ndarray, np.ndarray]:
+        """The lines' and arcs' numbers for the compiled kernels (:mod:`.jit`):
+        kind (E,) int64 and (E, 10) columns ax, ay, bx, by, dd, start, sweep,
+        radius, full, scale."""
+        cols = (self.ax, self.ay, self.bx, self.by, self.dd, self.start, self.sweep, self.radius, self.full,
+                self.scale)
+        return self.kind.astype(np.int64), np.column_stack(cols).astype(float)
 
     # -- helpers ---------------------------------------------------------
     def _groups(self, curve):

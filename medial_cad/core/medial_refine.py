@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from . import jit
 from .curve_table import ARC, LINE
 
 TWO_PI = 2 * math.pi
@@ -46,6 +47,16 @@ def nearer_across_convex(b, points, curve, dist, tol, which=False):
     starts, ends = b._curve_end_corners
     prev_c, next_c = b._curve_neighbours
     convex = b.corners.convex
+    K = jit.kernels()
+    if K is not None and len(b.curve_table.others) == 0:
+        _, first, last, _ = b._sample_keys
+        kind, G = b.curve_table.packed
+        points = np.asarray(points, dtype=float)
+        out, sample = K.nearer_across_convex(
+            np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]),
+            np.ascontiguousarray(curve, dtype=np.int64), np.ascontiguousarray(dist, dtype=float), float(tol),
+            starts, ends, prev_c, next_c, np.ascontiguousarray(convex, dtype=bool), first, last, kind, G)
+        return (out, sample) if which else out
     out = np.zeros(len(curve), dtype=bool)
     rows, cand, hint = [], [], []
     for corner, neighbour, t_hint in ((starts, prev_c, b.curve_t1), (ends, next_c, b.curve_t0)):
@@ -226,6 +237,11 @@ def refine_edges(b, c, left, right, group, n_groups):
 
     Returns the points, r_m, θ_m and the left and right touching points
     (foot, curve, param)."""
+    K = jit.kernels()
+    if K is not None:
+        from .medial_refine_fast import refine_edges as fast
+
+        return fast(K, b, c, left, right, group, n_groups)
     c = c.copy()
     tol = 1e-13 * b.diagonal
     rows = np.arange(len(c))
@@ -313,6 +329,22 @@ def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
     keep = np.ones(len(sl), dtype=bool)
     if len(sl) < 2:
         return keep
+    K = jit.kernels()
+    if K is not None:
+        bad = K.monotone_bad(sl, sr, ll, lr, lengths, tol, np.asarray(offsets, dtype=np.int64))
+    else:
+        bad = _not_monotone(sl, sr, ll, lr, lengths, tol, offsets)
+    sizes = np.diff(offsets)
+    L = lengths.tolist()
+    for e in np.nonzero(bad & (sizes >= 3))[0]:
+        a, z = offsets[e], offsets[e + 1]
+        keep[a:z] = _monotone_walk(sl[a:z].tolist(), sr[a:z].tolist(), ll[a:z].tolist(), lr[a:z].tolist(),
+                                   L, tol, int(z - a), bool(fixed_ends[e]))
+    return keep
+
+
+def _not_monotone(sl, sr, ll, lr, lengths, tol, offsets) -> np.ndarray:
+    """(E,) whether a step inside an edge breaks the order (see :func:`monotone`)."""
     i, j = np.arange(len(sl) - 1), np.arange(1, len(sl))
     len_l, len_r = lengths[ll[i]], lengths[lr[i]]
     back_l = np.mod(sl[i] - sl[j] + tol, len_l) - tol
@@ -323,13 +355,7 @@ def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
     # only steps inside one edge count
     inside = j < offsets[edge_of + 1]
     bad[edge_of[inside & ~ok]] = True
-    sizes = np.diff(offsets)
-    L = lengths.tolist()
-    for e in np.nonzero(bad & (sizes >= 3))[0]:
-        a, z = offsets[e], offsets[e + 1]
-        keep[a:z] = _monotone_walk(sl[a:z].tolist(), sr[a:z].tolist(), ll[a:z].tolist(), lr[a:z].tolist(),
-                                   L, tol, int(z - a), bool(fixed_ends[e]))
-    return keep
+    return bad
 
 
 def _monotone_walk(SL, SR, LL, LR, lengths, tol, n, ends_fixed) -> np.ndarray:

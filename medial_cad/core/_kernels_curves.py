@@ -1,0 +1,345 @@
+"""Numba kernels: closest points on lines and arcs, one point at a time
+(see :mod:`.jit`). Imported only through :func:`.jit.kernels`.
+
+The curves come as :attr:`.curve_table.CurveTable.packed`: ``kind`` (E,)
+and ``G`` (E, 10) with columns ax, ay, bx, by, dd, start, sweep, radius,
+full, scale, as in :class:`~.curve_table.CurveTable`. Every function mirrors a
+numpy one named in its docstring, operation for operation; where that one
+takes a path these do not (a curve end, a kinked join, a curve that is
+neither line nor arc), they report the query as *slow* and the caller
+answers it with the numpy code.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+__all__ = ["signed_distances", "project_hints", "nearer_across_convex", "newton_pass", "newton_apply",
+           "project_pick", "locate"]
+
+LINE, ARC = 0, 1
+TWO_PI = 2 * math.pi
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
+def _signed_one(x, y, cv, kind, G, kink):
+    """medial_refine.distances(signed=True) inside a line or an arc:
+    (fast, vx, vy, side)."""
+    if kink[cv]:
+        return False, 0.0, 0.0, 1.0
+    k = kind[cv]
+    if k == LINE:
+        ax, ay, bx, by = G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3]
+        t = ((x - ax) * bx + (y - ay) * by) / G[cv, 4]
+        if not (t > 0.0 and t < 1.0):
+            return False, 0.0, 0.0, 1.0
+        vx = (ax + t * bx) - x
+        vy = (ay + t * by) - y
+        side = -1.0 if bx * vy - by * vx > 0.0 else 1.0
+        return True, vx, vy, side
+    if k == ARC:
+        rx, ry = x - G[cv, 0], y - G[cv, 1]
+        sweep = G[cv, 6]
+        off = ((math.atan2(ry, rx) - G[cv, 5]) * math.copysign(1.0, sweep)) % TWO_PI  # as np.mod
+        norm = math.sqrt(rx * rx + ry * ry)
+        if not (off > 0.0 and off < abs(sweep) and norm > 0.0):
+            return False, 0.0, 0.0, 1.0
+        scale = G[cv, 7] / norm - 1.0
+        side = -1.0 if scale * sweep < 0.0 else 1.0
+        return True, scale * rx, scale * ry, side
+    return False, 0.0, 0.0, 1.0
+
+
+@_inline
+def _closest_t(x, y, cv, hint, kind, G):
+    """CurveTable.closest for one point on a line or an arc (t, ok)."""
+    k = kind[cv]
+    if k == LINE:
+        t = ((x - G[cv, 0]) * G[cv, 2] + (y - G[cv, 1]) * G[cv, 3]) / G[cv, 4]
+        return min(max(t, 0.0), 1.0), True
+    if k == ARC:
+        sweep = G[cv, 6]
+        angle = math.atan2(y - G[cv, 1], x - G[cv, 0])
+        off = ((angle - G[cv, 5]) * math.copysign(1.0, sweep)) % TWO_PI
+        span = abs(sweep)
+        t = off / span
+        if off > span:
+            t = 1.0 if off - span < TWO_PI - off else 0.0
+        if G[cv, 8] != 0.0:
+            tf = t + 1.0 if (abs(t - hint) > 0.5 and t < 0.5) else t
+            tf = tf - 1.0 if (abs(tf - hint) > 0.5 and tf > 0.5) else tf
+            t = min(max(tf, 0.0), 1.0)
+        return t, True
+    return 0.0, False
+
+
+@_inline
+def _evaluate(cv, t, kind, G):
+    """CurveTable.evaluate for one parameter on a line or an arc."""
+    if kind[cv] == LINE:
+        return G[cv, 0] + t * G[cv, 2], G[cv, 1] + t * G[cv, 3]
+    a = G[cv, 5] + G[cv, 6] * t
+    r = G[cv, 7]
+    return G[cv, 0] + r * math.cos(a), G[cv, 1] + r * math.sin(a)
+
+
+@_jit
+def signed_distances(cx, cy, rows, H, sample_curve, kind, G, kink):
+    """medial_refine.distances(signed=True) of the points ``c[rows]`` from
+    each of their hint samples ``H[rows]`` (-1: none): distance, unit
+    direction, side and whether the numpy code must answer (slow), each
+    (len(rows), H.shape[1])."""
+    m, w = len(rows), H.shape[1]
+    D = np.zeros((m, w))
+    UX = np.zeros((m, w))
+    UY = np.zeros((m, w))
+    S = np.ones((m, w))
+    slow = np.zeros((m, w), dtype=np.bool_)
+    for i in range(m):
+        r = rows[i]
+        x, y = cx[r], cy[r]
+        for j in range(w):
+            s = H[r, j]
+            if s < 0:
+                continue
+            fast, vx, vy, side = _signed_one(x, y, sample_curve[s], kind, G, kink)
+            if not fast:
+                slow[i, j] = True
+                continue
+            dist = math.sqrt(vx * vx + vy * vy)
+            d = max(dist, 1e-300)
+            D[i, j] = dist
+            UX[i, j] = vx / d
+            UY[i, j] = vy / d
+            S[i, j] = side
+    return D, UX, UY, S, slow
+
+
+@_jit
+def project_hints(cx, cy, H, sample_curve, sample_param, kind, G, kink):
+    """medial_refine.project of every point ``c`` from each of its hint
+    samples ``H`` (-1: none) where the closest point is inside a line or an
+    arc away from a kinked join: foot (x, y), parameter, distance, unit
+    direction and slow, each (k, H.shape[1]) (the curve is the hint's)."""
+    m, w = H.shape
+    FX = np.zeros((m, w))
+    FY = np.zeros((m, w))
+    T = np.zeros((m, w))
+    D = np.zeros((m, w))
+    UX = np.zeros((m, w))
+    UY = np.zeros((m, w))
+    slow = np.zeros((m, w), dtype=np.bool_)
+    for i in range(m):
+        x, y = cx[i], cy[i]
+        for j in range(w):
+            s = H[i, j]
+            if s < 0:
+                continue
+            cv = sample_curve[s]
+            t, ok = _closest_t(x, y, cv, sample_param[s], kind, G)
+            if kink[cv] or not ok or not (t > 0.0 and t < 1.0):
+                slow[i, j] = True
+                continue
+            fx, fy = _evaluate(cv, t, kind, G)
+            vx, vy = fx - x, fy - y
+            dist = math.sqrt(vx * vx + vy * vy)
+            d = max(dist, 1e-300)
+            FX[i, j], FY[i, j], T[i, j], D[i, j] = fx, fy, t, dist
+            UX[i, j] = vx / d
+            UY[i, j] = vy / d
+    return FX, FY, T, D, UX, UY, slow
+
+
+@_jit
+def nearer_across_convex(px, py, curve, dist, tol, starts, ends, prev_c, next_c, convex,
+                         first, last, kind, G):
+    """medial_refine.nearer_across_convex on lines and arcs only: (near,
+    sample) (k,) each."""
+    k = len(curve)
+    near = np.zeros(k, dtype=np.bool_)
+    sample = np.full(k, -1, dtype=np.int64)
+    for side in range(2):
+        for i in range(k):
+            c = curve[i]
+            ci = starts[c] if side == 0 else ends[c]
+            if ci < 0 or not convex[ci]:
+                continue
+            cand = prev_c[c] if side == 0 else next_c[c]
+            hint = 1.0 if side == 0 else 0.0  # t1, t0 of a line or an arc
+            t, _ = _closest_t(px[i], py[i], cand, hint, kind, G)
+            qx, qy = _evaluate(cand, t, kind, G)
+            d = math.sqrt((qx - px[i]) * (qx - px[i]) + (qy - py[i]) * (qy - py[i]))
+            if d < dist[i] - tol:
+                near[i] = True
+                sample[i] = last[cand] if side == 0 else first[cand]
+    return near, sample
+
+
+@_inline
+def _step(dl, uxl, uyl, sl, dr, uxr, uyr, sr):
+    """refine_edges' Newton step from the signed distances and unit
+    directions of the left and right touching points (scalars only: array
+    arguments cost reference counting on every call)."""
+    dx = sl * uxl - sr * uxr
+    dy = sl * uyl - sr * uyr
+    nn = dx * dx + dy * dy
+    if nn > 1e-12:
+        f = (sl * dl - sr * dr) / nn
+        return f * dx, f * dy
+    return 0.0, 0.0
+
+
+@_jit
+def _apply(cx, cy, r, D, UX, UY, S, H, tol):
+    """Move point r by the step from the nearer of each side's two hints; 1
+    if by more than ``tol``."""
+    jl = 2 if (H[r, 2] >= 0 and D[2] < D[0]) else 0
+    jr = 3 if (H[r, 3] >= 0 and D[3] < D[1]) else 1
+    sx, sy = _step(D[jl], UX[jl], UY[jl], S[jl], D[jr], UX[jr], UY[jr], S[jr])
+    cx[r] = cx[r] + sx
+    cy[r] = cy[r] + sy
+    return 0 if math.sqrt(sx * sx + sy * sy) <= tol else 1
+
+
+@_jit
+def newton_pass(cx, cy, rows, H, sample_curve, kind, G, kink, tol):
+    """One step of refine_edges for the points ``c[rows]`` whose hints
+    (H: left, right, second left, second right; -1 none) all answer fast.
+    (len(rows),) state: 1 moved by more than ``tol``, 0 not, -1 not moved
+    (slow: the numpy distances must answer, then :func:`newton_apply`)."""
+    m = len(rows)
+    state = np.empty(m, dtype=np.int64)
+    D, UX, UY, S = np.zeros(4), np.zeros(4), np.zeros(4), np.ones(4)
+    for i in range(m):
+        r = rows[i]
+        x, y = cx[r], cy[r]
+        ok = True
+        for j in range(4):
+            s = H[r, j]
+            if s < 0:
+                continue
+            fast, vx, vy, side = _signed_one(x, y, sample_curve[s], kind, G, kink)
+            if not fast:
+                ok = False
+                break
+            dist = math.sqrt(vx * vx + vy * vy)
+            d = max(dist, 1e-300)
+            D[j], UX[j], UY[j], S[j] = dist, vx / d, vy / d, side
+        if not ok:
+            state[i] = -1
+            continue
+        jl = 2 if (H[r, 2] >= 0 and D[2] < D[0]) else 0
+        jr = 3 if (H[r, 3] >= 0 and D[3] < D[1]) else 1
+        sx, sy = _step(D[jl], UX[jl], UY[jl], S[jl], D[jr], UX[jr], UY[jr], S[jr])
+        cx[r] = x + sx
+        cy[r] = y + sy
+        state[i] = 0 if math.sqrt(sx * sx + sy * sy) <= tol else 1
+    return state
+
+
+@_jit
+def newton_apply(cx, cy, rows, D, UX, UY, S, H, tol):
+    """:func:`newton_pass`'s step from given signed distances (len(rows), 4)."""
+    m = len(rows)
+    state = np.empty(m, dtype=np.int64)
+    for i in range(m):
+        state[i] = _apply(cx, cy, rows[i], D[i], UX[i], UY[i], S[i], H, tol)
+    return state
+
+
+@_jit
+def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
+    """refine_edges' last projection where every hint answers fast: for
+    each side (0 left, 1 right) the foot (k, 2, 2), curve, param, distance
+    (k, 2) and unit direction (k, 2, 2) from the nearer of its two hints,
+    and slow (k,) where the numpy project must answer instead."""
+    m = H.shape[0]
+    F = np.zeros((m, 2, 2))
+    C = np.zeros((m, 2), dtype=np.int64)
+    P = np.zeros((m, 2))
+    DD = np.zeros((m, 2))
+    U = np.zeros((m, 2, 2))
+    slow = np.zeros(m, dtype=np.bool_)
+    FX, FY, T, D, UX, UY = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4)
+    for i in range(m):
+        x, y = cx[i], cy[i]
+        for j in range(4):
+            s = H[i, j]
+            if s < 0:
+                continue
+            cv = sample_curve[s]
+            t, ok = _closest_t(x, y, cv, sample_param[s], kind, G)
+            if kink[cv] or not ok or not (t > 0.0 and t < 1.0):
+                slow[i] = True
+                break
+            fx, fy = _evaluate(cv, t, kind, G)
+            vx, vy = fx - x, fy - y
+            dist = math.sqrt(vx * vx + vy * vy)
+            d = max(dist, 1e-300)
+            FX[j], FY[j], T[j], D[j], UX[j], UY[j] = fx, fy, t, dist, vx / d, vy / d
+        if slow[i]:
+            continue
+        for side in range(2):
+            j = side + 2 if (H[i, side + 2] >= 0 and D[side + 2] < D[side]) else side
+            F[i, side, 0], F[i, side, 1] = FX[j], FY[j]
+            C[i, side], P[i, side], DD[i, side] = sample_curve[H[i, j]], T[j], D[j]
+            U[i, side, 0], U[i, side, 1] = UX[j], UY[j]
+    return F, C, P, DD, U, slow
+
+
+@_jit
+def _search_right(keys, key, start):
+    """np.searchsorted(keys, key, side="right"), galloping from ``start``
+    (queries along an edge are near each other)."""
+    n = len(keys)
+    lo, hi, step = start, start, 1
+    if start < n and keys[start] <= key:  # answer above start
+        while hi < n and keys[hi] <= key:
+            lo, hi, step = hi + 1, hi + step, 2 * step
+        hi = min(hi, n)
+    else:  # answer at or below start
+        lo = start
+        while lo > 0 and keys[lo - 1] > key:
+            hi, lo, step = lo - 1, max(lo - step, 0), 2 * step
+        hi = min(hi, n)
+    while lo < hi:  # the first index in [lo, hi) with keys[index] > key
+        mid = (lo + hi) // 2
+        if keys[mid] <= key:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@_jit
+def locate(curve, param, keys, first, last, inv_span, t0, sample_param, arclength, kind, G):
+    """boundary_queries.locate on lines and arcs: the sample at or before
+    each point on its curve, and its arclength, (k,) each."""
+    k = len(curve)
+    idx = np.empty(k, dtype=np.int64)
+    s = np.empty(k)
+    prev = 0
+    for q in range(k):
+        c, t = curve[q], param[q]
+        lo, hi = first[c], last[c]
+        i = _search_right(keys, (t - t0[c]) * inv_span[c] + 2.0 * c, prev) - 1
+        prev = max(i, 0)
+        i = min(max(i, lo), hi)
+        for _ in range(64):
+            if i < hi and sample_param[i + 1] <= t:
+                i += 1
+            elif i > lo and sample_param[i] > t:
+                i -= 1
+            else:
+                break
+        idx[q] = i
+        if kind[c] == LINE:
+            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 9]
+        else:
+            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 7] * abs(G[c, 6])
+    return idx, s
