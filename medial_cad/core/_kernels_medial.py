@@ -6,7 +6,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["next_rows", "monotone_bad"]
+__all__ = ["next_rows", "monotone_bad", "orient_segments", "inside_triangles"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -48,3 +48,60 @@ def monotone_bad(sl, sr, ll, lr, lengths, tol, offsets):
                 bad[e] = True
                 break
     return bad
+
+
+@_jit
+def orient_segments(tris, nbrs, px, py, seg_b):
+    """triangulate's first pass: turn clockwise triangles (in the
+    triangulator's coordinates px, py) counter-clockwise, in place, and find
+    the half-edges (edge j from vertex j+1 to j+2) that are boundary
+    segments forward and backward, (m, 3) each, and the segments present (n,)."""
+    m = tris.shape[0]
+    forward = np.zeros((m, 3), dtype=np.bool_)
+    backward = np.zeros((m, 3), dtype=np.bool_)
+    present = np.zeros(len(seg_b), dtype=np.bool_)
+    for t in range(m):
+        a, b, c = tris[t, 0], tris[t, 1], tris[t, 2]
+        e1x, e1y = px[b] - px[a], py[b] - py[a]
+        e2x, e2y = px[c] - px[a], py[c] - py[a]
+        if e1x * e2y - e1y * e2x < 0:
+            tris[t, 1], tris[t, 2] = c, b
+            nbrs[t, 1], nbrs[t, 2] = nbrs[t, 2], nbrs[t, 1]
+        for j in range(3):
+            u, v = tris[t, (j + 1) % 3], tris[t, (j + 2) % 3]
+            if seg_b[u] == v:
+                forward[t, j] = True
+                present[u] = True
+            if seg_b[v] == u:
+                backward[t, j] = True
+                present[v] = True
+    return forward, backward, present
+
+
+@_jit
+def inside_triangles(nbrs, forward, backward):
+    """triangulate's inside test: the triangles joined, across edges that
+    are not boundary segments, to one left of a segment (m,), and whether
+    such a region also holds one right of a segment (inconsistent)."""
+    m = nbrs.shape[0]
+    inside = np.zeros(m, dtype=np.bool_)
+    stack = np.empty(m, dtype=np.int64)
+    top = 0
+    for t in range(m):
+        if forward[t, 0] or forward[t, 1] or forward[t, 2]:
+            inside[t] = True
+            stack[top] = t
+            top += 1
+    bad = False
+    while top > 0:
+        top -= 1
+        t = stack[top]
+        if backward[t, 0] or backward[t, 1] or backward[t, 2]:
+            bad = True
+        for j in range(3):
+            u = nbrs[t, j]
+            if u >= 0 and not inside[u] and not (forward[t, j] or backward[t, j]):
+                inside[u] = True
+                stack[top] = u
+                top += 1
+    return inside, bad

@@ -92,7 +92,7 @@ def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:
     curve = np.asarray(curve, dtype=np.int64).reshape(-1)
     param = np.asarray(param, dtype=float).reshape(-1)
     keys, first, last, inv_span = b._sample_keys
-    K = jit.kernels()
+    K = jit.kernels(len(curve))
     if K is not None and len(b.curve_table.others) == 0:
         kind, G = b.curve_table.packed
         return K.locate(curve, param, keys, first, last, inv_span, b.curve_t0, b.param, b.arclength, kind, G)

@@ -8,10 +8,12 @@ the reference and the fallback, and the results agree with it to rounding
 (sin, cos and atan2 may come from another libm).
 
 They are used when numba imports (the optional extra ``fast``) and the
-environment variable ``MEDIAL_CAD_NUMBA`` is not ``0``; numba is imported
-on the first call of :func:`kernels`, not with the package. Compiled code
-is cached on disk (``cache=True``), so only the first run on a machine pays
-for compiling.
+environment variable ``MEDIAL_CAD_NUMBA`` is not ``0``, for calls on at
+least :data:`MIN_SIZE` points (below that numpy's fixed costs are small and
+importing numba, about half a second a process with the compiled code cached,
+is not worth it): numba is imported on the first such call, not with the
+package. Compiled code is cached on disk (``cache=True``), so only the first
+run on a machine pays for compiling (seconds).
 """
 
 from __future__ import annotations
@@ -20,20 +22,29 @@ import os
 
 __all__ = ["kernels", "enabled"]
 
-_STATE: dict = {}
+#: the fewest points (queries, pairs, triangles) a call hands to the kernels
+MIN_SIZE = 5000
+
+_STATE: dict = {"min": MIN_SIZE}
 
 
-def kernels():
+def kernels(size: int | None = None):
     """The kernels as a namespace (attributes are the numba functions), or
-    None when numba is missing or disabled."""
+    None when numba is missing or disabled, or ``size`` is below the
+    smallest worth it."""
+    if size is not None and size < _STATE["min"]:
+        return None
     if "k" not in _STATE:
         _STATE["k"] = _load() if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0" else None
     return _STATE["k"]
 
 
-def enabled(flag: bool | None = None) -> bool:
+def enabled(flag: bool | None = None, min_size: int | None = None) -> bool:
     """Whether the kernels are used; with ``flag`` switch them on or off
-    (on only takes effect where numba imports)."""
+    (on only takes effect where numba imports), with ``min_size`` set the
+    fewest points a call hands them."""
+    if min_size is not None:
+        _STATE["min"] = int(min_size)
     if flag is not None:
         _STATE["k"] = _load() if flag else None
     return kernels() is not None

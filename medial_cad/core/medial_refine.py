@@ -47,7 +47,7 @@ def nearer_across_convex(b, points, curve, dist, tol, which=False):
     starts, ends = b._curve_end_corners
     prev_c, next_c = b._curve_neighbours
     convex = b.corners.convex
-    K = jit.kernels()
+    K = jit.kernels(len(curve))
     if K is not None and len(b.curve_table.others) == 0:
         _, first, last, _ = b._sample_keys
         kind, G = b.curve_table.packed
@@ -237,7 +237,7 @@ def refine_edges(b, c, left, right, group, n_groups):
 
     Returns the points, r_m, θ_m and the left and right touching points
     (foot, curve, param)."""
-    K = jit.kernels()
+    K = jit.kernels(len(c))
     if K is not None:
         from .medial_refine_fast import refine_edges as fast
 
@@ -329,7 +329,7 @@ def monotone(b, fl, fr, offsets, fixed_ends) -> np.ndarray:
     keep = np.ones(len(sl), dtype=bool)
     if len(sl) < 2:
         return keep
-    K = jit.kernels()
+    K = jit.kernels(len(sl))
     if K is not None:
         bad = K.monotone_bad(sl, sr, ll, lr, lengths, tol, np.asarray(offsets, dtype=np.int64))
     else:

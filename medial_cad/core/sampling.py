@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from . import jit
 from .geometry import Curve
 
 __all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
@@ -118,6 +119,31 @@ def thickness_within(boundary, reach) -> np.ndarray:
             a, b = rows[m["i"]], m["j"].astype(np.int64)
             keep = a != b
             parts.append((a[keep], b[keep], False))
+    counts = boundary.corner_counts()
+    K = jit.kernels(sum(len(p[0]) for p in parts))
+    if K is not None:
+        count = np.zeros(n, dtype=np.int64)
+        x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+        bd = boundary
+        for a, b, both in parts:
+            K.pair_thickness(np.ascontiguousarray(a), np.ascontiguousarray(b), both, x, y, reach, thick, count,
+                             bd.loop, bd.arclength, bd.loop_lengths, bd.loop_offsets, counts[0], counts[1],
+                             bd.is_corner, bd.convex_mask)
+        crowded = count >= NEIGHBOURS
+    else:
+        crowded = _pairs_numpy(boundary, parts, reach, thick, counts)
+    rows = np.nonzero(crowded)[0]
+    if len(rows):
+        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
+        thick[rows] = np.where(near < reach[rows], near, np.inf)
+    return thick
+
+
+def _pairs_numpy(boundary, parts, reach, thick, counts) -> np.ndarray:
+    """:func:`thickness_within`'s pass over the pairs within reach: lowers
+    ``thick`` in place; returns the samples with NEIGHBOURS or more."""
+    points = boundary.points
+    n = len(points)
     a = np.concatenate([p[0] for p in parts])
     b = np.concatenate([p[1] for p in parts])
     both = np.concatenate([np.full(len(p[0]), p[2]) for p in parts])
@@ -130,16 +156,11 @@ def thickness_within(boundary, reach) -> np.ndarray:
     sel = np.nonzero(for_a | for_b)[0]
     a, b, dist, for_a, for_b = a[sel], b[sel], dist[sel], for_a[sel], for_b[sel]
     crowded = (np.bincount(a[for_a], minlength=n) + np.bincount(b[for_b], minlength=n)) >= NEIGHBOURS
-    counts = boundary.corner_counts()
     far = _far(boundary, a, b, dist, counts)  # symmetric in a and b
     use_a = far & for_a
     use_b = far & for_b
     np.minimum.at(thick, np.concatenate([a[use_a], b[use_b]]), np.concatenate([dist[use_a], dist[use_b]]))
-    rows = np.nonzero(crowded)[0]
-    if len(rows):
-        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
-        thick[rows] = np.where(near < reach[rows], near, np.inf)
-    return thick
+    return crowded
 
 
 def refine_to_features(boundary, h_min: float):

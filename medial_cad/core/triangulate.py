@@ -104,12 +104,25 @@ def _jittered(points: np.ndarray) -> np.ndarray:
 def triangulate(boundary: Boundary, backend: TriangulationBackend = TriangulationBackend.SCIPY,
                 max_rounds: int = 30) -> Triangulation:
     """Triangulate the samples so every boundary segment is an edge; keep the inside."""
+    from . import jit
+
     backend = TriangulationBackend(backend)
     first = len(boundary.points)
+    K = jit.kernels(first)
     for _ in range(max_rounds):
         n = len(boundary.points)
         seg_b = boundary.next_sample
         tris, nbrs, p = _delaunay(boundary.points, np.column_stack([np.arange(n), seg_b]), backend)
+        if K is not None:
+            tris, nbrs = np.ascontiguousarray(tris), np.ascontiguousarray(nbrs)
+            forward, backward, present = K.orient_segments(tris, nbrs, np.ascontiguousarray(p[:, 0]),
+                                                           np.ascontiguousarray(p[:, 1]), seg_b)
+            missing = ~present
+            if not missing.any():
+                break
+            _check_growth(boundary, first)
+            boundary = boundary.refined(np.nonzero(missing)[0])
+            continue
         # orient counter-clockwise in the coordinates the triangulator saw, so
         # that nearly collinear triples keep a consistent orientation
         a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
@@ -131,14 +144,7 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         missing = ~present
         if not missing.any():
             break
-        # a segment the triangulation keeps missing although it is split
-        # further lies (nearly) on another part of the boundary: a sliver
-        # thinner than the samples' precision. Splitting it again would only
-        # multiply the samples (each round doubles them there)
-        if len(boundary.points) > 8 * first:
-            raise MedialAxisError(
-                "could not recover every boundary segment in the triangulation: parts of the "
-                "boundary are closer than its samples can resolve (a zero-width sliver or spike?)")
+        _check_growth(boundary, first)
         boundary = boundary.refined(np.nonzero(missing)[0])
     else:
         raise MedialAxisError("could not recover every boundary segment in the triangulation; "
@@ -151,17 +157,40 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         # Triangle removed everything outside the segments and there are no
         # holes: every region of triangles left holds an inside seed
         return Triangulation(boundary, tris, nbrs)
+    if K is not None:
+        inside, bad = K.inside_triangles(nbrs, forward, backward)
+        if bad:
+            raise MedialAxisError(_INCONSISTENT)
+        return _keep(boundary, tris, nbrs, inside)
     # triangles joined across edges that are not boundary segments
     is_seg = forward | backward
     rows, cols = np.nonzero((nbrs > np.arange(m)[:, None]) & ~is_seg)
     label = components(m, np.column_stack([rows, nbrs[rows, cols]]))
     inside_labels = np.unique(label[inside_seed])
     if np.intersect1d(inside_labels, np.unique(label[outside_seed])).size:
-        raise MedialAxisError("inside/outside classification is inconsistent; the boundary "
-                              "may intersect itself")
+        raise MedialAxisError(_INCONSISTENT)
     is_inside_label = np.zeros(label.max() + 1, dtype=bool)
     is_inside_label[inside_labels] = True
-    inside = is_inside_label[label]
+    return _keep(boundary, tris, nbrs, is_inside_label[label])
+
+
+_INCONSISTENT = "inside/outside classification is inconsistent; the boundary may intersect itself"
+
+
+def _check_growth(boundary: Boundary, first: int) -> None:
+    """A segment the triangulation keeps missing although it is split
+    further lies (nearly) on another part of the boundary: a sliver
+    thinner than the samples' precision. Splitting it again would only
+    multiply the samples (each round doubles them there)."""
+    if len(boundary.points) > 8 * first:
+        raise MedialAxisError(
+            "could not recover every boundary segment in the triangulation: parts of the "
+            "boundary are closer than its samples can resolve (a zero-width sliver or spike?)")
+
+
+def _keep(boundary: Boundary, tris: np.ndarray, nbrs: np.ndarray, inside: np.ndarray) -> Triangulation:
+    """The triangles ``inside`` (m,) with their neighbours renumbered."""
+    m = len(tris)
     new_index = np.full(m + 1, -1, dtype=np.int64)
     new_index[:-1][inside] = np.arange(int(inside.sum()))
     # neighbours outside (across boundary segments) become -1

@@ -18,12 +18,12 @@ def _faces():
 
 
 def _run(shape, backend, flag):
-    jit.enabled(flag)
+    jit.enabled(flag, min_size=0)  # the kernels on every call, however small
     try:
         b = shape.boundary(options=Options(backend=backend))
         return b, medial_axis(b)
     finally:
-        jit.enabled(True)
+        jit.enabled(True, min_size=jit.MIN_SIZE)
 
 
 @pytest.mark.parametrize("backend", ["scipy", "triangle"])
