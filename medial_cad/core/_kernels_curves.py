@@ -27,15 +27,12 @@ _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always
 
 
 @_inline
-def _signed_one(x, y, cv, kind, G, kink):
-    """medial_refine.distances(signed=True) inside a line or an arc:
-    (fast, vx, vy, side)."""
-    if kink[cv]:
-        return False, 0.0, 0.0, 1.0
-    k = kind[cv]
+def _signed_one(x, y, k, ax, ay, bx, by, dd, st, sw, rad):
+    """medial_refine.distances(signed=True) inside a line or an arc (not
+    at a kinked join): (fast, vx, vy, side). Curves come as scalars (the
+    columns of G): array arguments cost reference counting on every call."""
     if k == LINE:
-        ax, ay, bx, by = G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3]
-        t = ((x - ax) * bx + (y - ay) * by) / G[cv, 4]
+        t = ((x - ax) * bx + (y - ay) * by) / dd
         if not (t > 0.0 and t < 1.0):
             return False, 0.0, 0.0, 1.0
         vx = (ax + t * bx) - x
@@ -43,34 +40,31 @@ def _signed_one(x, y, cv, kind, G, kink):
         side = -1.0 if bx * vy - by * vx > 0.0 else 1.0
         return True, vx, vy, side
     if k == ARC:
-        rx, ry = x - G[cv, 0], y - G[cv, 1]
-        sweep = G[cv, 6]
-        off = ((math.atan2(ry, rx) - G[cv, 5]) * math.copysign(1.0, sweep)) % TWO_PI  # as np.mod
+        rx, ry = x - ax, y - ay
+        off = ((math.atan2(ry, rx) - st) * math.copysign(1.0, sw)) % TWO_PI  # as np.mod
         norm = math.sqrt(rx * rx + ry * ry)
-        if not (off > 0.0 and off < abs(sweep) and norm > 0.0):
+        if not (off > 0.0 and off < abs(sw) and norm > 0.0):
             return False, 0.0, 0.0, 1.0
-        scale = G[cv, 7] / norm - 1.0
-        side = -1.0 if scale * sweep < 0.0 else 1.0
+        scale = rad / norm - 1.0
+        side = -1.0 if scale * sw < 0.0 else 1.0
         return True, scale * rx, scale * ry, side
     return False, 0.0, 0.0, 1.0
 
 
 @_inline
-def _closest_t(x, y, cv, hint, kind, G):
+def _closest_t(x, y, k, ax, ay, bx, by, dd, st, sw, full, hint):
     """CurveTable.closest for one point on a line or an arc (t, ok)."""
-    k = kind[cv]
     if k == LINE:
-        t = ((x - G[cv, 0]) * G[cv, 2] + (y - G[cv, 1]) * G[cv, 3]) / G[cv, 4]
+        t = ((x - ax) * bx + (y - ay) * by) / dd
         return min(max(t, 0.0), 1.0), True
     if k == ARC:
-        sweep = G[cv, 6]
-        angle = math.atan2(y - G[cv, 1], x - G[cv, 0])
-        off = ((angle - G[cv, 5]) * math.copysign(1.0, sweep)) % TWO_PI
-        span = abs(sweep)
+        angle = math.atan2(y - ay, x - ax)
+        off = ((angle - st) * math.copysign(1.0, sw)) % TWO_PI
+        span = abs(sw)
         t = off / span
         if off > span:
             t = 1.0 if off - span < TWO_PI - off else 0.0
-        if G[cv, 8] != 0.0:
+        if full != 0.0:
             tf = t + 1.0 if (abs(t - hint) > 0.5 and t < 0.5) else t
             tf = tf - 1.0 if (abs(tf - hint) > 0.5 and tf > 0.5) else tf
             t = min(max(tf, 0.0), 1.0)
@@ -79,13 +73,12 @@ def _closest_t(x, y, cv, hint, kind, G):
 
 
 @_inline
-def _evaluate(cv, t, kind, G):
+def _evaluate(k, t, ax, ay, bx, by, st, sw, rad):
     """CurveTable.evaluate for one parameter on a line or an arc."""
-    if kind[cv] == LINE:
-        return G[cv, 0] + t * G[cv, 2], G[cv, 1] + t * G[cv, 3]
-    a = G[cv, 5] + G[cv, 6] * t
-    r = G[cv, 7]
-    return G[cv, 0] + r * math.cos(a), G[cv, 1] + r * math.sin(a)
+    if k == LINE:
+        return ax + t * bx, ay + t * by
+    a = st + sw * t
+    return ax + rad * math.cos(a), ay + rad * math.sin(a)
 
 
 @_jit
@@ -107,8 +100,10 @@ def signed_distances(cx, cy, rows, H, sample_curve, kind, G, kink):
             s = H[r, j]
             if s < 0:
                 continue
-            fast, vx, vy, side = _signed_one(x, y, sample_curve[s], kind, G, kink)
-            if not fast:
+            cv = sample_curve[s]
+            fast, vx, vy, side = _signed_one(x, y, kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3], G[cv, 4],
+                                             G[cv, 5], G[cv, 6], G[cv, 7])
+            if kink[cv] or not fast:
                 slow[i, j] = True
                 continue
             dist = math.sqrt(vx * vx + vy * vy)
@@ -141,11 +136,13 @@ def project_hints(cx, cy, H, sample_curve, sample_param, kind, G, kink):
             if s < 0:
                 continue
             cv = sample_curve[s]
-            t, ok = _closest_t(x, y, cv, sample_param[s], kind, G)
+            k, ax, ay, bx, by = kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3]
+            st, sw, rad = G[cv, 5], G[cv, 6], G[cv, 7]
+            t, ok = _closest_t(x, y, k, ax, ay, bx, by, G[cv, 4], st, sw, G[cv, 8], sample_param[s])
             if kink[cv] or not ok or not (t > 0.0 and t < 1.0):
                 slow[i, j] = True
                 continue
-            fx, fy = _evaluate(cv, t, kind, G)
+            fx, fy = _evaluate(k, t, ax, ay, bx, by, st, sw, rad)
             vx, vy = fx - x, fy - y
             dist = math.sqrt(vx * vx + vy * vy)
             d = max(dist, 1e-300)
@@ -160,19 +157,21 @@ def nearer_across_convex(px, py, curve, dist, tol, starts, ends, prev_c, next_c,
                          first, last, kind, G):
     """medial_refine.nearer_across_convex on lines and arcs only: (near,
     sample) (k,) each."""
-    k = len(curve)
-    near = np.zeros(k, dtype=np.bool_)
-    sample = np.full(k, -1, dtype=np.int64)
+    n = len(curve)
+    near = np.zeros(n, dtype=np.bool_)
+    sample = np.full(n, -1, dtype=np.int64)
     for side in range(2):
-        for i in range(k):
+        for i in range(n):
             c = curve[i]
             ci = starts[c] if side == 0 else ends[c]
             if ci < 0 or not convex[ci]:
                 continue
             cand = prev_c[c] if side == 0 else next_c[c]
             hint = 1.0 if side == 0 else 0.0  # t1, t0 of a line or an arc
-            t, _ = _closest_t(px[i], py[i], cand, hint, kind, G)
-            qx, qy = _evaluate(cand, t, kind, G)
+            k, ax, ay, bx, by = kind[cand], G[cand, 0], G[cand, 1], G[cand, 2], G[cand, 3]
+            st, sw, rad = G[cand, 5], G[cand, 6], G[cand, 7]
+            t, _ = _closest_t(px[i], py[i], k, ax, ay, bx, by, G[cand, 4], st, sw, G[cand, 8], hint)
+            qx, qy = _evaluate(k, t, ax, ay, bx, by, st, sw, rad)
             d = math.sqrt((qx - px[i]) * (qx - px[i]) + (qy - py[i]) * (qy - py[i]))
             if d < dist[i] - tol:
                 near[i] = True
@@ -223,8 +222,10 @@ def newton_pass(cx, cy, rows, H, sample_curve, kind, G, kink, tol):
             s = H[r, j]
             if s < 0:
                 continue
-            fast, vx, vy, side = _signed_one(x, y, sample_curve[s], kind, G, kink)
-            if not fast:
+            cv = sample_curve[s]
+            fast, vx, vy, side = _signed_one(x, y, kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3], G[cv, 4],
+                                             G[cv, 5], G[cv, 6], G[cv, 7])
+            if kink[cv] or not fast:
                 ok = False
                 break
             dist = math.sqrt(vx * vx + vy * vy)
@@ -273,11 +274,13 @@ def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
             if s < 0:
                 continue
             cv = sample_curve[s]
-            t, ok = _closest_t(x, y, cv, sample_param[s], kind, G)
+            k, ax, ay, bx, by = kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3]
+            st, sw, rad = G[cv, 5], G[cv, 6], G[cv, 7]
+            t, ok = _closest_t(x, y, k, ax, ay, bx, by, G[cv, 4], st, sw, G[cv, 8], sample_param[s])
             if kink[cv] or not ok or not (t > 0.0 and t < 1.0):
                 slow[i] = True
                 break
-            fx, fy = _evaluate(cv, t, kind, G)
+            fx, fy = _evaluate(k, t, ax, ay, bx, by, st, sw, rad)
             vx, vy = fx - x, fy - y
             dist = math.sqrt(vx * vx + vy * vy)
             d = max(dist, 1e-300)

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["next_rows", "monotone_bad", "orient_segments", "inside_triangles"]
+__all__ = ["next_rows", "monotone_bad", "orient_segments", "inside_triangles", "follow", "lowest_links",
+           "corner_at"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -105,3 +106,56 @@ def inside_triangles(nbrs, forward, backward):
                 stack[top] = u
                 top += 1
     return inside, bad
+
+
+@_jit
+def follow(succ, starts):
+    """medial_chains._dfs without scipy: the half-links met following
+    ``succ`` from each of ``starts`` in turn, each run until a half-link
+    without successor or one already met (the runs are contiguous; their
+    order, which may differ from the depth-first one, is sorted later)."""
+    seen = np.zeros(len(succ), dtype=np.bool_)
+    out = np.empty(len(succ), dtype=np.int64)
+    k = 0
+    for s in starts:
+        h = s
+        while h >= 0 and not seen[h]:
+            seen[h] = True
+            out[k] = h
+            k += 1
+            h = succ[h]
+    return out[:k].copy()
+
+
+@_jit
+def lowest_links(links_left, succ, n_links):
+    """medial_chains._lowest_links without scipy: the lowest link of every
+    closed loop among ``links_left`` (sorted)."""
+    done = np.zeros(n_links, dtype=np.bool_)
+    out = np.empty(len(links_left), dtype=np.int64)
+    k = 0
+    for link in links_left:
+        if done[link]:
+            continue
+        out[k] = link
+        k += 1
+        h = 2 * link
+        while h >= 0 and not done[h >> 1]:
+            done[h >> 1] = True
+            h = succ[h]
+    return out[:k].copy()
+
+
+@_jit
+def corner_at(curve, param, t0, t1, starts, ends):
+    """Boundary.corner_at: the corner at each (curve, param), else -1."""
+    out = np.empty(len(curve), dtype=np.int64)
+    for i in range(len(curve)):
+        c, t = curve[i], param[i]
+        span = abs(t1[c] - t0[c])
+        out[i] = -1
+        if abs(t - t0[c]) <= 1e-9 * span:
+            out[i] = starts[c]
+        if abs(t - t1[c]) <= 1e-9 * span:
+            out[i] = ends[c]
+    return out

@@ -6,35 +6,11 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
-__all__ = ["pair_thickness"]
+__all__ = ["pair_thickness", "grid_pairs"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
-
-
-@_jit
-def _far(i, j, dist, loop, arclength, loop_lengths, loop_offsets, cum_all, cum_cvx, is_corner, convex):
-    """sampling._far for one pair."""
-    lp = loop[i]
-    same_loop = lp == loop[j]
-    along = abs(arclength[i] - arclength[j])
-    along = min(along, loop_lengths[lp] - along)
-    if not ((not same_loop or along > 2.0 * dist) and dist > 0):
-        return False
-    if not same_loop:
-        return True
-    base = loop_offsets[lp]
-    off = base + lp
-    size = loop_offsets[lp + 1] - base
-    lo, hi = min(i, j) - base, max(i, j) - base
-    inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
-    inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
-    if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
-        path_all, path_cvx = inner_all, inner_cvx
-    else:
-        path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
-        path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
-    return not (path_all == 1 and path_cvx == 1)
 
 
 @_jit
@@ -54,8 +30,89 @@ def pair_thickness(a, b, both, x, y, reach, thick, count, loop, arclength, loop_
             continue
         count[i] += for_a
         count[j] += for_b
-        if _far(i, j, dist, loop, arclength, loop_lengths, loop_offsets, cum_all, cum_cvx, is_corner, convex):
-            if for_a and dist < thick[i]:
-                thick[i] = dist
-            if for_b and dist < thick[j]:
-                thick[j] = dist
+        # sampling._far (written out: helpers with array arguments cost
+        # reference counting on every call)
+        lp = loop[i]
+        same_loop = lp == loop[j]
+        along = abs(arclength[i] - arclength[j])
+        along = min(along, loop_lengths[lp] - along)
+        if not ((not same_loop or along > 2.0 * dist) and dist > 0):
+            continue
+        if same_loop:
+            base = loop_offsets[lp]
+            off = base + lp
+            size = loop_offsets[lp + 1] - base
+            lo, hi = min(i, j) - base, max(i, j) - base
+            inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
+            inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+            if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
+                path_all, path_cvx = inner_all, inner_cvx
+            else:
+                path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
+                path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
+            if path_all == 1 and path_cvx == 1:
+                continue  # round one convex corner: its flare
+        if for_a and dist < thick[i]:
+            thick[i] = dist
+        if for_b and dist < thick[j]:
+            thick[j] = dist
+
+
+@_jit
+def _grid_pairs(x, y, order, sk, ny, lim, out_a, out_b):
+    """Pairs (i, j) of points in the same or neighbouring cells with
+    squared distance at most ``lim``, each once: ``sk`` are the points'
+    cell keys (column * ny + row + 1) sorted, ``order`` the points in that
+    order. Written to out_a, out_b while they last; returns how many."""
+    n = len(order)
+    run_start = np.empty(n + 1, dtype=np.int64)
+    n_runs = 0
+    for p in range(n):
+        if p == 0 or sk[p] != sk[p - 1]:
+            run_start[n_runs] = p
+            n_runs += 1
+    run_start[n_runs] = n
+    run_key = np.empty(n_runs, dtype=np.int64)
+    for c in range(n_runs):
+        run_key[c] = sk[run_start[c]]
+    cap = len(out_a)
+    k = 0
+    for c in range(n_runs):
+        kc = run_key[c]
+        # this cell, the next one in its column, and three in the next column
+        lo = np.searchsorted(run_key, kc + ny - 1)
+        for d in range(-1, 4):
+            if d == -1:
+                other = c
+            elif d == 0:
+                other = c + 1
+                if other >= n_runs or run_key[other] != kc + 1:
+                    continue
+            else:
+                other = lo + d - 1
+                if other >= n_runs or run_key[other] > kc + ny + 1:
+                    continue
+            for p in range(run_start[c], run_start[c + 1]):
+                i = order[p]
+                q0 = p + 1 if other == c else run_start[other]
+                for q in range(q0, run_start[other + 1]):
+                    j = order[q]
+                    dx, dy = x[j] - x[i], y[j] - y[i]
+                    if dx * dx + dy * dy <= lim:
+                        if k < cap:
+                            out_a[k], out_b[k] = i, j
+                        k += 1
+    return k
+
+
+@_jit
+def grid_pairs(x, y, order, sk, ny, lim):
+    """:func:`_grid_pairs` as two arrays."""
+    a = np.empty(8 * len(x), dtype=np.int64)
+    b = np.empty(8 * len(x), dtype=np.int64)
+    k = _grid_pairs(x, y, order, sk, ny, lim, a, b)
+    if k > len(a):
+        a = np.empty(k, dtype=np.int64)
+        b = np.empty(k, dtype=np.int64)
+        _grid_pairs(x, y, order, sk, ny, lim, a, b)
+    return a[:k], b[:k]

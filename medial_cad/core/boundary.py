@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
-from . import boundary_queries
+from . import boundary_queries, jit
 from .curve_table import CurveTable
 from .geometry import Curve, Line
 from .frame import Frame
@@ -366,6 +366,10 @@ class Boundary:
         curve = np.asarray(curve, dtype=np.int64)
         param = np.asarray(param, dtype=float)
         starts, ends = self._curve_end_corners
+        K = jit.kernels(curve.size)
+        if K is not None:
+            return K.corner_at(np.ascontiguousarray(curve.ravel()), np.ascontiguousarray(param.ravel()),
+                               self.curve_t0, self.curve_t1, starts, ends).reshape(curve.shape)
         t0, t1 = self.curve_t0[curve], self.curve_t1[curve]
         span = np.abs(t1 - t0)
         corner = np.where(np.abs(param - t0) <= 1e-9 * span, starts[curve], -1)

@@ -1,7 +1,7 @@
 """Optional compiled kernels for the per-point loops of stages 1 and 2.
 
-The kernels (:mod:`._kernels_curves`, :mod:`._kernels_medial`,
-:mod:`._kernels_sampling`) are numba functions that do in one pass over
+The kernels (:mod:`._kernels_build`, :mod:`._kernels_curves`,
+:mod:`._kernels_medial`, :mod:`._kernels_sampling`) are numba functions that do in one pass over
 the points what a few dozen numpy operations do in the modules that call
 them, with the same arithmetic in the same order: the numpy code stays
 the reference and the fallback, and the results agree with it to rounding
@@ -54,11 +54,11 @@ def _load():
     import types
 
     try:
-        from . import _kernels_curves, _kernels_medial, _kernels_sampling
+        from . import _kernels_build, _kernels_curves, _kernels_medial, _kernels_sampling
     except Exception:  # numba missing, or broken against this numpy
         return None
     ns = types.SimpleNamespace()
-    for mod in (_kernels_curves, _kernels_medial, _kernels_sampling):
+    for mod in (_kernels_build, _kernels_curves, _kernels_medial, _kernels_sampling):
         for name in mod.__all__:
             setattr(ns, name, getattr(mod, name))
     return ns

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from ..options import Options
+from . import jit
 from .boundary import Boundary
 from .graphs import components
 from .medial import Contacts
@@ -106,7 +107,8 @@ class Builder:
         m = len(T)
         x = np.ascontiguousarray(self.b.points[:, 0])
         y = np.ascontiguousarray(self.b.points[:, 1])
-        self.centre, self.R = circumcircles(x, y, T)
+        K = jit.kernels(m)
+        self.centre, self.R = (K.circumcircles if K is not None else circumcircles)(x, y, T)
         # a triangle of (nearly) collinear samples has no finite circle; it
         # can only be a sliver along a boundary that the jittered
         # triangulation kept: give it the circle of its longest edge
@@ -121,14 +123,22 @@ class Builder:
             self.R[flat] = 0.5 * lengths[np.arange(len(j)), j]
         self.cx = np.ascontiguousarray(self.centre[:, 0])
         self.cy = np.ascontiguousarray(self.centre[:, 1])
+        self.nb = tri.neighbours
+        self.diag = self.b.diagonal
+        if K is not None:
+            b = self.b
+            self.is_bnd, self.back, self.contact, self.gap = K.classify_edges(
+                np.ascontiguousarray(T), np.ascontiguousarray(self.nb), x, y, self.cx, self.cy, self.R,
+                b.next_sample, b.loop, b.arclength, b.loop_lengths, b.loop_offsets, b.corner_counts()[0],
+                1e-12 * b.diagonal, options.contact_tolerance)
+            return
         ea = T[:, [1, 2, 0]]  # edge j runs from vertex j+1 to j+2 (opposite j)
         eb = T[:, [2, 0, 1]]
         nxt = self.b.next_sample
         self.is_bnd = (nxt[ea] == eb) | (nxt[eb] == ea)
         inner = ~self.is_bnd
         # across edge j of triangle t into neighbour u: the edge's index in u
-        nb = tri.neighbours
-        self.nb = nb
+        nb = self.nb
         has = nb >= 0
         u = np.where(has, nb, 0)
         t = np.arange(m)[:, None]
@@ -144,11 +154,13 @@ class Builder:
         both = contact | (has & contact[u, self.back])
         self.contact = both & inner
         self.gap = inner & ~self.contact
-        self.diag = self.b.diagonal
 
     # -- clusters ------------------------------------------------------------
     def cluster(self):
         m = len(self.T)
+        K = jit.kernels(m)
+        if K is not None:
+            return self._cluster_kernels(K)
         nb, T, R = self.nb, self.T, self.R
         rows, cols = np.nonzero(nb > np.arange(m)[:, None])  # each inner edge once
         u = nb[rows, cols]
@@ -205,6 +217,23 @@ class Builder:
         ear_corner[lab] = ci[last]
         self.ear_corner = ear_corner
         self.corner_of_sample = corner_of_sample
+
+    def _cluster_kernels(self, K):
+        """:meth:`cluster` with the compiled kernels of :mod:`.jit`."""
+        b, T = self.b, np.ascontiguousarray(self.T)
+        (label, self.links, self.link_tris, self.link_cols, self.link_sides_x,
+         self.link_sides_y) = K.cluster_links(np.ascontiguousarray(self.nb), self.cx, self.cy, self.R,
+                                              self.contact, self.gap, self.back, T, self.diag)
+        self.label = label
+        self.n_clusters = n_clusters = int(label.max()) + 1 if len(label) else 0
+        self.cdeg = np.bincount(self.links.ravel(), minlength=n_clusters)
+        seg_mid, self.seg_len = segment_midpoints(b)
+        self.corner_of_sample = np.full(len(b.points), -1, dtype=np.int64)
+        self.corner_of_sample[b.corners.sample] = np.arange(len(b.corners))
+        self.extent, self.hug_tris, self.hug_segs, self.ear_corner = K.hug_and_ears(
+            T, self.is_bnd, b.next_sample, np.ascontiguousarray(seg_mid), self.seg_len, self.cx, self.cy,
+            self.R, label, n_clusters, 1e-3 * self.opt.contact_tolerance, self.diag, self.corner_of_sample,
+            np.ascontiguousarray(b.corners.convex, dtype=bool))
 
     # -- refinement ---------------------------------------------------------
     def project(self, points, samples):

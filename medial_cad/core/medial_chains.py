@@ -24,6 +24,8 @@ import dataclasses
 
 import numpy as np
 
+from . import jit
+
 __all__ = ["Chains", "walk_chains"]
 
 
@@ -118,7 +120,8 @@ def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
     key[cand] = tail[cand] * n_links + (cand >> 1)
     is_start = np.zeros(2 * n_links, dtype=bool)
     is_start[cand] = True
-    visit = _dfs(succ, cand)
+    K = jit.kernels(2 * n_links)
+    visit = K.follow(succ, cand) if K is not None else _dfs(succ, cand)
     a, z = _runs(visit, is_start)
     keep = np.nonzero(key[visit[a]] < key[visit[z] ^ 1])[0]
     keep = keep[np.argsort(key[visit[a[keep]]], kind="stable")]
@@ -129,10 +132,14 @@ def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
     seen[visit] = True
     rest = np.nonzero(~seen[0::2])[0]  # links on no open chain
     if len(rest):
-        lowest = _lowest_links(rest, succ)
+        if K is not None:
+            lowest = K.lowest_links(rest, succ, n_links)
+            loop_visit = K.follow(succ, 2 * lowest)
+        else:
+            lowest = _lowest_links(rest, succ)
+            loop_visit = _dfs(succ, 2 * lowest)
         is_start_loop = np.zeros(2 * n_links, dtype=bool)
         is_start_loop[2 * lowest] = True
-        loop_visit = _dfs(succ, 2 * lowest)
         a, z = _runs(loop_visit, is_start_loop)
         o = np.argsort(loop_visit[a], kind="stable")
         runs.append((a[o], z[o], loop_visit))

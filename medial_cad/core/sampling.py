@@ -104,26 +104,19 @@ def thickness_within(boundary, reach) -> np.ndarray:
     top = float(reach.max()) if n else 0.0
     if not top > 0:
         return thick
-    tree = cKDTree(points, balanced_tree=False, compact_nodes=False)
     band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
-    parts = []
-    for k in np.unique(band):
-        rows = np.nonzero(band == k)[0]
-        r = float(reach[rows].max())
-        if len(rows) == n:  # one band: every pair once
-            pairs = tree.query_pairs(r, output_type="ndarray").astype(np.int64, copy=False)
-            parts.append((pairs[:, 0], pairs[:, 1], True))
-        else:  # pairs from this band's samples to all
-            sub = cKDTree(points[rows], balanced_tree=False, compact_nodes=False)
-            m = sub.sparse_distance_matrix(tree, r, output_type="ndarray")
-            a, b = rows[m["i"]], m["j"].astype(np.int64)
-            keep = a != b
-            parts.append((a[keep], b[keep], False))
+    bands = np.unique(band)
+    K = jit.kernels(n)
+    x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+    if K is not None and len(bands) == 1 and np.ptp(points, axis=0).max() < 1e6 * top:
+        # one band: every pair within reach once, from a grid of cells
+        parts = [_grid_pairs(K, x, y, top) + (True,)]
+    else:
+        parts = _band_pairs(points, reach, band, bands)
     counts = boundary.corner_counts()
     K = jit.kernels(sum(len(p[0]) for p in parts))
     if K is not None:
         count = np.zeros(n, dtype=np.int64)
-        x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
         bd = boundary
         for a, b, both in parts:
             K.pair_thickness(np.ascontiguousarray(a), np.ascontiguousarray(b), both, x, y, reach, thick, count,
@@ -137,6 +130,44 @@ def thickness_within(boundary, reach) -> np.ndarray:
         near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
         thick[rows] = np.where(near < reach[rows], near, np.inf)
     return thick
+
+
+def _grid_pairs(K, x, y, r) -> tuple:
+    """Every pair of points closer than ``r`` (and a few a hair further),
+    each once, from a grid of cells of side ``r`` (what
+    ``cKDTree.query_pairs(r)`` finds, faster on boundary samples): the
+    kernel scans the cells, numpy sorts the points by cell (its stable sort
+    is fast on keys that come in runs, as samples along a loop do)."""
+    cell = r * (1 + 1e-9)
+    ix = np.floor((x - x.min()) / cell).astype(np.int64)
+    iy = np.floor((y - y.min()) / cell).astype(np.int64)
+    ny = int(iy.max()) + 3
+    key = ix * ny + iy + 1  # a cell's neighbours in its column are key ± 1
+    order = np.argsort(key, kind="stable")
+    return K.grid_pairs(x, y, order, key[order], ny, cell * cell)
+
+
+def _band_pairs(points, reach, band, bands) -> list:
+    """The pairs within reach, one KD-tree search per band of reaches:
+    [(a, b, found from both sides)]."""
+    from scipy.spatial import cKDTree
+
+    n = len(points)
+    tree = cKDTree(points, balanced_tree=False, compact_nodes=False)
+    parts = []
+    for k in bands:
+        rows = np.nonzero(band == k)[0]
+        r = float(reach[rows].max())
+        if len(rows) == n:  # one band: every pair once
+            pairs = tree.query_pairs(r, output_type="ndarray").astype(np.int64, copy=False)
+            parts.append((pairs[:, 0], pairs[:, 1], True))
+        else:  # pairs from this band's samples to all
+            sub = cKDTree(points[rows], balanced_tree=False, compact_nodes=False)
+            m = sub.sparse_distance_matrix(tree, r, output_type="ndarray")
+            a, b = rows[m["i"]], m["j"].astype(np.int64)
+            keep = a != b
+            parts.append((a[keep], b[keep], False))
+    return parts
 
 
 def _pairs_numpy(boundary, parts, reach, thick, counts) -> np.ndarray:
