@@ -2,8 +2,8 @@
 (see :mod:`.jit`). Imported only through :func:`.jit.kernels`.
 
 The curves come as :attr:`.curve_table.CurveTable.packed`: ``kind`` (E,)
-and ``G`` (E, 10) with columns ax, ay, bx, by, dd, start, sweep, radius,
-full, scale, as in :class:`~.curve_table.CurveTable`. Every function mirrors a
+and ``G`` (E, 12) with columns ax, ay, bx, by, dd, start, sweep, radius,
+full, scale, cos(start), sin(start), as in :class:`~.curve_table.CurveTable`. Every function mirrors a
 numpy one named in its docstring, operation for operation; where that one
 takes a path these do not (a curve end, a kinked join, a curve that is
 neither line nor arc), they report the query as *slow* and the caller
@@ -18,7 +18,7 @@ import numba
 import numpy as np
 
 __all__ = ["signed_distances", "project_hints", "nearer_across_convex", "newton_pass", "newton_apply",
-           "project_pick", "locate"]
+           "project_pick", "locate", "project_points"]
 
 LINE, ARC = 0, 1
 TWO_PI = 2 * math.pi
@@ -27,10 +27,19 @@ _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always
 
 
 @_inline
-def _signed_one(x, y, k, ax, ay, bx, by, dd, st, sw, rad):
+def _signed_one(x, y, k, ax, ay, bx, by, dd, st, sw, rad, full, c0, s0):
     """medial_refine.distances(signed=True) inside a line or an arc (not
     at a kinked join): (fast, vx, vy, side). Curves come as scalars (the
     columns of G): array arguments cost reference counting on every call."""
+    if k == ARC and full != 0.0:
+        # a full circle: the point is inside unless on its centre or on the
+        # start ray, where its angle must be compared exactly (atan2)
+        rx, ry = x - ax, y - ay
+        norm = math.sqrt(rx * rx + ry * ry)
+        if norm > 0.0 and (c0 * rx + s0 * ry <= 0.0 or abs(c0 * ry - s0 * rx) > 1e-6 * norm):
+            scale = rad / norm - 1.0
+            side = -1.0 if scale * sw < 0.0 else 1.0
+            return True, scale * rx, scale * ry, side
     if k == LINE:
         t = ((x - ax) * bx + (y - ay) * by) / dd
         if not (t > 0.0 and t < 1.0):
@@ -102,7 +111,7 @@ def signed_distances(cx, cy, rows, H, sample_curve, kind, G, kink):
                 continue
             cv = sample_curve[s]
             fast, vx, vy, side = _signed_one(x, y, kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3], G[cv, 4],
-                                             G[cv, 5], G[cv, 6], G[cv, 7])
+                                             G[cv, 5], G[cv, 6], G[cv, 7], G[cv, 8], G[cv, 10], G[cv, 11])
             if kink[cv] or not fast:
                 slow[i, j] = True
                 continue
@@ -223,8 +232,11 @@ def newton_pass(cx, cy, rows, H, sample_curve, kind, G, kink, tol):
             if s < 0:
                 continue
             cv = sample_curve[s]
+            if j >= 2 and sample_curve[H[r, j - 2]] == cv:  # the distance does not depend on the hint
+                D[j], UX[j], UY[j], S[j] = D[j - 2], UX[j - 2], UY[j - 2], S[j - 2]
+                continue
             fast, vx, vy, side = _signed_one(x, y, kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3], G[cv, 4],
-                                             G[cv, 5], G[cv, 6], G[cv, 7])
+                                             G[cv, 5], G[cv, 6], G[cv, 7], G[cv, 8], G[cv, 10], G[cv, 11])
             if kink[cv] or not fast:
                 ok = False
                 break
@@ -256,15 +268,15 @@ def newton_apply(cx, cy, rows, D, UX, UY, S, H, tol):
 @_jit
 def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
     """refine_edges' last projection where every hint answers fast: for
-    each side (0 left, 1 right) the foot (k, 2, 2), curve, param, distance
-    (k, 2) and unit direction (k, 2, 2) from the nearer of its two hints,
+    each side (0 left, 1 right) the foot (2, k, 2), curve, param, distance
+    (2, k) and unit direction (2, k, 2) from the nearer of its two hints,
     and slow (k,) where the numpy project must answer instead."""
     m = H.shape[0]
-    F = np.zeros((m, 2, 2))
-    C = np.zeros((m, 2), dtype=np.int64)
-    P = np.zeros((m, 2))
-    DD = np.zeros((m, 2))
-    U = np.zeros((m, 2, 2))
+    F = np.zeros((2, m, 2))
+    C = np.zeros((2, m), dtype=np.int64)
+    P = np.zeros((2, m))
+    DD = np.zeros((2, m))
+    U = np.zeros((2, m, 2))
     slow = np.zeros(m, dtype=np.bool_)
     FX, FY, T, D, UX, UY = np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4), np.zeros(4)
     for i in range(m):
@@ -274,6 +286,19 @@ def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
             if s < 0:
                 continue
             cv = sample_curve[s]
+            if j >= 2 and sample_curve[H[i, j - 2]] == cv:
+                # the same curve as the first hint: the same closest point,
+                # but on a full circle the hint picks t = 0 or 1 (an end)
+                t = T[j - 2]
+                if kind[cv] == ARC and G[cv, 8] != 0.0:
+                    h = sample_param[s]
+                    tf = t + 1.0 if (abs(t - h) > 0.5 and t < 0.5) else t
+                    tf = tf - 1.0 if (abs(tf - h) > 0.5 and tf > 0.5) else tf
+                    if tf != t:
+                        slow[i] = True
+                        break
+                FX[j], FY[j], T[j], D[j], UX[j], UY[j] = FX[j - 2], FY[j - 2], t, D[j - 2], UX[j - 2], UY[j - 2]
+                continue
             k, ax, ay, bx, by = kind[cv], G[cv, 0], G[cv, 1], G[cv, 2], G[cv, 3]
             st, sw, rad = G[cv, 5], G[cv, 6], G[cv, 7]
             t, ok = _closest_t(x, y, k, ax, ay, bx, by, G[cv, 4], st, sw, G[cv, 8], sample_param[s])
@@ -289,9 +314,9 @@ def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
             continue
         for side in range(2):
             j = side + 2 if (H[i, side + 2] >= 0 and D[side + 2] < D[side]) else side
-            F[i, side, 0], F[i, side, 1] = FX[j], FY[j]
-            C[i, side], P[i, side], DD[i, side] = sample_curve[H[i, j]], T[j], D[j]
-            U[i, side, 0], U[i, side, 1] = UX[j], UY[j]
+            F[side, i, 0], F[side, i, 1] = FX[j], FY[j]
+            C[side, i], P[side, i], DD[side, i] = sample_curve[H[i, j]], T[j], D[j]
+            U[side, i, 0], U[side, i, 1] = UX[j], UY[j]
     return F, C, P, DD, U, slow
 
 
@@ -346,3 +371,61 @@ def locate(curve, param, keys, first, last, inv_span, t0, sample_param, arclengt
         else:
             s[q] = arclength[i] + (t - sample_param[i]) * G[c, 7] * abs(G[c, 6])
     return idx, s
+
+
+@_jit
+def _dist_to(x, y, c, t, kind, G):
+    k, ax, ay, bx, by = kind[c], G[c, 0], G[c, 1], G[c, 2], G[c, 3]
+    fx, fy = _evaluate(k, t, ax, ay, bx, by, G[c, 5], G[c, 6], G[c, 7])
+    return math.sqrt((fx - x) * (fx - x) + (fy - y) * (fy - y))
+
+
+@_jit
+def _closest_on(x, y, c, hint, kind, G):
+    t, _ = _closest_t(x, y, kind[c], G[c, 0], G[c, 1], G[c, 2], G[c, 3], G[c, 4], G[c, 5], G[c, 6], G[c, 8], hint)
+    return t
+
+
+@_jit
+def project_points(px, py, curve0, param0, diag, kind, G, prev_c, next_c, smooth, kinked):
+    """medial_refine.project (Boundary.closest_near with across_concave) on
+    faces of lines and arcs only: foot (k, 2), curve, param, distance (k,)
+    and unit direction (k, 2). ``smooth``: curve starts that are smooth or
+    concave; ``kinked``: kinked smooth starts (see boundary_queries)."""
+    n = len(px)
+    F = np.empty((n, 2))
+    C = np.empty(n, dtype=np.int64)
+    P = np.empty(n)
+    D = np.empty(n)
+    U = np.empty((n, 2))
+    tol = 1e-15 * diag
+    for i in range(n):
+        x, y = px[i], py[i]
+        c = curve0[i]
+        t = _closest_on(x, y, c, param0[i], kind, G)
+        # the curve across a kinked join at either end, where nearer
+        for side in range(2):
+            if not (kinked[c] if side == 0 else kinked[next_c[c]]):
+                continue
+            cand = prev_c[c] if side == 0 else next_c[c]
+            tn = _closest_on(x, y, cand, 1.0 if side == 0 else 0.0, kind, G)
+            if _dist_to(x, y, cand, tn, kind, G) < _dist_to(x, y, c, t, kind, G) - tol:
+                c, t = cand, tn
+        # slide on across smooth (and concave) joins, up to three curves on
+        for _ in range(3):
+            at_end = t >= 1.0 and smooth[next_c[c]]
+            if not (at_end or (t <= 0.0 and smooth[c])):
+                break
+            cand = next_c[c] if at_end else prev_c[c]
+            tn = _closest_on(x, y, cand, 0.0 if at_end else 1.0, kind, G)
+            if not _dist_to(x, y, cand, tn, kind, G) < _dist_to(x, y, c, t, kind, G) - tol:
+                break
+            c, t = cand, tn
+        k, ax, ay, bx, by = kind[c], G[c, 0], G[c, 1], G[c, 2], G[c, 3]
+        fx, fy = _evaluate(k, t, ax, ay, bx, by, G[c, 5], G[c, 6], G[c, 7])
+        vx, vy = fx - x, fy - y
+        dist = math.sqrt(vx * vx + vy * vy)
+        d = max(dist, 1e-300)
+        F[i, 0], F[i, 1], C[i], P[i], D[i] = fx, fy, c, t, dist
+        U[i, 0], U[i, 1] = vx / d, vy / d
+    return F, C, P, D, U

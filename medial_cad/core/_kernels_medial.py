@@ -7,7 +7,7 @@ import numba
 import numpy as np
 
 __all__ = ["next_rows", "monotone_bad", "orient_segments", "inside_triangles", "follow", "lowest_links",
-           "corner_at"]
+           "corner_at", "keep_inside", "plain_ends", "scatter_points"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -159,3 +159,52 @@ def corner_at(curve, param, t0, t1, starts, ends):
         if abs(t - t1[c]) <= 1e-9 * span:
             out[i] = ends[c]
     return out
+
+
+@_jit
+def keep_inside(tris, nbrs, inside):
+    """triangulate._keep: the triangles ``inside`` and their neighbours
+    renumbered (-1 outside)."""
+    m = len(inside)
+    new_index = np.full(m, -1, dtype=np.int64)
+    k = 0
+    for t in range(m):
+        if inside[t]:
+            new_index[t] = k
+            k += 1
+    T = np.empty((k, 3), dtype=np.int64)
+    N = np.empty((k, 3), dtype=np.int64)
+    for t in range(m):
+        i = new_index[t]
+        if i < 0:
+            continue
+        for j in range(3):
+            T[i, j] = tris[t, j]
+            u = nbrs[t, j]
+            N[i, j] = new_index[u] if u >= 0 else -1
+    return T, N
+
+
+@_jit
+def plain_ends(ends, is_vertex, n_ends):
+    """medial_chains.walk_chains' first and last end (2k + j) at every
+    cluster that is not a vertex (n_ends and -1 where none)."""
+    lo = np.full(len(is_vertex), n_ends, dtype=np.int64)
+    hi = np.full(len(is_vertex), -1, dtype=np.int64)
+    for e in range(len(ends)):
+        c = ends[e]
+        if not is_vertex[c]:
+            lo[c] = min(lo[c], e)
+            hi[c] = max(hi[c], e)
+    return lo, hi
+
+
+@_jit
+def scatter_points(at, c, radius, angle, lf, lc, lp, rf, rc, rp, P, RAD, ANG, LF, LC, LP, RF, RC, RP):
+    """medial_graph._make_edges' put of the inner points: row i of the
+    first ten arrays goes to row at[i] of the last nine."""
+    for i in range(len(at)):
+        a = at[i]
+        P[a, 0], P[a, 1], RAD[a], ANG[a] = c[i, 0], c[i, 1], radius[i], angle[i]
+        LF[a, 0], LF[a, 1], LC[a], LP[a] = lf[i, 0], lf[i, 1], lc[i], lp[i]
+        RF[a, 0], RF[a, 1], RC[a], RP[a] = rf[i, 0], rf[i, 1], rc[i], rp[i]

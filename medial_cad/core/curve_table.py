@@ -66,10 +66,10 @@ class CurveTable:
     @functools.cached_property
     def packed(self) -> tuple[np.ndarray, np.ndarray]:
         """The lines' and arcs' numbers for the compiled kernels (:mod:`.jit`):
-        kind (E,) int64 and (E, 10) columns ax, ay, bx, by, dd, start, sweep,
-        radius, full, scale."""
+        kind (E,) int64 and (E, 12) columns ax, ay, bx, by, dd, start, sweep,
+        radius, full, scale, cos(start), sin(start)."""
         cols = (self.ax, self.ay, self.bx, self.by, self.dd, self.start, self.sweep, self.radius, self.full,
-                self.scale)
+                self.scale, np.cos(self.start), np.sin(self.start))
         return self.kind.astype(np.int64), np.column_stack(cols).astype(float)
 
     # -- helpers ---------------------------------------------------------

@@ -10,9 +10,9 @@ the reference and the fallback, and the results agree with it to rounding
 They are used when numba imports (the optional extra ``fast``) and the
 environment variable ``MEDIAL_CAD_NUMBA`` is not ``0``, for calls on at
 least :data:`MIN_SIZE` points (below that numpy's fixed costs are small and
-importing numba, about half a second a process with the compiled code cached,
-is not worth it): numba is imported on the first such call, not with the
-package. Compiled code is cached on disk (``cache=True``), so only the first
+importing numba, about a third of a second a process with the compiled code
+cached, is not worth it), and for every call once one has: numba is
+imported on the first such call, not with the package. Compiled code is cached on disk (``cache=True``), so only the first
 run on a machine pays for compiling (seconds).
 """
 
@@ -30,10 +30,10 @@ _STATE: dict = {"min": MIN_SIZE}
 
 def kernels(size: int | None = None):
     """The kernels as a namespace (attributes are the numba functions), or
-    None when numba is missing or disabled, or ``size`` is below the
-    smallest worth it."""
-    if size is not None and size < _STATE["min"]:
-        return None
+    None when numba is missing or disabled, or when ``size`` is below the
+    smallest worth importing numba for and it is not imported yet."""
+    if size is not None and size < _STATE["min"] and _STATE.get("k") is None:
+        return None  # (once numba is in, every call uses it)
     if "k" not in _STATE:
         _STATE["k"] = _load() if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0" else None
     return _STATE["k"]

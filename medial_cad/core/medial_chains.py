@@ -100,11 +100,15 @@ def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
     tail, head = half_link_ends(links)
     # end e = 2k + j is cluster links[k, j]; a plain cluster has two ends
     ends = links.ravel()
-    pe = np.nonzero(~is_vertex[ends])[0]
-    lo = np.full(is_vertex.size, 2 * n_links, dtype=np.int64)
-    hi = np.full(is_vertex.size, -1, dtype=np.int64)
-    np.minimum.at(lo, ends[pe], pe)
-    np.maximum.at(hi, ends[pe], pe)
+    K = jit.kernels(2 * n_links)
+    if K is not None:
+        lo, hi = K.plain_ends(ends, np.ascontiguousarray(is_vertex, dtype=bool), 2 * n_links)
+    else:
+        pe = np.nonzero(~is_vertex[ends])[0]
+        lo = np.full(is_vertex.size, 2 * n_links, dtype=np.int64)
+        hi = np.full(is_vertex.size, -1, dtype=np.int64)
+        np.minimum.at(lo, ends[pe], pe)
+        np.maximum.at(hi, ends[pe], pe)
     plain = np.nonzero(hi >= 0)[0]
     ea, eb = lo[plain], hi[plain]
     # successor of a half-link arriving at a plain cluster: the other link
@@ -120,7 +124,6 @@ def walk_chains(links: np.ndarray, is_vertex: np.ndarray) -> Chains:
     key[cand] = tail[cand] * n_links + (cand >> 1)
     is_start = np.zeros(2 * n_links, dtype=bool)
     is_start[cand] = True
-    K = jit.kernels(2 * n_links)
     visit = K.follow(succ, cand) if K is not None else _dfs(succ, cand)
     a, z = _runs(visit, is_start)
     keep = np.nonzero(key[visit[a]] < key[visit[z] ^ 1])[0]

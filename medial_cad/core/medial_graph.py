@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import jit
 from .graphs import components
 from .medial import Contacts, MedialEdge, MedialVertex, VertexKind
 from .medial_chains import walk_chains
@@ -99,7 +100,12 @@ def _make_edges(bd, ch, mean_c, vid, vertices, sides) -> list:
 
     lead = np.where(closed, 0, 1)
     at = off[group] + lead[group] + (np.arange(len(group)) - inner_off[group])
-    put(at, (c, radius, angle) + fl + fr)
+    K = jit.kernels(len(at))
+    if K is not None:
+        c_ = np.ascontiguousarray
+        K.scatter_points(at, c_(c), c_(radius), c_(angle), *(c_(x) for x in fl + fr), *cols)
+    else:
+        put(at, (c, radius, angle) + fl + fr)
     loops = np.nonzero(closed & (inner > 0))[0]
     put(off[loops] + inner[loops], tuple(x[inner_off[loops]] for x in (c, radius, angle) + fl + fr))
     _put_ends(bd, ch, vid, vertices, sides, put, off, inner, inner_off, c, fl, fr)

@@ -28,6 +28,15 @@ def project(b, points, samples):
     never rounds a convex corner but does cross a concave one when the
     curve across it is nearer (clamped onto the corner, the circle would
     hold the other curve)."""
+    K = jit.kernels(len(points))
+    if K is not None and len(b.curve_table.others) == 0:
+        samples = np.asarray(samples, dtype=np.int64).reshape(-1)
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        kind, G = b.curve_table.packed
+        prev_c, next_c = b._curve_neighbours
+        return K.project_points(np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]),
+                                b.curve[samples], b.param[samples], b.diagonal, kind, G, prev_c, next_c,
+                                b._smooth_start | b._concave_start, b._kinked_start)
     foot, curve, param = b.closest(points, samples, across_concave=True)
     vec = foot - points
     dist = np.sqrt(vec[:, 0] * vec[:, 0] + vec[:, 1] * vec[:, 1])

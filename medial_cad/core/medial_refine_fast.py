@@ -39,10 +39,10 @@ def refine_edges(K, b, c, left, right, group, n_groups):
     slow = np.nonzero(slow)[0]
     if len(slow):
         for x, y in zip((F, C, P, D, U), _slow_project(K, b, cx[slow], cy[slow], H[slow])):
-            x[slow] = y
-    angle = np.arccos(np.clip(U[:, 0, 0] * U[:, 1, 0] + U[:, 0, 1] * U[:, 1, 1], -1.0, 1.0))
-    left, right = ((F[:, s], C[:, s], P[:, s]) for s in (0, 1))
-    return np.column_stack([cx, cy]), 0.5 * (D[:, 0] + D[:, 1]), angle, left, right
+            x[:, slow] = y
+    angle = np.arccos(np.clip(U[0, :, 0] * U[1, :, 0] + U[0, :, 1] * U[1, :, 1], -1.0, 1.0))
+    left, right = ((F[s], C[s], P[s]) for s in (0, 1))
+    return np.column_stack([cx, cy]), 0.5 * (D[0] + D[1]), angle, left, right
 
 
 def _slow_steps(K, b, cx, cy, rows, H, tol):
@@ -70,12 +70,12 @@ def _slow_project(K, b, cx, cy, H):
     FX[i, j], FY[i, j], C[i, j], T[i, j], D[i, j] = foot[:, 0], foot[:, 1], crv, par, d
     UX[i, j], UY[i, j] = u[:, 0], u[:, 1]
     k = np.arange(len(H))
-    out = [np.empty((len(H), 2, 2)), np.empty((len(H), 2), np.int64), np.empty((len(H), 2)),
-           np.empty((len(H), 2)), np.empty((len(H), 2, 2))]
+    out = [np.empty((2, len(H), 2)), np.empty((2, len(H)), np.int64), np.empty((2, len(H))),
+           np.empty((2, len(H))), np.empty((2, len(H), 2))]
     for side in (0, 1):
         second = (H[:, side + 2] >= 0) & (D[k, side + 2] < D[k, side])
         jj = np.where(second, side + 2, side)
-        out[0][:, side] = np.column_stack([FX[k, jj], FY[k, jj]])
-        out[1][:, side], out[2][:, side], out[3][:, side] = C[k, jj], T[k, jj], D[k, jj]
-        out[4][:, side] = np.column_stack([UX[k, jj], UY[k, jj]])
+        out[0][side] = np.column_stack([FX[k, jj], FY[k, jj]])
+        out[1][side], out[2][side], out[3][side] = C[k, jj], T[k, jj], D[k, jj]
+        out[4][side] = np.column_stack([UX[k, jj], UY[k, jj]])
     return out

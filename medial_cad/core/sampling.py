@@ -108,7 +108,7 @@ def thickness_within(boundary, reach) -> np.ndarray:
     bands = np.unique(band)
     K = jit.kernels(n)
     x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
-    if K is not None and len(bands) == 1 and np.ptp(points, axis=0).max() < 1e6 * top:
+    if K is not None and len(bands) == 1 and max(np.ptp(x), np.ptp(y)) < 1e6 * top:
         # one band: every pair within reach once, from a grid of cells
         parts = [_grid_pairs(K, x, y, top) + (True,)]
     else:

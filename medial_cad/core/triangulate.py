@@ -190,6 +190,11 @@ def _check_growth(boundary: Boundary, first: int) -> None:
 
 def _keep(boundary: Boundary, tris: np.ndarray, nbrs: np.ndarray, inside: np.ndarray) -> Triangulation:
     """The triangles ``inside`` (m,) with their neighbours renumbered."""
+    from . import jit
+
+    K = jit.kernels(len(tris))
+    if K is not None:
+        return Triangulation(boundary, *K.keep_inside(tris, nbrs, inside))
     m = len(tris)
     new_index = np.full(m + 1, -1, dtype=np.int64)
     new_index[:-1][inside] = np.arange(int(inside.sum()))
