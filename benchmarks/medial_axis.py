@@ -12,7 +12,10 @@ spacing that gives that many samples, then timed (best of a few runs):
   (Qhull, as the default backend calls it: jittered, with far points),
   shapely's constrained_delaunay_triangles
 
-Each size runs in a fresh process so its peak memory (ru_maxrss) is its own.
+Each size runs in a fresh process so its peak memory (ru_maxrss) is its own;
+the compiled kernels (numba, optional) are loaded before timing. ``--first-call``
+times a fresh process's first face instead (numba's import and, on a new
+installation, its compiling).
 """
 
 from __future__ import annotations
@@ -34,6 +37,34 @@ def _best(fn, repeat):
     return best, out
 
 
+def _has_triangle() -> bool:
+    try:
+        import triangle  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def first_call() -> dict:
+    """Seconds of a fresh process's first boundary + medial axis at 1e4
+    samples (Triangle backend where there), and of the second."""
+    t0 = time.perf_counter()
+    import numpy as np
+
+    from medial_cad import Options, medial_axis
+    from medial_cad.core import jit, shapes
+
+    opt = Options(backend="triangle") if _has_triangle() else Options()
+    shape = shapes.plate_with_holes()
+    spacing = (2 * (200 + 100) + 2 * 2 * np.pi * 20) / 10_000
+    t1 = time.perf_counter()
+    medial_axis(shape.boundary(spacing=spacing, options=opt), opt)
+    t2 = time.perf_counter()
+    medial_axis(shape.boundary(spacing=spacing, options=opt), opt)
+    t3 = time.perf_counter()
+    return {"import_s": t1 - t0, "first_s": t2 - t1, "second_s": t3 - t2, "kernels": jit.enabled()}
+
+
 def run_one(n: int) -> dict:
     import resource
 
@@ -44,8 +75,13 @@ def run_one(n: int) -> dict:
 
     shape = shapes.plate_with_holes()
     perimeter = 2 * (200 + 100) + 2 * 2 * np.pi * 20
+    # warm up: import numba and load the compiled kernels (medial_cad.core.jit)
+    # before timing, as a long-running process would have them; their one-off
+    # cost is reported by --first-call
+    warm = Options(backend="triangle") if _has_triangle() else Options()
+    medial_axis(shape.boundary(spacing=perimeter / 10_000, options=warm), warm)
     # best of several: this machine is shared, single runs are noisy
-    repeat = 9 if n <= 10_000 else (3 if n <= 100_000 else 1)
+    repeat = 9 if n <= 10_000 else (5 if n <= 100_000 else 1)
     t_b, b = _best(lambda: shape.boundary(spacing=perimeter / n), repeat)
     row = {"target": n, "samples": len(b), "boundary_s": t_b}
     t, axis = _best(lambda: medial_axis(b), repeat)
@@ -78,9 +114,14 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", nargs="+", type=float, default=[1e3, 1e4, 1e5, 1e6])
     ap.add_argument("--one", type=float, help=argparse.SUPPRESS)
+    ap.add_argument("--first-call", action="store_true",
+                    help="time a fresh process's first and second face at 1e4 samples instead")
     args = ap.parse_args(argv)
     if args.one:
         print(json.dumps(run_one(int(args.one))))
+        return 0
+    if args.first_call:
+        print(json.dumps(first_call()))
         return 0
     cols = ["samples", "boundary_s", "medial_scipy_s", "medial_triangle_s", "bare_triangle_s",
             "bare_scipy_s", "bare_shapely_s", "peak_rss_mb"]
