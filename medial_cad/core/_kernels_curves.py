@@ -18,7 +18,7 @@ import numba
 import numpy as np
 
 __all__ = ["signed_distances", "project_hints", "nearer_across_convex", "newton_pass", "newton_apply",
-           "project_pick", "locate", "project_points"]
+           "project_pick", "project_points"]
 
 LINE, ARC = 0, 1
 TWO_PI = 2 * math.pi
@@ -318,59 +318,6 @@ def project_pick(cx, cy, H, sample_curve, sample_param, kind, G, kink):
             C[side, i], P[side, i], DD[side, i] = sample_curve[H[i, j]], T[j], D[j]
             U[side, i, 0], U[side, i, 1] = UX[j], UY[j]
     return F, C, P, DD, U, slow
-
-
-@_jit
-def _search_right(keys, key, start):
-    """np.searchsorted(keys, key, side="right"), galloping from ``start``
-    (queries along an edge are near each other)."""
-    n = len(keys)
-    lo, hi, step = start, start, 1
-    if start < n and keys[start] <= key:  # answer above start
-        while hi < n and keys[hi] <= key:
-            lo, hi, step = hi + 1, hi + step, 2 * step
-        hi = min(hi, n)
-    else:  # answer at or below start
-        lo = start
-        while lo > 0 and keys[lo - 1] > key:
-            hi, lo, step = lo - 1, max(lo - step, 0), 2 * step
-        hi = min(hi, n)
-    while lo < hi:  # the first index in [lo, hi) with keys[index] > key
-        mid = (lo + hi) // 2
-        if keys[mid] <= key:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
-@_jit
-def locate(curve, param, keys, first, last, inv_span, t0, sample_param, arclength, kind, G):
-    """boundary_queries.locate on lines and arcs: the sample at or before
-    each point on its curve, and its arclength, (k,) each."""
-    k = len(curve)
-    idx = np.empty(k, dtype=np.int64)
-    s = np.empty(k)
-    prev = 0
-    for q in range(k):
-        c, t = curve[q], param[q]
-        lo, hi = first[c], last[c]
-        i = _search_right(keys, (t - t0[c]) * inv_span[c] + 2.0 * c, prev) - 1
-        prev = max(i, 0)
-        i = min(max(i, lo), hi)
-        for _ in range(64):
-            if i < hi and sample_param[i + 1] <= t:
-                i += 1
-            elif i > lo and sample_param[i] > t:
-                i -= 1
-            else:
-                break
-        idx[q] = i
-        if kind[c] == LINE:
-            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 9]
-        else:
-            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 7] * abs(G[c, 6])
-    return idx, s
 
 
 @_jit

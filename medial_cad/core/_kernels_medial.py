@@ -1,5 +1,7 @@
-"""Numba kernels of stage 2's graph steps (see :mod:`.jit`). Imported only
-through :func:`.jit.kernels`."""
+"""Numba kernels of stage 2's bookkeeping (see :mod:`.jit`): the
+triangulation's orientation and inside test, the refinement's row
+selection, chains, the edge layout, corner lookups and locating boundary
+points along their loop. Imported only through :func:`.jit.kernels`."""
 
 from __future__ import annotations
 
@@ -7,8 +9,9 @@ import numba
 import numpy as np
 
 __all__ = ["next_rows", "monotone_bad", "orient_segments", "inside_triangles", "follow", "lowest_links",
-           "corner_at", "keep_inside", "plain_ends", "scatter_points"]
+           "corner_at", "keep_inside", "plain_ends", "scatter_points", "locate"]
 
+LINE = 0  # curve_table.LINE
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
@@ -208,3 +211,56 @@ def scatter_points(at, c, radius, angle, lf, lc, lp, rf, rc, rp, P, RAD, ANG, LF
         P[a, 0], P[a, 1], RAD[a], ANG[a] = c[i, 0], c[i, 1], radius[i], angle[i]
         LF[a, 0], LF[a, 1], LC[a], LP[a] = lf[i, 0], lf[i, 1], lc[i], lp[i]
         RF[a, 0], RF[a, 1], RC[a], RP[a] = rf[i, 0], rf[i, 1], rc[i], rp[i]
+
+
+@_jit
+def _search_right(keys, key, start):
+    """np.searchsorted(keys, key, side="right"), galloping from ``start``
+    (queries along an edge are near each other)."""
+    n = len(keys)
+    lo, hi, step = start, start, 1
+    if start < n and keys[start] <= key:  # answer above start
+        while hi < n and keys[hi] <= key:
+            lo, hi, step = hi + 1, hi + step, 2 * step
+        hi = min(hi, n)
+    else:  # answer at or below start
+        lo = start
+        while lo > 0 and keys[lo - 1] > key:
+            hi, lo, step = lo - 1, max(lo - step, 0), 2 * step
+        hi = min(hi, n)
+    while lo < hi:  # the first index in [lo, hi) with keys[index] > key
+        mid = (lo + hi) // 2
+        if keys[mid] <= key:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@_jit
+def locate(curve, param, keys, first, last, inv_span, t0, sample_param, arclength, kind, G):
+    """boundary_queries.locate on lines and arcs: the sample at or before
+    each point on its curve, and its arclength, (k,) each."""
+    k = len(curve)
+    idx = np.empty(k, dtype=np.int64)
+    s = np.empty(k)
+    prev = 0
+    for q in range(k):
+        c, t = curve[q], param[q]
+        lo, hi = first[c], last[c]
+        i = _search_right(keys, (t - t0[c]) * inv_span[c] + 2.0 * c, prev) - 1
+        prev = max(i, 0)
+        i = min(max(i, lo), hi)
+        for _ in range(64):
+            if i < hi and sample_param[i + 1] <= t:
+                i += 1
+            elif i > lo and sample_param[i] > t:
+                i -= 1
+            else:
+                break
+        idx[q] = i
+        if kind[c] == LINE:
+            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 9]
+        else:
+            s[q] = arclength[i] + (t - sample_param[i]) * G[c, 7] * abs(G[c, 6])
+    return idx, s
