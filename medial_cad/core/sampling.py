@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 
+from . import jit
 from .geometry import Curve
 
 __all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
@@ -103,10 +104,58 @@ def thickness_within(boundary, reach) -> np.ndarray:
     top = float(reach.max()) if n else 0.0
     if not top > 0:
         return thick
-    tree = cKDTree(points, balanced_tree=False, compact_nodes=False)
     band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
+    bands = np.unique(band)
+    K = jit.kernels(n)
+    x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+    if K is not None and len(bands) == 1 and max(np.ptp(x), np.ptp(y)) < 1e6 * top:
+        # one band: every pair within reach once, from a grid of cells
+        parts = [_grid_pairs(K, x, y, top) + (True,)]
+    else:
+        parts = _band_pairs(points, reach, band, bands)
+    counts = boundary.corner_counts()
+    K = jit.kernels(sum(len(p[0]) for p in parts))
+    if K is not None:
+        count = np.zeros(n, dtype=np.int64)
+        bd = boundary
+        for a, b, both in parts:
+            K.pair_thickness(np.ascontiguousarray(a), np.ascontiguousarray(b), both, x, y, reach, thick, count,
+                             bd.loop, bd.arclength, bd.loop_lengths, bd.loop_offsets, counts[0], counts[1],
+                             bd.is_corner, bd.convex_mask)
+        crowded = count >= NEIGHBOURS
+    else:
+        crowded = _pairs_numpy(boundary, parts, reach, thick, counts)
+    rows = np.nonzero(crowded)[0]
+    if len(rows):
+        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
+        thick[rows] = np.where(near < reach[rows], near, np.inf)
+    return thick
+
+
+def _grid_pairs(K, x, y, r) -> tuple:
+    """Every pair of points closer than ``r`` (and a few a hair further),
+    each once, from a grid of cells of side ``r`` (what
+    ``cKDTree.query_pairs(r)`` finds, faster on boundary samples): the
+    kernel scans the cells, numpy sorts the points by cell (its stable sort
+    is fast on keys that come in runs, as samples along a loop do)."""
+    cell = r * (1 + 1e-9)
+    ix = np.floor((x - x.min()) / cell).astype(np.int64)
+    iy = np.floor((y - y.min()) / cell).astype(np.int64)
+    ny = int(iy.max()) + 3
+    key = ix * ny + iy + 1  # a cell's neighbours in its column are key ± 1
+    order = np.argsort(key, kind="stable")
+    return K.grid_pairs(x, y, order, key[order], ny, cell * cell)
+
+
+def _band_pairs(points, reach, band, bands) -> list:
+    """The pairs within reach, one KD-tree search per band of reaches:
+    [(a, b, found from both sides)]."""
+    from scipy.spatial import cKDTree
+
+    n = len(points)
+    tree = cKDTree(points, balanced_tree=False, compact_nodes=False)
     parts = []
-    for k in np.unique(band):
+    for k in bands:
         rows = np.nonzero(band == k)[0]
         r = float(reach[rows].max())
         if len(rows) == n:  # one band: every pair once
@@ -118,6 +167,14 @@ def thickness_within(boundary, reach) -> np.ndarray:
             a, b = rows[m["i"]], m["j"].astype(np.int64)
             keep = a != b
             parts.append((a[keep], b[keep], False))
+    return parts
+
+
+def _pairs_numpy(boundary, parts, reach, thick, counts) -> np.ndarray:
+    """:func:`thickness_within`'s pass over the pairs within reach: lowers
+    ``thick`` in place; returns the samples with NEIGHBOURS or more."""
+    points = boundary.points
+    n = len(points)
     a = np.concatenate([p[0] for p in parts])
     b = np.concatenate([p[1] for p in parts])
     both = np.concatenate([np.full(len(p[0]), p[2]) for p in parts])
@@ -130,16 +187,11 @@ def thickness_within(boundary, reach) -> np.ndarray:
     sel = np.nonzero(for_a | for_b)[0]
     a, b, dist, for_a, for_b = a[sel], b[sel], dist[sel], for_a[sel], for_b[sel]
     crowded = (np.bincount(a[for_a], minlength=n) + np.bincount(b[for_b], minlength=n)) >= NEIGHBOURS
-    counts = boundary.corner_counts()
     far = _far(boundary, a, b, dist, counts)  # symmetric in a and b
     use_a = far & for_a
     use_b = far & for_b
     np.minimum.at(thick, np.concatenate([a[use_a], b[use_b]]), np.concatenate([dist[use_a], dist[use_b]]))
-    rows = np.nonzero(crowded)[0]
-    if len(rows):
-        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
-        thick[rows] = np.where(near < reach[rows], near, np.inf)
-    return thick
+    return crowded
 
 
 def refine_to_features(boundary, h_min: float):
