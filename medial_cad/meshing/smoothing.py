@@ -28,6 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _kernels
+
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
 
@@ -224,6 +226,11 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0
+    # the worst corner each node shapes where it stands, kept while neither it
+    # nor a node sharing a quad with it moves (the same numbers a fresh
+    # evaluation gives, so the search is unchanged, only not recomputed)
+    current = np.zeros(len(points))
+    stale = np.ones(len(points), dtype=bool)
     for _ in range(rounds):
         level = min(target, worst + margin)
         if worst >= target:
@@ -236,26 +243,44 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
         step = first.copy()
         smallest = 1e-3 * first
         groups = _colours(nbr, mask, active)
-        for _ in range(sweeps):
+        if _kernels.polish_sweeps is not None and groups:  # the same search, compiled
+            order = np.concatenate(groups)
+            starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
+            _kernels.polish_sweeps(points, nbr, mask, order, starts, step, smallest, float(level), dirs[1:],
+                                   int(sweeps), current, stale)
+            groups = []
+        for _ in range(sweeps if groups else 0):
             moved = False
             for g in groups:
                 g = g[step[g] > smallest[g]]
                 if not len(g):
                     continue
+                redo = g[stale[g]]
+                if len(redo):
+                    prv, opp, nxt = (points[nbr[redo, :, k]] for k in range(3))
+                    current[redo] = _local_quality(points[redo][None], prv, opp, nxt, mask[redo])[0]
+                    stale[redo] = False
+                g = g[current[g] < level]
+                if not len(g):
+                    continue
+                moved = True
                 prv, opp, nxt = (points[nbr[g, :, k]] for k in range(3))
                 # candidate 0: where the node is; 1-8: a step in each direction
                 cand = points[g][None] + step[g][None, :, None] * dirs[:, None, :]  # (9, k, 2)
-                qual = _local_quality(cand, prv, opp, nxt, mask[g])
-                now = qual[0]
-                live = now < level
-                if not live.any():
-                    continue
+                qual = _local_quality(cand[1:], prv, opp, nxt, mask[g])
+                now = current[g]
                 best = np.argmax(qual, axis=0)
-                better = live & (qual[best, np.arange(len(g))] > np.minimum(now, level) + 1e-9)
-                points[g[better]] = cand[best[better], np.nonzero(better)[0]]
-                step[g[better]] *= 1.5
-                step[g[live & ~better]] *= 0.5
-                moved = True
+                top = qual[best, np.arange(len(g))]
+                better = top > np.minimum(now, level) + 1e-9
+                # a tie with where the node stands keeps it there (argmax over all nine picks 0)
+                better &= top > now
+                shift = g[better]
+                points[shift] = cand[best[better] + 1, np.nonzero(better)[0]]
+                stale[nbr[shift].ravel()] = True
+                stale[shift] = False
+                current[shift] = top[better]
+                step[shift] *= 1.5
+                step[g[~better]] *= 0.5
             if not moved:
                 break
         corners = corner_jacobians(points, quads)
