@@ -3,7 +3,7 @@
 Each kernel does the same floating-point operations in the same order as
 the numpy code it stands in for, so the results are bit-identical; when
 numba is missing, or ``MEDIAL_CAD_NUMBA=0`` is set, :data:`polish_sweeps`
-is None and the numpy code runs.
+(and the others) is None and the numpy code runs.
 """
 
 from __future__ import annotations
@@ -11,9 +11,11 @@ from __future__ import annotations
 import math
 import os
 
-__all__ = ["polish_sweeps"]
+import numpy as np
 
-polish_sweeps = None
+__all__ = ["polish_sweeps", "corner_energy", "laplace_sweeps"]
+
+polish_sweeps = corner_energy = laplace_sweeps = None
 
 if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0":
     try:
@@ -81,3 +83,77 @@ if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0":
                     break
 
         polish_sweeps = _polish_sweeps
+
+        @numba.njit(cache=True)
+        def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, weight, kappa, short):
+            """The gradient of :class:`~.smoothing._Energy` (filling ``kappa``
+            and ``short`` for the value): its array expressions element by
+            element, the gradient summed in np.bincount's order."""
+            m = len(v)
+            gx = np.zeros(n)
+            gy = np.zeros(n)
+            gax = np.empty(m)
+            gay = np.empty(m)
+            gbx = np.empty(m)
+            gby = np.empty(m)
+            for i in range(m):
+                a, b, o = nx[i], pv[i], v[i]
+                ax, ay = p[a, 0] - p[o, 0], p[a, 1] - p[o, 1]
+                bx, by = p[b, 0] - p[o, 0], p[b, 1] - p[o, 1]
+                c = ax * by - ay * bx
+                root = math.sqrt(c * c + delta2)
+                creg = 0.5 * (c + root)
+                dcreg = 0.5 * (1.0 + c / root)
+                aa, bb = ax * ax + ay * ay, bx * bx + by * by
+                k = (aa + bb) / (2.0 * creg)
+                lab = math.sqrt(aa * bb)
+                if not lab > 0:
+                    lab = 1e-300
+                sine = c / lab
+                sh = target - sine
+                if not sh > 0.0:
+                    sh = 0.0
+                kappa[i] = k
+                short[i] = sh
+                w = 2.0 * k / creg
+                gs = (-2.0 * weight) * sh
+                fc = -w * k * dcreg + gs / lab
+                fa = w - gs * sine / (aa if aa > 0 else 1e-300)
+                fb = w - gs * sine / (bb if bb > 0 else 1e-300)
+                gax[i], gay[i] = fa * ax + fc * by, fa * ay - fc * bx
+                gbx[i], gby[i] = fb * bx - fc * ay, fb * by + fc * ax
+            for i in range(m):
+                gx[slot_nx[i]] += gax[i]
+                gy[slot_nx[i]] += gay[i]
+            for i in range(m):
+                gx[slot_pv[i]] += gbx[i]
+                gy[slot_pv[i]] += gby[i]
+            for i in range(m):
+                gx[slot_v[i]] += -(gax[i] + gbx[i])
+                gy[slot_v[i]] += -(gay[i] + gby[i])
+            out = np.empty(2 * (n - 1))
+            for i in range(n - 1):
+                out[2 * i] = gx[i]
+                out[2 * i + 1] = gy[i]
+            return out
+
+        @numba.njit(cache=True)
+        def _laplace_sweeps(out, rows, indptr, indices, degree, sweeps, rate):
+            """Jacobi sweeps out[rows] += rate (mean of the neighbours − out[rows]),
+            the neighbours summed in the CSR order scipy's product uses."""
+            new = np.empty((len(rows), 2))
+            for _ in range(sweeps):
+                for r in range(len(rows)):
+                    sx, sy = 0.0, 0.0
+                    for j in range(indptr[r], indptr[r + 1]):
+                        sx += out[indices[j], 0]
+                        sy += out[indices[j], 1]
+                    i = rows[r]
+                    new[r, 0] = out[i, 0] + rate * (sx / degree[r] - out[i, 0])
+                    new[r, 1] = out[i, 1] + rate * (sy / degree[r] - out[i, 1])
+                for r in range(len(rows)):
+                    out[rows[r], 0] = new[r, 0]
+                    out[rows[r], 1] = new[r, 1]
+
+        corner_energy = _corner_energy
+        laplace_sweeps = _laplace_sweeps

@@ -226,9 +226,9 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0
-    # the worst corner each node shapes where it stands, kept while neither it
-    # nor a node sharing a quad with it moves (the same numbers a fresh
-    # evaluation gives, so the search is unchanged, only not recomputed)
+    # (for the kernel) the worst corner each node shapes where it stands, kept
+    # while neither it nor a node sharing a quad with it moves: the numbers a
+    # fresh evaluation gives, so the search is unchanged, only not recomputed
     current = np.zeros(len(points))
     stale = np.ones(len(points), dtype=bool)
     for _ in range(rounds):
@@ -255,32 +255,20 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
                 g = g[step[g] > smallest[g]]
                 if not len(g):
                     continue
-                redo = g[stale[g]]
-                if len(redo):
-                    prv, opp, nxt = (points[nbr[redo, :, k]] for k in range(3))
-                    current[redo] = _local_quality(points[redo][None], prv, opp, nxt, mask[redo])[0]
-                    stale[redo] = False
-                g = g[current[g] < level]
-                if not len(g):
-                    continue
-                moved = True
                 prv, opp, nxt = (points[nbr[g, :, k]] for k in range(3))
                 # candidate 0: where the node is; 1-8: a step in each direction
                 cand = points[g][None] + step[g][None, :, None] * dirs[:, None, :]  # (9, k, 2)
-                qual = _local_quality(cand[1:], prv, opp, nxt, mask[g])
-                now = current[g]
+                qual = _local_quality(cand, prv, opp, nxt, mask[g])
+                now = qual[0]
+                live = now < level
+                if not live.any():
+                    continue
                 best = np.argmax(qual, axis=0)
-                top = qual[best, np.arange(len(g))]
-                better = top > np.minimum(now, level) + 1e-9
-                # a tie with where the node stands keeps it there (argmax over all nine picks 0)
-                better &= top > now
-                shift = g[better]
-                points[shift] = cand[best[better] + 1, np.nonzero(better)[0]]
-                stale[nbr[shift].ravel()] = True
-                stale[shift] = False
-                current[shift] = top[better]
-                step[shift] *= 1.5
-                step[g[~better]] *= 0.5
+                better = live & (qual[best, np.arange(len(g))] > np.minimum(now, level) + 1e-9)
+                points[g[better]] = cand[best[better], np.nonzero(better)[0]]
+                step[g[better]] *= 1.5
+                step[g[live & ~better]] *= 0.5
+                moved = True
             if not moved:
                 break
         corners = corner_jacobians(points, quads)
@@ -325,6 +313,15 @@ class _Energy:
 
     def __call__(self, flat):
         p = self.points(flat)
+        if _kernels.corner_energy is not None:  # the same numbers, compiled
+            if not hasattr(self, "_slots"):
+                k = len(self.v)
+                self._slots = (self.idx[2 * k:], self.idx[:k], self.idx[k:2 * k])
+                self._kappa, self._short = np.empty(k), np.empty(k)
+            kappa, short = self._kappa, self._short
+            grad = _kernels.corner_energy(p, self.v, self.nx, self.pv, *self._slots, self.n, self.delta2,
+                                          self.target, self.weight, kappa, short)
+            return float(np.dot(kappa, kappa) + self.weight * np.dot(short, short)), grad
         pv, pn, pp = p[self.v], p[self.nx], p[self.pv]
         ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
         bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
@@ -409,6 +406,10 @@ def _laplace(points, quads, free, sweeps, rate=0.5):
     rows = np.nonzero(free)[0]
     adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
+    if _kernels.laplace_sweeps is not None:  # the same sums in the same order, compiled
+        _kernels.laplace_sweeps(out, rows, adj.indptr.astype(np.int64), adj.indices.astype(np.int64),
+                                degree[:, 0].astype(float), int(sweeps), float(rate))
+        return out
     for _ in range(sweeps):
         out[rows] += rate * ((adj @ out) / degree - out[rows])
     return out
