@@ -24,13 +24,21 @@ Mitchell's interval assignment (min-max of relative deviation from goals):
 from __future__ import annotations
 
 import dataclasses
+import math
+import warnings
 
 import numpy as np
+from scipy.sparse import csr_array
 
 from .errors import IntervalAssignmentError, MeshingError
 from .templates import TemplateKind, side_halves
 
 __all__ = ["IntervalAssignment", "assign_intervals"]
+
+_HIGHS_OPTIONS = {"mip_heuristic_run_feasibility_jump": False}
+"""HiGHS's feasibility jump heuristic spends a fixed ~7 ms even on a
+9-variable problem, where its branch and bound needs ~1 ms; it only finds
+incumbents, so the optimum is the same without it."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -173,15 +181,21 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
         lower[e] = max(1, int(n))
     bounds = Bounds(np.concatenate([lower, np.zeros(n_goals + 1)]), np.full(n_var, np.inf))
 
-    def solve(fixed):
+    def problem(fixed):
         a, lo_, hi_ = base
         if fixed:
             a = np.vstack([a] + [fixed_rows[c][0] for c in fixed])
             vals = np.array([fixed_rows[c][1] for c in fixed])
             lo_, hi_ = np.concatenate([lo_, vals]), np.concatenate([hi_, vals])
-        return milp(cost, constraints=LinearConstraint(a, lo_, hi_), integrality=integrality, bounds=bounds)
+        return LinearConstraint(csr_array(a), lo_, hi_)
 
-    result = solve(list(fixed_rows))
+    def solve(fixed, box=bounds, constraints=None):
+        with warnings.catch_warnings():  # an option milp passes to HiGHS verbatim
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return milp(cost, constraints=constraints or problem(fixed), integrality=integrality, bounds=box,
+                        options=_HIGHS_OPTIONS)
+
+    result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int)
     if result.status == 2 or result.x is None:
         if not fixed_rows:
             blocks = _rules_in_conflict(np.array(rows[:len(rule_block)]), np.array(rule_block), n_int,
@@ -195,6 +209,37 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     spokes = {blk: x[idx] for blk, idx in spoke_at.items()}
     deviation = float(np.max(np.abs(x[unknown] - goals) / scale)) if n_goals else 0.0
     return IntervalAssignment(x[:n_edges], spokes, deviation)
+
+
+def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int):
+    """The MILP solved inside a box round the goals: the LP relaxation's
+    value v0 is a lower bound on the optimum v*; for a guess F (1.5 v0 + 0.5,
+    then 4 v0 + 2) every unknown is bounded to |x − g| <= F · scale and every
+    deviation to <= F. Any solution with objective <= F has all its
+    deviations <= F (they are at most the max deviation), so when the boxed
+    problem's optimum is <= F it is the optimum of the whole problem (and
+    the optima are the same set); otherwise the next guess, and at last the
+    unboxed problem. The box lets HiGHS's presolve and branching finish in
+    a few milliseconds."""
+    from scipy.optimize import Bounds, milp
+
+    constraints = problem(fixed)
+    if len(unknown):
+        relaxed = milp(cost, constraints=constraints, bounds=bounds)  # the LP relaxation
+        if relaxed.status == 0 and relaxed.x is not None and math.isfinite(relaxed.fun):
+            v0 = max(float(relaxed.fun), 0.0)
+            for guess in (1.5 * v0 + 0.5, 4.0 * v0 + 2.0):
+                lo, hi = bounds.lb.copy(), bounds.ub.copy()
+                slack = guess * scale
+                lo[unknown] = np.maximum(lo[unknown], np.ceil(goals - slack - 1e-7 * (1.0 + goals)))
+                hi[unknown] = np.minimum(hi[unknown], np.floor(goals + slack + 1e-7 * (1.0 + goals)))
+                hi[n_int:] = guess
+                if np.any(lo > hi):
+                    continue
+                result = solve(fixed, Bounds(lo, hi), constraints)
+                if result.status == 0 and result.x is not None and result.fun <= guess:
+                    return result
+    return solve(fixed, bounds, constraints)
 
 
 def _rules_in_conflict(rules, rule_block, n_int, integrality, lower) -> list:
