@@ -115,8 +115,10 @@ class _Nodes:
 
     def add_many(self, xy) -> np.ndarray:
         start = len(self.xy)
-        for p in np.asarray(xy, float).reshape(-1, 2):
-            self.add(p)
+        rows = np.asarray(xy, float).reshape(-1, 2)
+        self.xy.extend(rows.copy())
+        self.curve.extend([-1] * len(rows))
+        self.param.extend([np.nan] * len(rows))
         return np.arange(start, len(self.xy))
 
 

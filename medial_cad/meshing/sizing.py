@@ -28,11 +28,18 @@ class Sizing:
 
     size: float
     sagitta: float
+    _memo: dict = dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
 
     def _samples(self, curve, t0: float, t1: float, k: int = 256):
+        # the goal and the node placement of one edge sample it alike: once
+        key = (id(curve), float(t0), float(t1), int(k))
+        hit = self._memo.get(key)
+        if hit is not None and hit[0] is curve:
+            return hit[1]
         grid = np.linspace(t0, t1, k + 1)
         ds = curve.length_between(grid[:-1], grid[1:])
         kappa = np.abs(curve.curvature(0.5 * (grid[:-1] + grid[1:])))
+        self._memo[key] = (curve, (grid, ds, kappa))
         return grid, ds, kappa
 
     def density(self, kappa) -> np.ndarray:
