@@ -13,9 +13,9 @@ import os
 
 import numpy as np
 
-__all__ = ["polish_sweeps", "corner_energy", "laplace_sweeps"]
+__all__ = ["polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours"]
 
-polish_sweeps = corner_energy = laplace_sweeps = None
+polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = None
 
 if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0":
     try:
@@ -155,5 +155,24 @@ if os.environ.get("MEDIAL_CAD_NUMBA", "1") != "0":
                     out[rows[r], 0] = new[r, 0]
                     out[rows[r], 1] = new[r, 1]
 
+        @numba.njit(cache=True)
+        def _greedy_colours(nbr, mask, nodes, colour):
+            """:func:`~.smoothing._colours`' greedy colouring: each node in turn
+            takes the smallest colour no node sharing a quad with it has."""
+            taken = np.zeros(4 * nbr.shape[1] + 2, dtype=np.bool_)
+            for v in nodes:
+                taken[:] = False
+                for w in range(nbr.shape[1]):
+                    if mask[v, w]:
+                        for k in range(3):
+                            c = colour[nbr[v, w, k]]
+                            if 0 <= c < len(taken):
+                                taken[c] = True
+                c = 0
+                while taken[c]:
+                    c += 1
+                colour[v] = c
+
         corner_energy = _corner_energy
+        greedy_colours = _greedy_colours
         laplace_sweeps = _laplace_sweeps

@@ -189,7 +189,10 @@ def _local_quality(x, prv, opp, nxt, mask):
 def _colours(nbr, mask, nodes):
     """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
     colour = np.full(len(nbr), -1, dtype=np.int64)
-    for v in nodes.tolist():
+    compiled = _kernels.greedy_colours is not None
+    if compiled:  # the same colouring, compiled
+        _kernels.greedy_colours(nbr, mask, np.asarray(nodes, dtype=np.int64), colour)
+    for v in ([] if compiled else nodes.tolist()):
         used = colour[nbr[v][mask[v]].ravel()]
         taken = set(used[used >= 0].tolist())
         c = 0
