@@ -103,16 +103,19 @@ class EdgeGraph:
         return [i for i, e in enumerate(self.edges) if e.curve == curve]
 
 
-def _atoms(block, boundary, cuts, tol):
+def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None):
     """(kind, key data, start xy, end xy) for every atom of a block's outer
-    cycle, cut at the ``cuts`` lying inside them."""
+    cycle, cut at the ``cuts`` lying inside them (``by_curve``: curve -> the
+    parameters of its boundary cuts, ``split_xy`` (k, 2): the split cuts'
+    points, both taken from ``cuts`` when not given)."""
+    if by_curve is None:
+        by_curve, split_xy = _cut_index(cuts)
     out = []
     for piece in block.pieces:
         if piece.on_boundary:
             for c, t0, t1 in piece.intervals:
                 crv = boundary.curves[int(c)]
-                inner = sorted(t for kind, cc, t, _ in cuts if kind == "b" and cc == c
-                               and t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
+                inner = sorted(t for t in by_curve.get(int(c), ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
                 ts = [float(t0)] + inner + [float(t1)]
                 for ta, tb in zip(ts[:-1], ts[1:]):
                     out.append(("b", (int(c), ta, tb), crv.evaluate(ta)[0], crv.evaluate(tb)[0]))
@@ -120,16 +123,25 @@ def _atoms(block, boundary, cuts, tol):
             p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
             d = p1 - p0
             inner = []
-            for kind, _, _, xy in cuts:
-                if kind != "s":
-                    continue
-                f = float((xy - p0) @ d / (d @ d))
-                if 1e-6 < f < 1 - 1e-6 and np.linalg.norm(p0 + f * d - xy) <= 1e3 * tol:
-                    inner.append((f, xy))
+            if len(split_xy):  # the cuts' positions along the segment, all at once
+                rel = split_xy - p0
+                f = (rel[:, 0] * d[0] + rel[:, 1] * d[1]) / (d[0] * d[0] + d[1] * d[1])
+                off = p0 + f[:, None] * d - split_xy
+                near = (1e-6 < f) & (f < 1 - 1e-6) & (np.sqrt(off[:, 0] ** 2 + off[:, 1] ** 2) <= 1e3 * tol)
+                inner = [(float(f[k]), split_xy[k]) for k in np.nonzero(near)[0]]
             pts = [p0] + [xy for _, xy in sorted(inner, key=lambda x: x[0])] + [p1]
             for pa, pb in zip(pts[:-1], pts[1:]):
                 out.append(("s", int(piece.split), pa, pb))
     return out
+
+
+def _cut_index(cuts):
+    by_curve = {}
+    for kind, c, t, _ in cuts:
+        if kind == "b":
+            by_curve.setdefault(int(c), []).append(t)
+    split_xy = np.array([xy for kind, _, _, xy in cuts if kind == "s"], float).reshape(-1, 2)
+    return by_curve, split_xy
 
 
 def edge_graph(decomposition, cuts=()) -> EdgeGraph:
@@ -149,9 +161,10 @@ def edge_graph(decomposition, cuts=()) -> EdgeGraph:
     # 1. atoms and their end points
     atoms = []  # per block, list of [kind, data, p0, p1]
     ends = []
+    by_curve, split_xy = _cut_index(cuts)
     for blk in blocks:
         row = []
-        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol):
+        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy):
             row.append([kind, data, len(ends), len(ends) + 1])
             ends.extend([p0, p1])
         atoms.append(row)
