@@ -74,11 +74,18 @@ def with_cut(splits, split, where=None) -> list:
     return out
 
 
-def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR):
+def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None):
     """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
     if it first meets a boundary curve (away from corners) or a split within
-    ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None."""
-    hit = ray_hit(b, origin, d, splits)
+    ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None.
+    ``memo``: a dict of the rays already cast against these same ``splits``."""
+    if memo is None:
+        hit = ray_hit(b, origin, d, splits)
+    else:
+        key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
+        if key not in memo:
+            memo[key] = ray_hit(b, origin, d, splits)
+        hit = memo[key]
     if hit is None or hit[0] <= past:
         return None
     dist, p, where = hit
@@ -183,8 +190,14 @@ def _rank(kind, deviation, balance, stretch=0.0):
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
-                      with_pairs=True):
+                      with_pairs=True, memo=None):
+    """The ranked candidates of one pair of clusters. ``memo``: a dict kept
+    while ``splits`` and the blocks stay the same (rays cast, and the usable
+    path points of a block), so later passes reuse the earlier ones' work."""
     import shapely
+
+    memo = {} if memo is None else memo
+    rays_cast = memo.setdefault("rays", {})
 
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
     own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
@@ -209,7 +222,8 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             if np.linalg.norm(d) <= 1e-9 * b.diagonal:
                 continue
             d = d / np.linalg.norm(d)
-            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit)
+            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit,
+                                     memo=rays_cast)
             if hit is None:
                 continue
             point, end, where, dev = hit
@@ -230,21 +244,24 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
         e = axis.edges[ei]
         if hi < lo:
             continue
-        idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
-        usable = clear_mask(lines, e, idx, margin=margin)
-        if len(own):  # far from the block's singularities
-            gap = np.linalg.norm(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
-            usable &= gap >= near * e.radius[idx]
-        usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0], e.points[idx[usable]][:, 1])
-        for i in idx[usable]:
+        key = ("usable", id(blk), ei, lo, hi, loose)
+        if key not in memo:
+            idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
+            usable = clear_mask(lines, e, idx, margin=margin)
+            if len(own):  # far from the block's singularities
+                gap = np.linalg.norm(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
+                usable &= gap >= near * e.radius[idx]
+            usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0],
+                                                 e.points[idx[usable]][:, 1])
+            memo[key] = idx[usable]
+        for i in memo[key]:
             q, r = e.points[i], float(e.radius[i])
-            sp, theta = sample_cut(e, i, "singularity")
-            if not with_pairs:
-                pass
-            elif theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
-                out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
-            else:
-                out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
+            if with_pairs:
+                sp, theta = sample_cut(e, i, "singularity")
+                if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
+                    out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
+                else:
+                    out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
             if n_rays % 3 == 0:  # straight rays from every third path point (and every junction)
                 rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
                          (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
@@ -375,6 +392,7 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
     paths = _Paths(axis)
     blocks = blocks_from_splits(b, splits, sing, node_quads)
     stuck = set()
+    memo = {}  # work shared by the candidate searches while the splits stay the same
     for _ in range(2 * len(clusters)):
         target = None
         for bi, blk in enumerate(blocks):
@@ -395,7 +413,7 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
             for pair in _neighbour_pairs(sing, members):
                 intervals, inner = paths.between(sing, *pair)
                 candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
-                                                with_rays, with_pairs=loose or not with_rays)
+                                                with_rays, with_pairs=loose or not with_rays, memo=memo)
             candidates.sort(key=lambda c: c[0])
             if not with_rays:  # the second pass adds the rays to these
                 pairs_only = candidates
@@ -403,6 +421,7 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
             after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved, blk)
             if after is not None:
                 blocks = after
+                memo.clear()  # new splits and blocks
                 break
         else:
             stuck.add(key)
