@@ -78,21 +78,38 @@ def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, mem
     """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
     if it first meets a boundary curve (away from corners) or a split within
     ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None.
-    ``memo``: a dict of the rays already cast against these same ``splits``."""
+    ``memo``: a dict of the rays already cast against these same ``splits``
+    (what they meet, whatever ``past`` and ``limit``)."""
     if memo is None:
-        hit = ray_hit(b, origin, d, splits)
+        hit, seen = _ray_end(b, origin, d, splits), None
     else:
         key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
         if key not in memo:
-            memo[key] = ray_hit(b, origin, d, splits)
+            memo[key] = _ray_end(b, origin, d, splits)
         hit = memo[key]
-    if hit is None or hit[0] <= past:
+    if hit is None:
+        return None
+    dist, seen = hit
+    if dist <= past or seen is None:
+        return None
+    p, end, where, deviation = seen
+    if deviation > limit + 1e-9:
+        return None
+    return p, end, where, deviation
+
+
+def _ray_end(b, origin, d, splits):
+    """(distance, (point, end, where, deviation) or None) where the ray first
+    meets a boundary curve or a split (None there: at a corner or at a
+    split's end on the boundary), or None when it meets nothing."""
+    hit = ray_hit(b, origin, d, splits)
+    if hit is None:
         return None
     dist, p, where = hit
     if where[0] == "boundary":
         tangent = b.curves[where[1]].tangent(where[2])[0]
         if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
-            return None
+            return dist, None
         end = (where[1], where[2])
     else:
         seg = splits[where[1]].points[where[2]:where[2] + 2]
@@ -102,14 +119,12 @@ def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, mem
             node = where[2] + int(np.argmin(at))
             host = splits[where[1]]
             if (node == 0 and host.start is not None) or (node == len(host.points) - 1 and host.end is not None):
-                return None  # the split's end on the boundary: a corner, not a T
+                return dist, None  # the split's end on the boundary: a corner, not a T
             p = host.points[node].copy()
             where = ("node", where[1], node)
         end = None
     deviation = math.asin(min(1.0, abs(float(tangent @ d))))
-    if deviation > limit + 1e-9:
-        return None
-    return p, end, where, deviation
+    return dist, (p, end, where, deviation)
 
 
 # -- step 2 -----------------------------------------------------------------
