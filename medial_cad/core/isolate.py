@@ -242,16 +242,20 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             if hit is None:
                 continue
             point, end, where, dev = hit
-            line = shapely.LineString([p, point])
             host = where[1] if where[0] == "split" else -1
+            key = ("line", p.tobytes(), d.tobytes())
+            if key not in memo:  # the cut's length and its distances to the splits
+                line = shapely.LineString([p, point])
+                memo[key] = (line.length, shapely.distance(line, split_geoms) if len(split_geoms) else None)
+            length, gaps = memo[key]
             if len(split_geoms):
-                gap = shapely.distance(line, split_geoms)
+                gap = gaps.copy()
                 if host >= 0:
                     gap[host] = np.inf
                 if (gap < 2 * margin * r).any():
                     continue  # would leave a sliver beside an earlier split
             sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
-            out.append((_rank(0, dev, balance(q), line.length / (2 * r) - 1), sp, where, pair))
+            out.append((_rank(0, dev, balance(q), length / (2 * r) - 1), sp, where, pair))
 
     n_rays = 0
     lines, split_geoms = split_shapes(splits)
