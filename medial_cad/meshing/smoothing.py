@@ -189,6 +189,7 @@ def _local_quality(x, prv, opp, nxt, mask):
 def _colours(nbr, mask, nodes):
     """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
     colour = np.full(len(nbr), -1, dtype=np.int64)
+    _kernels.load()
     compiled = _kernels.greedy_colours is not None
     if compiled:  # the same colouring, compiled
         _kernels.greedy_colours(nbr, mask, np.asarray(nodes, dtype=np.int64), colour)
@@ -220,6 +221,7 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     movable = np.asarray(movable, bool)
     if not len(quads) or not movable.any():
         return original
+    _kernels.load()
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
@@ -316,6 +318,7 @@ class _Energy:
 
     def __call__(self, flat):
         p = self.points(flat)
+        _kernels.load()
         if _kernels.corner_energy is not None:  # the same numbers, compiled
             if not hasattr(self, "_slots"):
                 k = len(self.v)
@@ -409,6 +412,7 @@ def _laplace(points, quads, free, sweeps, rate=0.5):
     rows = np.nonzero(free)[0]
     adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
+    _kernels.load()
     if _kernels.laplace_sweeps is not None:  # the same sums in the same order, compiled
         _kernels.laplace_sweeps(out, rows, adj.indptr.astype(np.int64), adj.indices.astype(np.int64),
                                 degree[:, 0].astype(float), int(sweeps), float(rate))

@@ -9,6 +9,7 @@ from medial_cad.meshing.smoothing import polish, relax
 from .conftest import meshed
 
 NAMES = ("polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours")
+_kernels.load()
 
 
 def _without_kernels(monkeypatch, fn, *args, **kwargs):
