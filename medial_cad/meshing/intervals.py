@@ -24,6 +24,7 @@ Mitchell's interval assignment (min-max of relative deviation from goals):
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import warnings
 
@@ -35,10 +36,23 @@ from .templates import TemplateKind, side_halves
 
 __all__ = ["IntervalAssignment", "assign_intervals"]
 
-_HIGHS_OPTIONS = {"mip_heuristic_run_feasibility_jump": False}
+_NO_FEASIBILITY_JUMP = {"mip_heuristic_run_feasibility_jump": False}
 """HiGHS's feasibility jump heuristic spends a fixed ~7 ms even on a
 9-variable problem, where its branch and bound needs ~1 ms; it only finds
 incumbents, so the optimum is the same without it."""
+
+
+@functools.lru_cache(maxsize=None)
+def _highs_options() -> tuple:
+    """The extra options for milp, passed to HiGHS verbatim: the switch above
+    where the HiGHS inside this scipy has it, else none."""
+    try:
+        from scipy.optimize._highspy import _core
+
+        known = hasattr(_core.HighsOptions(), "mip_heuristic_run_feasibility_jump")
+    except Exception:  # pragma: no cover - another scipy layout: leave HiGHS's defaults
+        known = False
+    return tuple(_NO_FEASIBILITY_JUMP.items()) if known else ()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -193,7 +207,7 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
         with warnings.catch_warnings():  # an option milp passes to HiGHS verbatim
             warnings.simplefilter("ignore", RuntimeWarning)
             return milp(cost, constraints=constraints or problem(fixed), integrality=integrality, bounds=box,
-                        options=_HIGHS_OPTIONS)
+                        options=dict(_highs_options()))
 
     result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int)
     if result.status == 2 or result.x is None:
