@@ -364,21 +364,22 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
     f, g = fun(x)
     if float(np.abs(g).max(initial=0.0)) * first_step <= 1e-12 * abs(f):
         return x  # already at a minimum (a perfect grid): rounding noise is no direction
-    s_hist, y_hist = [], []
+    s_hist, y_hist, ys_hist = [], [], []  # ys: each pair's y·s, kept (the same number each time)
+    scaling = 1.0  # the newest pair's s·y / y·y
     for _ in range(iterations):
-        d = -g
+        d = -g  # a fresh array, updated in place below (the same values as new arrays)
         alphas = []
-        for s, y in zip(reversed(s_hist), reversed(y_hist)):
-            a = np.dot(s, d) / np.dot(y, s)
+        for s, y, ys in zip(reversed(s_hist), reversed(y_hist), reversed(ys_hist)):
+            a = np.dot(s, d) / ys
             alphas.append(a)
-            d = d - a * y
+            d -= a * y
         if s_hist:
-            d = d * (np.dot(s_hist[-1], y_hist[-1]) / np.dot(y_hist[-1], y_hist[-1]))
-        for (s, y), a in zip(zip(s_hist, y_hist), reversed(alphas)):
-            d = d + s * (a - np.dot(y, d) / np.dot(y, s))
+            d *= scaling
+        for (s, y, ys), a in zip(zip(s_hist, y_hist, ys_hist), reversed(alphas)):
+            d += s * (a - np.dot(y, d) / ys)
         slope = np.dot(g, d)
         if slope >= 0:  # not a descent direction: restart from the gradient
-            s_hist, y_hist, d = [], [], -g
+            s_hist, y_hist, ys_hist, d = [], [], [], -g
             slope = -np.dot(g, g)
             if slope == 0:
                 break
@@ -392,12 +393,15 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
         if fn > f:
             break
         s, y = xn - x, gn - g
-        if np.dot(s, y) > 1e-12 * np.dot(y, y):
+        sy, yy = np.dot(s, y), np.dot(y, y)
+        if sy > 1e-12 * yy:
             s_hist.append(s)
             y_hist.append(y)
+            ys_hist.append(np.dot(y, s))
+            scaling = sy / yy
             if len(s_hist) > memory:
-                s_hist.pop(0)
-                y_hist.pop(0)
+                for h in (s_hist, y_hist, ys_hist):
+                    h.pop(0)
         done = f - fn <= tol * abs(f)
         x, f, g = xn, fn, gn
         if done:
