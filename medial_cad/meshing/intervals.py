@@ -29,7 +29,6 @@ import math
 import warnings
 
 import numpy as np
-from scipy.sparse import csr_array
 
 from .errors import IntervalAssignmentError, MeshingError
 from .templates import TemplateKind, side_halves
@@ -196,6 +195,8 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     bounds = Bounds(np.concatenate([lower, np.zeros(n_goals + 1)]), np.full(n_var, np.inf))
 
     def problem(fixed):
+        from scipy.sparse import csr_array
+
         a, lo_, hi_ = base
         if fixed:
             a = np.vstack([a] + [fixed_rows[c][0] for c in fixed])
