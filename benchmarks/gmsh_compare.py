@@ -16,8 +16,10 @@ face's bounding-box diagonal (our default):
 The faces reach gmsh through its OpenCASCADE kernel: lines as lines, whole
 circles as circles, every other curve as an interpolating spline through
 points of the exact curve (closed curves in two halves). gmsh's time is geometry construction plus
-``mesh.generate(2)``, best of ``--repeat`` runs, as ours is. Every mesh is
-measured by ``medial_cad.quality`` on the same exact face.
+``mesh.generate(2)``, best of ``--repeat`` runs, as ours is (wall time, or
+process time with ``--cpu``). Ours runs with the optional numba kernels
+loaded before timing (``--numpy``: without them). Every mesh is measured by
+``medial_cad.quality`` on the same exact face.
 """
 
 from __future__ import annotations
@@ -32,12 +34,15 @@ import time
 import numpy as np
 
 
+CLOCK = time.perf_counter  # --cpu: time.process_time (less disturbed by other jobs)
+
+
 def _best(fn, repeat):
     best, out = float("inf"), None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = CLOCK()
         out = fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, CLOCK() - t)
     return best, out
 
 
@@ -186,7 +191,17 @@ def main(argv=None) -> int:
     parser.add_argument("--faces", nargs="*", help="face names (default: the whole paper set)")
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--json", help="also write the rows as JSON here")
+    parser.add_argument("--cpu", action="store_true", help="time by process CPU time, not wall time")
+    parser.add_argument("--numpy", action="store_true",
+                        help="without the optional numba kernels (default: loaded before timing, as in a "
+                             "long-running process such as a CAD session; medial_cad.core.jit)")
     args = parser.parse_args(argv)
+    global CLOCK
+    if args.cpu:
+        CLOCK = time.process_time
+    from medial_cad.core import jit
+
+    jit.enabled(not args.numpy)
     rows = run(args.faces, args.repeat)
     print(table(rows))
     if args.json:

@@ -28,6 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _kernels
+
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
 
@@ -187,7 +189,11 @@ def _local_quality(x, prv, opp, nxt, mask):
 def _colours(nbr, mask, nodes):
     """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
     colour = np.full(len(nbr), -1, dtype=np.int64)
-    for v in nodes.tolist():
+    _kernels.load(len(nbr))
+    compiled = _kernels.greedy_colours is not None
+    if compiled:  # the same colouring, compiled
+        _kernels.greedy_colours(nbr, mask, np.asarray(nodes, dtype=np.int64), colour)
+    for v in ([] if compiled else nodes.tolist()):
         used = colour[nbr[v][mask[v]].ravel()]
         taken = set(used[used >= 0].tolist())
         c = 0
@@ -215,6 +221,7 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     movable = np.asarray(movable, bool)
     if not len(quads) or not movable.any():
         return original
+    _kernels.load(len(original))
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
@@ -224,6 +231,11 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0
+    # (for the kernel) the worst corner each node shapes where it stands, kept
+    # while neither it nor a node sharing a quad with it moves: the numbers a
+    # fresh evaluation gives, so the search is unchanged, only not recomputed
+    current = np.zeros(len(points))
+    stale = np.ones(len(points), dtype=bool)
     for _ in range(rounds):
         level = min(target, worst + margin)
         if worst >= target:
@@ -236,7 +248,13 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
         step = first.copy()
         smallest = 1e-3 * first
         groups = _colours(nbr, mask, active)
-        for _ in range(sweeps):
+        if _kernels.polish_sweeps is not None and groups:  # the same search, compiled
+            order = np.concatenate(groups)
+            starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
+            _kernels.polish_sweeps(points, nbr, mask, order, starts, step, smallest, float(level), dirs[1:],
+                                   int(sweeps), current, stale)
+            groups = []
+        for _ in range(sweeps if groups else 0):
             moved = False
             for g in groups:
                 g = g[step[g] > smallest[g]]
@@ -300,6 +318,16 @@ class _Energy:
 
     def __call__(self, flat):
         p = self.points(flat)
+        _kernels.load(len(p))
+        if _kernels.corner_energy is not None:  # the same numbers, compiled
+            if not hasattr(self, "_slots"):
+                k = len(self.v)
+                self._slots = (self.idx[2 * k:], self.idx[:k], self.idx[k:2 * k])
+                self._kappa, self._short = np.empty(k), np.empty(k)
+            kappa, short = self._kappa, self._short
+            grad = _kernels.corner_energy(p, self.v, self.nx, self.pv, *self._slots, self.n, self.delta2,
+                                          self.target, self.weight, kappa, short)
+            return float(np.dot(kappa, kappa) + self.weight * np.dot(short, short)), grad
         pv, pn, pp = p[self.v], p[self.nx], p[self.pv]
         ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
         bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
@@ -336,21 +364,22 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
     f, g = fun(x)
     if float(np.abs(g).max(initial=0.0)) * first_step <= 1e-12 * abs(f):
         return x  # already at a minimum (a perfect grid): rounding noise is no direction
-    s_hist, y_hist = [], []
+    s_hist, y_hist, ys_hist = [], [], []  # ys: each pair's y·s, kept (the same number each time)
+    scaling = 1.0  # the newest pair's s·y / y·y
     for _ in range(iterations):
-        d = -g
+        d = -g  # a fresh array, updated in place below (the same values as new arrays)
         alphas = []
-        for s, y in zip(reversed(s_hist), reversed(y_hist)):
-            a = np.dot(s, d) / np.dot(y, s)
+        for s, y, ys in zip(reversed(s_hist), reversed(y_hist), reversed(ys_hist)):
+            a = np.dot(s, d) / ys
             alphas.append(a)
-            d = d - a * y
+            d -= a * y
         if s_hist:
-            d = d * (np.dot(s_hist[-1], y_hist[-1]) / np.dot(y_hist[-1], y_hist[-1]))
-        for (s, y), a in zip(zip(s_hist, y_hist), reversed(alphas)):
-            d = d + s * (a - np.dot(y, d) / np.dot(y, s))
+            d *= scaling
+        for (s, y, ys), a in zip(zip(s_hist, y_hist, ys_hist), reversed(alphas)):
+            d += s * (a - np.dot(y, d) / ys)
         slope = np.dot(g, d)
         if slope >= 0:  # not a descent direction: restart from the gradient
-            s_hist, y_hist, d = [], [], -g
+            s_hist, y_hist, ys_hist, d = [], [], [], -g
             slope = -np.dot(g, g)
             if slope == 0:
                 break
@@ -364,12 +393,15 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
         if fn > f:
             break
         s, y = xn - x, gn - g
-        if np.dot(s, y) > 1e-12 * np.dot(y, y):
+        sy, yy = np.dot(s, y), np.dot(y, y)
+        if sy > 1e-12 * yy:
             s_hist.append(s)
             y_hist.append(y)
+            ys_hist.append(np.dot(y, s))
+            scaling = sy / yy
             if len(s_hist) > memory:
-                s_hist.pop(0)
-                y_hist.pop(0)
+                for h in (s_hist, y_hist, ys_hist):
+                    h.pop(0)
         done = f - fn <= tol * abs(f)
         x, f, g = xn, fn, gn
         if done:
@@ -384,6 +416,11 @@ def _laplace(points, quads, free, sweeps, rate=0.5):
     rows = np.nonzero(free)[0]
     adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
+    _kernels.load(len(points))
+    if _kernels.laplace_sweeps is not None:  # the same sums in the same order, compiled
+        _kernels.laplace_sweeps(out, rows, adj.indptr.astype(np.int64), adj.indices.astype(np.int64),
+                                degree[:, 0].astype(float), int(sweeps), float(rate))
+        return out
     for _ in range(sweeps):
         out[rows] += rate * ((adj @ out) / degree - out[rows])
     return out

@@ -1,0 +1,36 @@
+"""Optional compiled kernels for :mod:`.smoothing` (numba).
+
+Each kernel (in :mod:`._numba_kernels`) does the same floating-point
+operations in the same order as the numpy code it stands in for, so the
+results are bit-identical. :func:`load`, called before each use, binds them
+under the policy of stages 1–2 (:mod:`medial_cad.core.jit`): when numba is
+in use there (imported by a call on ``jit.MIN_SIZE`` points or more, or
+switched on with ``jit.enabled(True)``), or for a mesh of that many nodes;
+otherwise — numba missing, ``MEDIAL_CAD_NUMBA=0``, or a small mesh in a
+process that has not imported numba, which would cost it a third of a
+second — they are None and the numpy code runs.
+"""
+
+from __future__ import annotations
+
+__all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours"]
+
+polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = None
+
+
+def load(size: int | None = None) -> None:
+    """Bind the kernels, or unbind them, for a mesh of ``size`` nodes."""
+    global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours
+    from ..core import jit
+
+    k = None
+    if jit.kernels(size) is not None:
+        try:
+            from . import _numba_kernels as k
+        except ImportError:  # pragma: no cover - numba is optional
+            k = None
+    if k is None:
+        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = None
+        return
+    polish_sweeps, corner_energy = k._polish_sweeps, k._corner_energy
+    laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
