@@ -30,19 +30,19 @@ that realises the nearest such singularity (recorded as resolved).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
 
 from .blocks import DecompositionError, Split, blocks_from_splits
+from .candidate_order import in_order
 from .crossfield import QUARTER
 from .cuts import arms as face_arms
-from .cuts import clear_mask, crosses_any, ray_hit, sample_cut, split_shapes, straightest_cut
-from .singularities import Host
+from .cuts import crosses_any, straightest_cut
+from .step2 import _PERPENDICULAR, _Paths, _perpendicular_hit, _step2_candidates  # noqa: F401 (re-exported)
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
-
-_PERPENDICULAR = math.radians(20)
 
 
 def block_index(blk, boundary=None) -> int:
@@ -71,233 +71,6 @@ def with_cut(splits, split, where=None) -> list:
         pts = np.insert(host.points, where[2] + 1, split.points[-1], axis=0)
         out[where[1]] = Split(pts, host.start, host.end, host.kind)
     out.append(split)
-    return out
-
-
-def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None):
-    """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
-    if it first meets a boundary curve (away from corners) or a split within
-    ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None.
-    ``memo``: a dict of the rays already cast against these same ``splits``
-    (what they meet, whatever ``past`` and ``limit``)."""
-    if memo is None:
-        hit, seen = _ray_end(b, origin, d, splits), None
-    else:
-        key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
-        if key not in memo:
-            memo[key] = _ray_end(b, origin, d, splits)
-        hit = memo[key]
-    if hit is None:
-        return None
-    dist, seen = hit
-    if dist <= past or seen is None:
-        return None
-    p, end, where, deviation = seen
-    if deviation > limit + 1e-9:
-        return None
-    return p, end, where, deviation
-
-
-def _ray_end(b, origin, d, splits):
-    """(distance, (point, end, where, deviation) or None) where the ray first
-    meets a boundary curve or a split (None there: at a corner or at a
-    split's end on the boundary), or None when it meets nothing."""
-    hit = ray_hit(b, origin, d, splits)
-    if hit is None:
-        return None
-    dist, p, where = hit
-    if where[0] == "boundary":
-        tangent = b.curves[where[1]].tangent(where[2])[0]
-        if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
-            return dist, None
-        end = (where[1], where[2])
-    else:
-        seg = splits[where[1]].points[where[2]:where[2] + 2]
-        tangent = (seg[1] - seg[0]) / max(np.linalg.norm(seg[1] - seg[0]), 1e-300)
-        at = np.linalg.norm(seg - p, axis=1)
-        if at.min() <= 1e-3 * dist:  # onto a node of the split: end there, nothing to insert
-            node = where[2] + int(np.argmin(at))
-            host = splits[where[1]]
-            if (node == 0 and host.start is not None) or (node == len(host.points) - 1 and host.end is not None):
-                return dist, None  # the split's end on the boundary: a corner, not a T
-            p = host.points[node].copy()
-            where = ("node", where[1], node)
-        end = None
-    deviation = math.asin(min(1.0, abs(float(tangent @ d))))
-    return dist, (p, end, where, deviation)
-
-
-# -- step 2 -----------------------------------------------------------------
-
-def _edge_arc(e) -> np.ndarray:
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
-
-
-class _Paths:
-    """Shortest paths along the medial axis between singularity hosts."""
-
-    def __init__(self, axis):
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import dijkstra
-
-        self.axis = axis
-        n = len(axis.vertices)
-        self.best_edge = {}
-        for ei, e in enumerate(axis.edges):
-            if e.closed or e.start == e.end:
-                continue
-            key = (min(e.start, e.end), max(e.start, e.end))
-            length = _edge_arc(e)[-1]
-            if key not in self.best_edge or length < self.best_edge[key][1]:
-                self.best_edge[key] = (ei, length)
-        rows = [k[0] for k in self.best_edge] + [k[1] for k in self.best_edge]
-        cols = [k[1] for k in self.best_edge] + [k[0] for k in self.best_edge]
-        vals = [v[1] for v in self.best_edge.values()] * 2
-        graph = coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
-        self.dist, self.pred = dijkstra(graph, return_predecessors=True)
-
-    def _ends(self, sing, i):
-        """(vertex, partial interval, partial length) ways to leave a host."""
-        if sing.host[i] == Host.VERTEX:
-            return [(int(sing.host_index[i]), None, 0.0)]
-        ei, s = int(sing.host_index[i]), int(sing.host_segment[i])
-        e = self.axis.edges[ei]
-        arc = _edge_arc(e)
-        out = []
-        if e.start >= 0:
-            out.append((e.start, (ei, 1, s), arc[s]))
-        if e.end >= 0:
-            out.append((e.end, (ei, s + 1, len(e.points) - 2), arc[-1] - arc[min(s + 1, len(arc) - 1)]))
-        return out
-
-    def between(self, sing, a, b):
-        """(edge intervals (edge, lo, hi), inner vertices) of the shortest medial
-        path between singularities a and b."""
-        if sing.host[a] == sing.host[b] == Host.EDGE and sing.host_index[a] == sing.host_index[b]:
-            lo, hi = sorted((int(sing.host_segment[a]), int(sing.host_segment[b])))
-            return [(int(sing.host_index[a]), lo + 1, hi)], []
-        best = None
-        for va, ia, la in self._ends(sing, a):
-            for vb, ib, lb in self._ends(sing, b):
-                total = la + lb + self.dist[va, vb]
-                if np.isfinite(total) and (best is None or total < best[0]):
-                    best = (total, va, ia, vb, ib)
-        if best is None:
-            return [], []
-        _, va, ia, vb, ib = best
-        chain = [vb]
-        while chain[-1] != va:
-            chain.append(int(self.pred[va, chain[-1]]))
-        chain = chain[::-1]
-        intervals = [iv for iv in (ia, ib) if iv is not None]
-        for u, v in zip(chain[:-1], chain[1:]):
-            ei = self.best_edge[(min(u, v), max(u, v))][0]
-            intervals.append((ei, 1, len(self.axis.edges[ei].points) - 2))
-        inner = [v for v in chain if not (v == va and ia is None) and not (v == vb and ib is None)]
-        return intervals, inner
-
-
-def _rank(kind, deviation, balance, stretch=0.0):
-    """Lower is better: the kind first, then the deviation from straight (or
-    from π/2) with a quarter weight on imbalance between the two clusters
-    and on length beyond the local inscribed diameter."""
-    return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
-
-
-def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
-                      with_pairs=True, memo=None):
-    """The ranked candidates of one pair of clusters. ``memo``: a dict kept
-    while ``splits`` and the blocks stay the same (rays cast, and the usable
-    path points of a block), so later passes reuse the earlier ones' work."""
-    import shapely
-
-    memo = {} if memo is None else memo
-    rays_cast = memo.setdefault("rays", {})
-
-    pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
-    own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
-
-    def balance(q):
-        da, db = np.linalg.norm(q - pa), np.linalg.norm(q - pb)
-        return abs(da - db) / max(da + db, 1e-300)
-
-    # the second, loose pass lets cuts come closer to singularities and splits
-    near, margin, limit = (0.1, 0.05, math.radians(35)) if loose else (0.3, 0.1, _PERPENDICULAR)
-
-    def far_from_singularities(q, r):
-        return not len(own) or np.linalg.norm(own - q, axis=1).min() >= near * r
-
-    out = []
-
-    def rays(q, touching, r):
-        if not with_rays:
-            return
-        for p, curve, param in touching:
-            d = q - p
-            if np.linalg.norm(d) <= 1e-9 * b.diagonal:
-                continue
-            d = d / np.linalg.norm(d)
-            hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit,
-                                     memo=rays_cast)
-            if hit is None:
-                continue
-            point, end, where, dev = hit
-            host = where[1] if where[0] == "split" else -1
-            key = ("line", p.tobytes(), d.tobytes())
-            if key not in memo:  # the cut's length and its distances to the splits
-                line = shapely.LineString([p, point])
-                memo[key] = (line.length, shapely.distance(line, split_geoms) if len(split_geoms) else None)
-            length, gaps = memo[key]
-            if len(split_geoms):
-                gap = gaps.copy()
-                if host >= 0:
-                    gap[host] = np.inf
-                if (gap < 2 * margin * r).any():
-                    continue  # would leave a sliver beside an earlier split
-            sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
-            out.append((_rank(0, dev, balance(q), length / (2 * r) - 1), sp, where, pair))
-
-    n_rays = 0
-    lines, split_geoms = split_shapes(splits)
-    for ei, lo, hi in intervals:
-        e = axis.edges[ei]
-        if hi < lo:
-            continue
-        key = ("usable", id(blk), ei, lo, hi, loose)
-        if key not in memo:
-            idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
-            usable = clear_mask(lines, e, idx, margin=margin)
-            if len(own):  # far from the block's singularities
-                gap = np.linalg.norm(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
-                usable &= gap >= near * e.radius[idx]
-            usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0],
-                                                 e.points[idx[usable]][:, 1])
-            memo[key] = idx[usable]
-        for i in memo[key]:
-            q, r = e.points[i], float(e.radius[i])
-            if with_pairs:
-                sp, theta = sample_cut(e, i, "singularity")
-                if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
-                    out.append((_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair))
-                else:
-                    out.append((_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair))
-            if n_rays % 3 == 0:  # straight rays from every third path point (and every junction)
-                rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
-                         (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
-            n_rays += 1
-    for v in inner:  # junctions on the path: straight rays along their spokes
-        vert = axis.vertices[v]
-        q, r = np.asarray(vert.position, float), float(vert.radius)
-        if not far_from_singularities(q, r) or not blk.polygon.contains(shapely.Point(*q)):
-            continue
-        touching = []
-        for e in axis.edges:
-            for end, j in ((e.start, 0), (e.end, -1)):
-                if end == v:
-                    touching += [(e.left.points[j], e.left.curve[j], e.left.param[j]),
-                                 (e.right.points[j], e.right.curve[j], e.right.param[j])]
-        rays(q, touching, r)
-    out.sort(key=lambda c: c[0])
     return out
 
 
@@ -428,16 +201,21 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         # when they balance), then every candidate, then every candidate loosely
         pairs_only = []
         for loose, with_rays in ((False, False), (False, True), (True, True)):
-            candidates = list(pairs_only) if with_rays and not loose else []
-            for pair in _neighbour_pairs(sing, members):
+            # ordered as one stable sort of the pairs' candidates in turn would
+            ready = [(c[0], (0, n), c) for n, c in enumerate(pairs_only)] if with_rays and not loose else []
+            pending = []
+            for k, pair in enumerate(_neighbour_pairs(sing, members), start=1):
                 intervals, inner = paths.between(sing, *pair)
-                candidates += _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
-                                                with_rays, with_pairs=loose or not with_rays, memo=memo)
-            candidates.sort(key=lambda c: c[0])
+                found, later = _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
+                                                 with_rays, with_pairs=loose or not with_rays, memo=memo)
+                ready += [(rank, (k, n), c) for rank, n, c in found]
+                pending += [(bound, (k, n), make) for bound, n, make in later]
+            candidates = in_order(ready, pending)
             if not with_rays:  # the second pass adds the rays to these
-                pairs_only = candidates
-                candidates = [c for c in candidates if c[0][0] == 0 and c[0][1] <= 0.05]
-            after = _first_balanced(b, cross, sing, splits, blocks, candidates[:tries], node_quads, resolved, blk)
+                pairs_only = list(candidates)
+                candidates = [c for c in pairs_only if c[0][0] == 0 and c[0][1] <= 0.05]
+            candidates = itertools.islice(candidates, tries)
+            after = _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved, blk)
             if after is not None:
                 blocks = after
                 memo.clear()  # new splits and blocks
