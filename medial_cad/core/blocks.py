@@ -27,6 +27,7 @@ import weakref
 import numpy as np
 
 from ..errors import MedialCadError
+from .block_outline import _ring, outline, with_holes  # noqa: F401 (_ring for tests)
 from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
@@ -296,7 +297,8 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
         loops.append((None, pieces, sum(_green(b.curves[c], b.curve_t0[c], b.curve_t1[c]) for c in members)))
     outer = [x for x in loops if x[2] > 0]
     inner = [x for x in loops if x[2] <= 0]
-    polys = [shapely.Polygon(_ring(x[1], graph.tol)) for x in outer]
+    outlines = [outline(graph, x[0], x[1], b) for x in outer]
+    polys = [o[0] for o in outlines]
     holes_of = [[] for _ in outer]
     for x in inner:
         probe = shapely.Point(x[1][0].points[len(x[1][0].points) // 2])
@@ -305,28 +307,24 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
             raise DecompositionError("a hole of the face lies in no block")
         holes_of[min(owners, key=lambda i: polys[i].area)].append(x)
     blocks = []
-    for (cycle, pieces, area), poly, holes in zip(outer, polys, holes_of):
-        pts, angles = _corners(graph, cycle, pieces, b)
+    keys = []
+    for (_, pieces, area), (poly, pts, angles, lowest), holes in zip(outer, outlines, holes_of):
         quads = corner_pattern(angles)
         for key, n in (node_quads or {}).items():
             at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
             quads[at] = n
-        ring_holes = [_ring(h[1], graph.tol) for h in holes]
-        polygon = shapely.Polygon(poly.exterior.coords, ring_holes)
+        polygon, centroid = with_holes(graph, poly, pieces, [h[1] for h in holes], b)
+        keys.append(lowest + centroid)
         inside = np.zeros(0, dtype=np.int64)
         if singularities is not None and len(singularities):
             inside = np.nonzero(shapely.contains_xy(polygon, singularities.positions[:, 0],
                                                     singularities.positions[:, 1]))[0]
-        for arr in (pts, angles, quads, inside):
+        for arr in (quads, inside):
             arr.setflags(write=False)
         blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
                             float(area + sum(h[2] for h in holes)), polygon, inside))
     # deterministic order, the same at any scale: by the lowest-leftmost point
     # of each block, then by its centroid (blocks can share that point)
-    scale = b.diagonal
-    keys = [tuple(np.round(_lowest_left(np.concatenate([pc.points for pc in blk.pieces])) / scale, 9))
-            + (round(blk.polygon.centroid.x / scale, 9), round(blk.polygon.centroid.y / scale, 9))
-            for blk in blocks]
     ordered = tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
     return _claim_on_sides(ordered, singularities, graph.tol) if singularities is not None else ordered
 
@@ -351,54 +349,3 @@ def _claim_on_sides(blocks, singularities, tol) -> tuple:
                 blocks[bi] = dataclasses.replace(blk, singularities=inside)
                 break
     return tuple(blocks)
-
-
-def _ring(pieces, tol) -> np.ndarray:
-    """The points of a cycle of pieces without the near-duplicates where one
-    piece ends and the next starts (or a curve's end and the next curve's
-    start): a vertex 1e-12 off its twin makes a zero-length edge that GEOS
-    calls a self-intersection, and ``make_valid`` then tears the block."""
-    pts = np.concatenate([pc.points for pc in pieces])
-    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    keep = np.concatenate([[True], step > tol])
-    pts = pts[keep]
-    if len(pts) > 3 and np.linalg.norm(pts[-1] - pts[0]) <= tol:
-        pts = pts[:-1]
-    return pts
-
-
-def _lowest_left(points) -> np.ndarray:
-    """The lexicographically smallest point (x, then y) of (n, 2) points."""
-    return points[np.lexsort((points[:, 1], points[:, 0]))[0]]
-
-
-def _corners(graph, cycle, pieces, b):
-    """Corners of a block's outer cycle: its nodes where the direction turns,
-    and the face's own corners inside its boundary pieces."""
-    pts, angles = [], []
-    if cycle is None:  # a whole loop: its corners are the face's
-        for k in range(len(b.corners)):
-            if b.curve_loop[b.curve[b.corners.sample[k]]] == b.curve_loop[pieces[0].intervals[0][0]]:
-                pts.append(b.corners.position[k])
-                angles.append(b.corners.angle[k])
-        return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
-    memo = _memo(b)
-    if "corner_at" not in memo:
-        memo["corner_at"] = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
-    corner_at = memo["corner_at"]
-    for i, h in enumerate(cycle):
-        u, v, depart, arrive, piece = graph.half[h]
-        # corners inside this boundary piece (at the start of each later interval)
-        for c, t0, _ in piece.intervals[1:]:
-            k = corner_at.get((int(c), float(t0)))
-            if k is not None:
-                pts.append(b.corners.position[k])
-                angles.append(b.corners.angle[k])
-        nxt = graph.half[cycle[(i + 1) % len(cycle)]]
-        turn = math.atan2(arrive[0] * nxt[2][1] - arrive[1] * nxt[2][0], float(arrive @ nxt[2]))
-        angle = math.pi - turn
-        if angle <= 1e-9:  # a dead end walked back: a full turn
-            angle = 2 * math.pi
-        pts.append(graph.node_xy[v])
-        angles.append(angle)
-    return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)

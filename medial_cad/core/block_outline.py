@@ -1,0 +1,115 @@
+"""The outlines of blocks, remembered per boundary: a trial cut changes one
+or two blocks, and the others come back with the same pieces — their
+corners, polygons and order keys are made once.
+
+A block's outer cycle is known by its pieces (a boundary piece by its
+intervals, a split segment by its points): the corners, the polygon and the
+lowest-leftmost point depend on nothing else, and the polygon with holes
+also on the holes' pieces.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .block_pieces import _memo
+
+_LIMIT = 4096  # outlines remembered per boundary (the memo starts afresh beyond)
+
+
+def _piece_key(pc):
+    return pc.intervals if pc.on_boundary else pc.points.tobytes()
+
+
+def _remembered(b, key, make):
+    memo = _memo(b).setdefault("outlines", {})
+    if key not in memo:
+        if len(memo) >= _LIMIT:
+            memo.clear()
+        memo[key] = make()
+    return memo[key]
+
+
+def outline(graph, cycle, pieces, b) -> tuple:
+    """(polygon without holes, corner points, corner angles, rounded
+    lowest-leftmost point / diagonal) of a block's outer cycle (``cycle``
+    None: a whole loop), remembered."""
+    import shapely
+
+    def make():
+        pts, angles = _corners(graph, cycle, pieces, b)
+        for arr in (pts, angles):
+            arr.setflags(write=False)
+        lowest = tuple(np.round(_lowest_left(np.concatenate([pc.points for pc in pieces])) / b.diagonal, 9))
+        return shapely.Polygon(_ring(pieces, graph.tol)), pts, angles, lowest
+
+    if cycle is None:
+        return make()
+    return _remembered(b, ("outline", tuple(_piece_key(pc) for pc in pieces)), make)
+
+
+def with_holes(graph, poly, pieces, holes, b) -> tuple:
+    """(polygon, rounded centroid / diagonal) of a block: ``poly`` (its outer
+    cycle's, from :func:`outline`) with the hole cycles ``holes``, remembered."""
+    import shapely
+
+    def make():
+        polygon = shapely.Polygon(poly.exterior.coords, [_ring(h, graph.tol) for h in holes])
+        c = polygon.centroid
+        return polygon, (round(c.x / b.diagonal, 9), round(c.y / b.diagonal, 9))
+
+    key = ("holes", tuple(_piece_key(pc) for pc in pieces), tuple(tuple(_piece_key(pc) for pc in h) for h in holes))
+    return _remembered(b, key, make)
+
+
+def _ring(pieces, tol) -> np.ndarray:
+    """The points of a cycle of pieces without the near-duplicates where one
+    piece ends and the next starts (or a curve's end and the next curve's
+    start): a vertex 1e-12 off its twin makes a zero-length edge that GEOS
+    calls a self-intersection, and ``make_valid`` then tears the block."""
+    pts = np.concatenate([pc.points for pc in pieces])
+    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    keep = np.concatenate([[True], step > tol])
+    pts = pts[keep]
+    if len(pts) > 3 and np.linalg.norm(pts[-1] - pts[0]) <= tol:
+        pts = pts[:-1]
+    return pts
+
+
+def _lowest_left(points) -> np.ndarray:
+    """The lexicographically smallest point (x, then y) of (n, 2) points."""
+    return points[np.lexsort((points[:, 1], points[:, 0]))[0]]
+
+
+def _corners(graph, cycle, pieces, b):
+    """Corners of a block's outer cycle: its nodes where the direction turns,
+    and the face's own corners inside its boundary pieces."""
+    pts, angles = [], []
+    if cycle is None:  # a whole loop: its corners are the face's
+        for k in range(len(b.corners)):
+            if b.curve_loop[b.curve[b.corners.sample[k]]] == b.curve_loop[pieces[0].intervals[0][0]]:
+                pts.append(b.corners.position[k])
+                angles.append(b.corners.angle[k])
+        return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
+    memo = _memo(b)
+    if "corner_at" not in memo:
+        memo["corner_at"] = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
+    corner_at = memo["corner_at"]
+    for i, h in enumerate(cycle):
+        u, v, depart, arrive, piece = graph.half[h]
+        # corners inside this boundary piece (at the start of each later interval)
+        for c, t0, _ in piece.intervals[1:]:
+            k = corner_at.get((int(c), float(t0)))
+            if k is not None:
+                pts.append(b.corners.position[k])
+                angles.append(b.corners.angle[k])
+        nxt = graph.half[cycle[(i + 1) % len(cycle)]]
+        turn = math.atan2(arrive[0] * nxt[2][1] - arrive[1] * nxt[2][0], float(arrive @ nxt[2]))
+        angle = math.pi - turn
+        if angle <= 1e-9:  # a dead end walked back: a full turn
+            angle = 2 * math.pi
+        pts.append(graph.node_xy[v])
+        angles.append(angle)
+    return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
