@@ -185,6 +185,7 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
     blocks = blocks_from_splits(b, splits, sing, node_quads)
     stuck = set()
     memo = {}  # work shared by the candidate searches while the splits stay the same
+    lasting = {}  # and while the axis and the singularities do: all along
     for _ in range(2 * len(clusters)):
         target = None
         for bi, blk in enumerate(blocks):
@@ -207,7 +208,8 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
             for k, pair in enumerate(_neighbour_pairs(sing, members), start=1):
                 intervals, inner = paths.between(sing, *pair)
                 found, later = _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
-                                                 with_rays, with_pairs=loose or not with_rays, memo=memo)
+                                                 with_rays, with_pairs=loose or not with_rays, memo=memo,
+                                                 lasting=lasting)
                 ready += [(rank, (k, n), c) for rank, n, c in found]
                 pending += [(bound, (k, n), make) for bound, n, make in later]
             candidates = in_order(ready, pending)

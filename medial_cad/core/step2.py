@@ -146,16 +146,19 @@ def _rank(kind, deviation, balance, stretch=0.0):
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
-                      with_pairs=True, memo=None):
+                      with_pairs=True, memo=None, lasting=None):
     """The candidates of one pair of clusters, as (rank, n, candidate) and,
     for the straight rays (cast only when tried, see :func:`in_order`),
     (lower bound, n, make): n numbers them in the order they are found.
     ``memo``: a dict kept while ``splits`` and the blocks stay the same (rays
     cast, and the usable path points of a block), so later passes reuse the
-    earlier ones' work."""
+    earlier ones' work; ``lasting``: one kept while the axis and the
+    singularities do (each path point's balance, pair of medial radii and
+    ray directions)."""
     import shapely
 
     memo = {} if memo is None else memo
+    lasting = {} if lasting is None else lasting
     rays_cast = memo.setdefault("rays", {})
 
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
@@ -173,18 +176,26 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
 
     out, pending = [], []
 
-    def rays(q, touching, r):
+    def spokes(where, q, touching):
+        """(touching point, unit direction to q, curve, param), remembered."""
+        if where not in lasting:
+            lasting[where] = [(p, (q - p) / np.linalg.norm(q - p), curve, param) for p, curve, param in touching
+                              if np.linalg.norm(q - p) > 1e-9 * b.diagonal]
+        return lasting[where]
+
+    def balance_at(where, q):
+        if where not in lasting:
+            lasting[where] = balance(q)
+        return lasting[where]
+
+    def rays(q, directions, r, bal):
         if not with_rays:
             return
-        for p, curve, param in touching:
-            d = q - p
-            if np.linalg.norm(d) <= 1e-9 * b.diagonal:
-                continue
-            d = d / np.linalg.norm(d)
-            bound = _rank(0, 0.0, balance(q))  # no ray ranks better: deviation and stretch add to it
-            pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, p, d, curve, param)))
+        bound = _rank(0, 0.0, bal)  # no ray ranks better: deviation and stretch add to it
+        for p, d, curve, param in directions:
+            pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
 
-    def ray(q, r, p, d, curve, param):
+    def ray(q, r, bal, p, d, curve, param):
         hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit,
                                  memo=rays_cast)
         if hit is None:
@@ -203,7 +214,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             if (gap < 2 * margin * r).any():
                 return None  # would leave a sliver beside an earlier split
         sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
-        return _rank(0, dev, balance(q), length / (2 * r) - 1), sp, where, pair
+        return _rank(0, dev, bal, length / (2 * r) - 1), sp, where, pair
 
     n_rays = 0
     lines, split_geoms = split_shapes(splits)
@@ -224,26 +235,33 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
         for i in memo[key]:
             q, r = e.points[i], float(e.radius[i])
             if with_pairs:
-                sp, theta = sample_cut(e, i, "singularity")
-                if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
-                    c = (_rank(0, math.pi - theta, balance(q)), (e, int(i)), None, pair)
-                else:
-                    c = (_rank(1, abs(theta - math.pi / 2), balance(q)), sp, None, pair)
+                if ("pair", pair, ei, i) not in lasting:
+                    bal = balance_at(("balance", pair, ei, i), q)
+                    sp, theta = sample_cut(e, i, "singularity")
+                    if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
+                        lasting["pair", pair, ei, i] = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
+                    else:
+                        lasting["pair", pair, ei, i] = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
+                c = lasting["pair", pair, ei, i]
                 out.append((c[0], len(out) + len(pending), c))
-            if n_rays % 3 == 0:  # straight rays from every third path point (and every junction)
-                rays(q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
-                         (e.right.points[i], e.right.curve[i], e.right.param[i])], r)
+            if n_rays % 3 == 0 and with_rays:  # straight rays from every third path point (and every junction)
+                rays(q, spokes(("spokes", ei, i), q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
+                                                      (e.right.points[i], e.right.curve[i], e.right.param[i])]),
+                     r, balance_at(("balance", pair, ei, i), q))
             n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
         q, r = np.asarray(vert.position, float), float(vert.radius)
         if not far_from_singularities(q, r) or not blk.polygon.contains(shapely.Point(*q)):
             continue
-        touching = []
-        for e in axis.edges:
-            for end, j in ((e.start, 0), (e.end, -1)):
-                if end == v:
-                    touching += [(e.left.points[j], e.left.curve[j], e.left.param[j]),
-                                 (e.right.points[j], e.right.curve[j], e.right.param[j])]
-        rays(q, touching, r)
+        if with_rays and ("spokes", "vertex", v) not in lasting:
+            touching = []
+            for e in axis.edges:
+                for end, j in ((e.start, 0), (e.end, -1)):
+                    if end == v:
+                        touching += [(e.left.points[j], e.left.curve[j], e.left.param[j]),
+                                     (e.right.points[j], e.right.curve[j], e.right.param[j])]
+            spokes(("spokes", "vertex", v), q, touching)
+        if with_rays:
+            rays(q, lasting["spokes", "vertex", v], r, balance_at(("balance", pair, "vertex", v), q))
     return out, pending
