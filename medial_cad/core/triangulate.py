@@ -113,34 +113,7 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
         n = len(boundary.points)
         seg_b = boundary.next_sample
         tris, nbrs, p = _delaunay(boundary.points, np.column_stack([np.arange(n), seg_b]), backend)
-        if K is not None:
-            tris, nbrs = np.ascontiguousarray(tris), np.ascontiguousarray(nbrs)
-            forward, backward, present = K.orient_segments(tris, nbrs, np.ascontiguousarray(p[:, 0]),
-                                                           np.ascontiguousarray(p[:, 1]), seg_b)
-            missing = ~present
-            if not missing.any():
-                break
-            _check_growth(boundary, first)
-            boundary = boundary.refined(np.nonzero(missing)[0])
-            continue
-        # orient counter-clockwise in the coordinates the triangulator saw, so
-        # that nearly collinear triples keep a consistent orientation
-        a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
-        px, py = p[:, 0], p[:, 1]
-        e1x, e1y = px[b] - px[a], py[b] - py[a]
-        e2x, e2y = px[c] - px[a], py[c] - py[a]
-        flip = e1x * e2y - e1y * e2x < 0
-        if flip.any():
-            tris = np.where(flip[:, None], tris[:, [0, 2, 1]], tris)
-            nbrs = np.where(flip[:, None], nbrs[:, [0, 2, 1]], nbrs)
-        edge_a = tris[:, [1, 2, 0]]  # edge j runs from vertex j+1 to j+2 (opposite j)
-        edge_b = tris[:, [2, 0, 1]]
-        # a half-edge a -> b is boundary segment a (forward) or b (backward)
-        forward = seg_b[edge_a] == edge_b
-        backward = seg_b[edge_b] == edge_a
-        present = np.zeros(n, dtype=bool)
-        present[edge_a[forward]] = True
-        present[edge_b[backward]] = True
+        tris, nbrs, forward, backward, present = _orient_segments(K, tris, nbrs, p, seg_b)
         missing = ~present
         if not missing.any():
             break
@@ -172,6 +145,36 @@ def triangulate(boundary: Boundary, backend: TriangulationBackend = Triangulatio
     is_inside_label = np.zeros(label.max() + 1, dtype=bool)
     is_inside_label[inside_labels] = True
     return _keep(boundary, tris, nbrs, is_inside_label[label])
+
+
+def _orient_segments(K, tris, nbrs, p, seg_b):
+    """The triangles turned counter-clockwise in the coordinates ``p`` the
+    triangulator saw (so nearly collinear triples keep a consistent
+    orientation), their neighbours likewise, the half-edges (edge j from
+    vertex j+1 to j+2) that are boundary segments forward and backward
+    (m, 3), and the segments present (n,); by the kernel ``K`` where given."""
+    if K is not None:
+        tris, nbrs = np.ascontiguousarray(tris), np.ascontiguousarray(nbrs)
+        forward, backward, present = K.orient_segments(tris, nbrs, np.ascontiguousarray(p[:, 0]),
+                                                       np.ascontiguousarray(p[:, 1]), seg_b)
+        return tris, nbrs, forward, backward, present
+    a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
+    px, py = p[:, 0], p[:, 1]
+    e1x, e1y = px[b] - px[a], py[b] - py[a]
+    e2x, e2y = px[c] - px[a], py[c] - py[a]
+    flip = e1x * e2y - e1y * e2x < 0
+    if flip.any():
+        tris = np.where(flip[:, None], tris[:, [0, 2, 1]], tris)
+        nbrs = np.where(flip[:, None], nbrs[:, [0, 2, 1]], nbrs)
+    edge_a = tris[:, [1, 2, 0]]
+    edge_b = tris[:, [2, 0, 1]]
+    # a half-edge a -> b is boundary segment a (forward) or b (backward)
+    forward = seg_b[edge_a] == edge_b
+    backward = seg_b[edge_b] == edge_a
+    present = np.zeros(len(seg_b), dtype=bool)
+    present[edge_a[forward]] = True
+    present[edge_b[backward]] = True
+    return tris, nbrs, forward, backward, present
 
 
 _INCONSISTENT = "inside/outside classification is inconsistent; the boundary may intersect itself"
