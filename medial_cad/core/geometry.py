@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from . import jit
+
 __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
@@ -344,39 +346,81 @@ class EllipticArc(Curve):
         return self._local(t, lambda t: (-np.cos(t), -np.sin(t)))
 
 
-def _evaluator(spline):
-    """``f(x, nu)`` evaluating a BSpline (clamped, no extrapolation).
+def _span_form(knots, ctrl, weights, degree):
+    """The spline's pieces as polynomials: one per knot span of ``[t0, t1]``,
+    in powers of ``u = t - origin`` of the span.
 
-    The closest-point iterations evaluate one or two points at a time, where
-    ``BSpline.__call__``'s argument handling costs three times the
-    evaluation itself; scipy's evaluation routine is called directly when it
-    is there and gives bit-identical results on a probe, else the public
-    call is used."""
-    def public(x, nu):
-        return spline(x, nu)
+    Returns (inner, origin, value, first, every): ``inner`` the breakpoints
+    inside ``(t0, t1)`` (a parameter's span is ``searchsorted(inner, t,
+    "right")``: spans are closed on the left, the last one on both sides),
+    ``origin`` (m,) the expansion point of each span (its left end, the
+    last span's right end, so that the knots and both ends evaluate to
+    exactly what de Boor's algorithm gives there), and the coefficients
+    (m, degree + 1, columns), constant term first, of: the point's
+    coordinates (x, y; of a rational spline x·w, y·w, w), of those and
+    their first derivative (polynomial: the derivative only), and of those,
+    their first and their second derivative side by side (the shorter
+    polynomials padded with zeros at the top, which Horner's rule passes
+    through exactly). Each coefficient is one de Boor derivative at the
+    origin divided by a factorial, so one rounding from the exact
+    polynomial."""
+    from scipy.interpolate import BSpline
 
-    try:
-        from scipy.interpolate import _dierckx
+    p = int(degree)
+    rational = weights is not None and not np.all(weights == weights[0])
+    coords = np.column_stack([ctrl * weights[:, None], weights]) if rational else ctrl
+    spline = BSpline(knots, coords, p, extrapolate=False)
+    t0, t1 = float(knots[p]), float(knots[-p - 1])
+    brk = np.unique(knots[(knots >= t0) & (knots <= t1)])
+    if len(brk) < 2:  # a degenerate curve: one point
+        brk = np.array([t0, t1])
+    origin = brk[:-1].copy()
+    origin[-1] = brk[-1]
+    nc = coords.shape[1]
+    m = len(origin)
+    ders = [np.asarray(spline(origin, nu), float).reshape(m, nc) for nu in range(p + 1)]
+    # (the last span's right end is t1, which de Boor evaluates in that span)
+    ders += [np.zeros((m, nc))] * 2  # beyond the degree: zero
 
-        fn = _dierckx.evaluate_spline
-        t, k = np.ascontiguousarray(spline.t, float), int(spline.k)
-        c = np.ascontiguousarray(np.asarray(spline.c, float).reshape(len(spline.c), -1))
-        probe = np.linspace(t[k], t[-k - 1], 11)
-        for nu in range(3):
-            if not np.array_equal(fn(t, c, k, probe, nu, False), public(probe, nu).reshape(len(probe), -1)):
-                return public
-    except Exception:  # another scipy: its internals differ
-        return public
+    def poly(shift, size):
+        return np.stack([ders[j + shift] / math.factorial(j) for j in range(size)], axis=1)
 
-    def direct(x, nu):
-        return fn(t, c, k, np.ascontiguousarray(x, float), nu, False)
+    value = poly(0, p + 1)
+    d1 = poly(1, max(p, 1))
+    first = d1 if not rational else np.concatenate([value, poly(1, p + 1)], axis=2)
+    every = np.concatenate([value, poly(1, p + 1), poly(2, p + 1)], axis=2)
+    return (np.ascontiguousarray(brk[1:-1]), origin, np.ascontiguousarray(value),
+            np.ascontiguousarray(first), np.ascontiguousarray(every), rational)
 
-    return direct
+
+def _horner(coef, inner, origin, t):
+    """The polynomials ``coef`` (m, n, columns) of :func:`_span_form` at
+    ``t`` (k,) (inside ``[t0, t1]``): (k, columns)."""
+    i = np.searchsorted(inner, t, side="right")
+    u = (t - origin[i])[:, None]
+    c = coef[i]
+    r = c[:, -1]
+    for j in range(coef.shape[1] - 2, -1, -1):
+        r = r * u + c[:, j]
+    return r
+
+
+def _kernels_nurbs():
+    from . import _kernels_nurbs
+
+    return _kernels_nurbs
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Nurbs(Curve):
-    """A (rational) B-spline evaluated with :class:`scipy.interpolate.BSpline`.
+    """A (rational) B-spline, evaluated piece by piece as polynomials.
+
+    The spline is converted once (with :class:`scipy.interpolate.BSpline`)
+    into one polynomial per knot span (:func:`_span_form`), evaluated with
+    Horner's rule: point and both derivatives in one pass, a few numpy
+    operations for any number of parameters. The closest-point search runs
+    in a compiled kernel (:mod:`._kernels_nurbs`) when :mod:`.jit` says so,
+    with the same arithmetic as the numpy loop.
 
     Parameters
     ----------
@@ -393,44 +437,112 @@ class Nurbs(Curve):
     kind = "nurbs"
 
     def __post_init__(self):
-        from scipy.interpolate import BSpline
-
         knots = np.asarray(self.knots, dtype=float)
         ctrl = np.asarray(self.control_points, dtype=float).reshape(-1, 2)
-        w = np.ones(len(ctrl)) if self.weights is None else np.asarray(self.weights, dtype=float)
-        homogeneous = np.column_stack([ctrl * w[:, None], w])
-        spline = BSpline(knots, homogeneous, int(self.degree), extrapolate=False)
-        object.__setattr__(self, "_spline", _evaluator(spline))
+        w = None if self.weights is None else np.asarray(self.weights, dtype=float).reshape(-1)
+        inner, origin, value, first, every, rational = _span_form(knots, ctrl, w, self.degree)
+        object.__setattr__(self, "_inner", inner)
+        object.__setattr__(self, "_origin", origin)
+        object.__setattr__(self, "_value", value)
+        object.__setattr__(self, "_first", first)
+        object.__setattr__(self, "_every", every)
+        object.__setattr__(self, "_rational", rational)
         object.__setattr__(self, "t0", float(knots[self.degree]))
         object.__setattr__(self, "t1", float(knots[-self.degree - 1]))
+        object.__setattr__(self, "_ends", self._points(np.array([self.t0, self.t1])))
 
-    def _eval(self, t, order, every=False):
-        t = _clamp(_as_t(t), self.t0, self.t1)
-        # evaluating derivatives directly also works across repeated knots
-        h = [self._spline(t, nu) for nu in range(order + 1)]
-        w0 = h[0][:, 2:3]
-        p = h[0][:, :2] / w0
-        if order == 0:
-            return p
-        w1 = h[1][:, 2:3]
-        d1 = (h[1][:, :2] - w1 * p) / w0
-        if order == 1:
-            return d1
-        w2 = h[2][:, 2:3]
-        d2 = (h[2][:, :2] - 2 * w1 * d1 - w2 * p) / w0
-        return (p, d1, d2) if every else d2
+    # -- evaluation -----------------------------------------------------------
+    def _poly(self, coef, t, clamped=False):
+        """The span polynomials ``coef`` at ``t`` (clamped to [t0, t1]
+        unless ``clamped``), in :mod:`._kernels_nurbs` where :mod:`.jit`
+        says so (the same arithmetic)."""
+        t = np.asarray(t, dtype=float).reshape(-1)
+        if jit.kernels(len(t)) is not None:
+            return _kernels_nurbs().horner(t, self.t0, self.t1, self._inner, self._origin, coef)
+        return _horner(coef, self._inner, self._origin, t if clamped else _clamp(t, self.t0, self.t1))
 
-    def derivatives(self, t):
-        return self._eval(t, 2, every=True)
+    def _points(self, t, clamped=False):
+        h = self._poly(self._value, t, clamped)
+        return h[:, 0:2] / h[:, 2:3] if self._rational else h
+
+    def _all(self, t, clamped=False):
+        h = self._poly(self._every, t, clamped)
+        if not self._rational:
+            return h[:, 0:2], h[:, 2:4], h[:, 4:6]
+        w0, w1, w2 = h[:, 2:3], h[:, 5:6], h[:, 8:9]
+        p = h[:, 0:2] / w0
+        d1 = (h[:, 3:5] - w1 * p) / w0
+        d2 = (h[:, 6:8] - 2 * w1 * d1 - w2 * p) / w0
+        return p, d1, d2
 
     def evaluate(self, t):
-        return self._eval(t, 0)
+        return self._points(t)
 
     def derivative(self, t):
-        return self._eval(t, 1)
+        h = self._poly(self._first, t)
+        if not self._rational:
+            return h
+        w0 = h[:, 2:3]
+        return (h[:, 3:5] - h[:, 5:6] * (h[:, 0:2] / w0)) / w0
 
     def second_derivative(self, t):
-        return self._eval(t, 2)
+        return self._all(t)[2]
+
+    def derivatives(self, t):
+        return self._all(t)
+
+    def closest(self, points, t_hint):
+        """:meth:`Curve.closest`'s Newton iteration, each point stopping on
+        its own (so a point's answer does not depend on the others asked
+        with it), in :mod:`._kernels_nurbs` where :mod:`.jit` says so (the
+        same arithmetic)."""
+        points = np.asarray(points, dtype=float).reshape(-1, 2)
+        hint = np.asarray(t_hint, dtype=float).reshape(-1)
+        if len(hint) != len(points):
+            hint = np.broadcast_to(hint, (len(points),))
+        t0, t1 = self.t0, self.t1
+        tol = 1e-14 * (t1 - t0)
+        if jit.kernels(len(hint)) is not None:
+            return _kernels_nurbs().closest(points, hint, t0, t1, tol, self._inner, self._origin, self._every,
+                                            self._rational)
+        t = _clamp(hint, t0, t1)
+        px, py = points[:, 0], points[:, 1]
+        rows = None  # the points still moving (None: all)
+        tt = t
+        for _ in range(12):
+            c, d1, d2 = self._all(tt, clamped=True)
+            dx, dy = c[:, 0] - px, c[:, 1] - py
+            ax, ay = d1[:, 0], d1[:, 1]
+            f = ax * dx + ay * dy
+            speed2 = ax * ax + ay * ay
+            fp = (d2[:, 0] * dx + d2[:, 1] * dy) + speed2
+            fp = np.where(fp > 1e-300, fp, speed2)
+            t_new = _clamp(tt - f / fp, t0, t1)
+            # converged where the step is negligible or held at an end by the clamp
+            done = np.abs(t_new - tt) <= tol
+            if rows is None:
+                t = t_new
+            else:
+                t[rows] = t_new
+            if done.all():
+                break
+            if done.any():
+                keep = ~done
+                rows = np.nonzero(keep)[0] if rows is None else rows[keep]
+                px, py, t_new = px[keep], py[keep], t_new[keep]
+            tt = t_new
+        # endpoints can be closer than an interior stationary point
+        at = self._points(t, clamped=True)
+        px, py = points[:, 0], points[:, 1]
+        dx, dy = at[:, 0] - px, at[:, 1] - py
+        best = np.sqrt(dx * dx + dy * dy)
+        for k in (0, 1):
+            dx, dy = self._ends[k, 0] - px, self._ends[k, 1] - py
+            dist = np.sqrt(dx * dx + dy * dy)
+            better = dist < best
+            t = np.where(better, t0 if k == 0 else t1, t)
+            best = np.where(better, dist, best)
+        return t
 
     def _breaks(self, ta, tb, pieces):
         """Knot spans inside [ta, tb] (the integrand is smooth only within a
