@@ -354,8 +354,9 @@ def _span_form(knots, ctrl, weights, degree):
     inside ``(t0, t1)`` (a parameter's span is ``searchsorted(inner, t,
     "right")``: spans are closed on the left, the last one on both sides),
     ``origin`` (m,) the expansion point of each span (its left end, the
-    last span's right end, so that the knots and both ends evaluate to
-    exactly what de Boor's algorithm gives there), and the coefficients
+    last span's right end, so that the knots but the last span's and both
+    ends evaluate to exactly what de Boor's algorithm gives there), and the
+    coefficients
     (m, degree + 1, columns), constant term first, of: the point's
     coordinates (x, y; of a rational spline x·w, y·w, w), of those and
     their first derivative (polynomial: the derivative only), and of those,
@@ -379,7 +380,13 @@ def _span_form(knots, ctrl, weights, degree):
     nc = coords.shape[1]
     m = len(origin)
     ders = [np.asarray(spline(origin, nu), float).reshape(m, nc) for nu in range(p + 1)]
-    # (the last span's right end is t1, which de Boor evaluates in that span)
+    if len(knots) > p + 1 and knots[-p - 2] >= t1:
+        # t1 is a repeated knot: de Boor's algorithm evaluates there in an
+        # empty interval (scipy gives zero). The mirror image t -> -t of
+        # the spline has t1 at its start, which it evaluates from the right
+        mirror = BSpline(-knots[::-1], coords[::-1], p, extrapolate=False)
+        for nu in range(p + 1):
+            ders[nu][-1] = (-1.0) ** nu * np.asarray(mirror(np.array([-t1]), nu), float).reshape(nc)
     ders += [np.zeros((m, nc))] * 2  # beyond the degree: zero
 
     def poly(shift, size):
