@@ -61,6 +61,7 @@ class CurveTable:
                 self.sweep[i] = c.sweep
                 self.full[i] = abs(c.sweep) >= TWO_PI - 1e-12
         self.others = np.nonzero(self.kind == OTHER)[0]
+        self._others_list = [int(ci) for ci in self.others]
         self.all_lines = bool(np.all(self.kind == LINE))
 
     @functools.cached_property
@@ -82,6 +83,14 @@ class CurveTable:
         arcs = np.nonzero(kind == ARC)[0]
         other = []
         if len(self.others):
+            if len(self.others) <= 8:
+                # a few such curves (the usual case): one test for each
+                # (np.unique's fixed cost is many of these), in the same order
+                for ci in self._others_list:
+                    rows = np.nonzero(curve == ci)[0]
+                    if len(rows):
+                        other.append((ci, rows))
+                return lines, arcs, other
             rest = np.nonzero(kind == OTHER)[0]
             if len(rest):
                 for ci in np.unique(curve[rest]):
