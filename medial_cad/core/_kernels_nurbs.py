@@ -17,7 +17,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "horner"]
+__all__ = ["closest", "horner", "speeds"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -139,4 +139,27 @@ def horner(t, t0, t1, inner, origin, coef):
         u = tk - origin[i]
         for c in range(cols):
             out[k, c] = _horner(coef, i, c, u)
+    return out
+
+
+@_jit
+def speeds(mid, half, nodes, t0, t1, inner, origin, first, rational):
+    """Nurbs.length_between's integrand: the speed |C'| at ``mid + half *
+    nodes`` (k, len(nodes)), as np.linalg.norm of Nurbs.derivative."""
+    n, g = len(mid), len(nodes)
+    out = np.empty((n, g))
+    for k in range(n):
+        for j in range(g):
+            t = _clamp(mid[k] + half[k] * nodes[j], t0, t1)
+            i = _span(inner, t)
+            u = t - origin[i]
+            if rational:
+                w = _horner(first, i, 2, u)
+                w1 = _horner(first, i, 5, u)
+                dx = (_horner(first, i, 3, u) - w1 * (_horner(first, i, 0, u) / w)) / w
+                dy = (_horner(first, i, 4, u) - w1 * (_horner(first, i, 1, u) / w)) / w
+            else:
+                dx = _horner(first, i, 0, u)
+                dy = _horner(first, i, 1, u)
+            out[k, j] = math.sqrt(dx * dx + dy * dy)
     return out

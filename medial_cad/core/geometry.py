@@ -495,6 +495,21 @@ class Nurbs(Curve):
     def second_derivative(self, t):
         return self._all(t)[2]
 
+    def length_between(self, ta, tb):
+        """:meth:`Curve.length_between`, the speeds at the Gauss nodes in
+        one kernel call where :mod:`.jit` says so (the same arithmetic)."""
+        ta, tb = np.broadcast_arrays(_as_t(ta), _as_t(tb))
+        half = 0.5 * (tb - ta)
+        mid = 0.5 * (tb + ta)
+        if jit.kernels(len(mid) * len(_GAUSS_X)) is None:
+            nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]
+            speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
+        else:
+            speed = _kernels_nurbs().speeds(np.ascontiguousarray(mid), np.ascontiguousarray(half), _GAUSS_X,
+                                            self.t0, self.t1, self._inner, self._origin, self._first,
+                                            self._rational)
+        return half * (speed @ _GAUSS_W)
+
     def derivatives(self, t):
         return self._all(t)
 
