@@ -13,14 +13,16 @@ second — they are None and the numpy code runs.
 
 from __future__ import annotations
 
-__all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours"]
+__all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours", "lbfgs_energy"]
 
-polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = None
+polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = None
+LBFGS_MAX = 0  # the longest coordinate vector lbfgs_energy takes
+_DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 
 
 def load(size: int | None = None) -> None:
     """Bind the kernels, or unbind them, for a mesh of ``size`` nodes."""
-    global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours
+    global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours, lbfgs_energy, LBFGS_MAX
     from ..core import jit
 
     k = None
@@ -30,7 +32,13 @@ def load(size: int | None = None) -> None:
         except ImportError:  # pragma: no cover - numba is optional
             k = None
     if k is None:
-        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = None
+        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = None
         return
     polish_sweeps, corner_energy = k._polish_sweeps, k._corner_energy
     laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
+    # the whole L-BFGS loop compiled: its dot products are np.dot's in both,
+    # the same numbers only where both BLAS libraries agree (probed)
+    if "agrees" not in _DOT:
+        _DOT["agrees"] = k.dot_agrees()
+    lbfgs_energy = k._lbfgs_energy if _DOT["agrees"] else None
+    LBFGS_MAX = k.LBFGS_MAX

@@ -154,3 +154,113 @@ def _greedy_colours(nbr, mask, nodes, colour):
         while taken[c]:
             c += 1
         colour[v] = c
+
+
+@numba.njit(cache=True)
+def _energy_at(x, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short):
+    """:class:`~.smoothing._Energy` at the flat free coordinates ``x``:
+    (value, gradient), as ``_Energy.__call__`` with the kernel above."""
+    p = base.copy()
+    for i in range(len(free)):
+        p[free[i], 0] = x[2 * i]
+        p[free[i], 1] = x[2 * i + 1]
+    grad = _corner_energy(p, v, nx, pv, slots[0], slots[1], slots[2], n, delta2, target, weight, kappa, short)
+    return np.dot(kappa, kappa) + weight * np.dot(short, short), grad
+
+
+@numba.njit(cache=True)
+def _lbfgs_energy(x, base, free, v, nx, pv, slots, n, delta2, target, weight, iterations, first_step,
+                  memory, tol):
+    """:func:`~.smoothing._lbfgs` on :class:`~.smoothing._Energy`, step for
+    step: the history a ring of the newest ``memory`` pairs, every dot
+    product np.dot's (the BLAS numpy's own np.dot calls, checked by
+    :func:`dot_agrees` before this kernel is used)."""
+    m = len(v)
+    kappa, short = np.empty(m), np.empty(m)
+    f, g = _energy_at(x, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
+    top = 0.0
+    for i in range(len(g)):
+        top = max(top, abs(g[i]))
+    if top * first_step <= 1e-12 * abs(f):
+        return x  # already at a minimum
+    k = len(x)
+    s_hist = np.empty((memory + 1, k))
+    y_hist = np.empty((memory + 1, k))
+    ys_hist = np.empty(memory + 1)
+    alphas = np.empty(memory + 1)
+    count, first = 0, 0  # pairs held; the ring slot of the oldest
+    slots_n = memory + 1
+    scaling = 1.0
+    for _ in range(iterations):
+        d = -g
+        for j in range(count - 1, -1, -1):  # newest to oldest
+            r = (first + j) % slots_n
+            a = np.dot(s_hist[r], d) / ys_hist[r]
+            alphas[j] = a
+            d -= a * y_hist[r]
+        if count:
+            d *= scaling
+        for j in range(count):  # oldest to newest, with the alphas reversed
+            r = (first + j) % slots_n
+            d += s_hist[r] * (alphas[j] - np.dot(y_hist[r], d) / ys_hist[r])
+        slope = np.dot(g, d)
+        if slope >= 0:
+            count, first = 0, 0
+            d = -g
+            slope = -np.dot(g, g)
+            if slope == 0:
+                break
+        if count:
+            t = 1.0
+        else:
+            t = first_step / max(np.abs(g).max(), 1e-300)
+        while True:
+            xn = x + t * d
+            fn, gn = _energy_at(xn, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
+            if fn <= f + 1e-4 * t * slope or t < 1e-12:
+                break
+            t *= 0.3
+        if fn > f:
+            break
+        s = xn - x
+        y = gn - g
+        sy, yy = np.dot(s, y), np.dot(y, y)
+        if sy > 1e-12 * yy:
+            r = (first + count) % slots_n
+            s_hist[r] = s
+            y_hist[r] = y
+            ys_hist[r] = np.dot(y, s)
+            scaling = sy / yy
+            count += 1
+            if count > memory:
+                first = (first + 1) % slots_n
+                count -= 1
+        done = f - fn <= tol * abs(f)
+        x, f, g = xn, fn, gn
+        if done:
+            break
+    return x
+
+
+#: the longest flat coordinate vector the compiled L-BFGS takes (BLAS sums
+#: longer dot products on several threads, where the two libraries' thread
+#: counts might differ)
+LBFGS_MAX = 4096
+
+
+@numba.njit(cache=True)
+def _dot(a, b):
+    return np.dot(a, b)
+
+
+def dot_agrees() -> bool:
+    """Whether numba's np.dot (scipy's BLAS) gives numpy's np.dot bit for bit
+    here, on vectors of the lengths where BLAS kernels change their blocking
+    up to :data:`LBFGS_MAX` (longer vectors may be summed by threads)."""
+    rng = np.random.default_rng(12345)
+    for n in (1, 2, 3, 5, 7, 8, 15, 16, 17, 31, 32, 33, 63, 64, 65, 127, 128, 129, 255, 256, 257, 1000, 1023,
+              1024, 1025, 2047, 2048, 2049, LBFGS_MAX - 1, LBFGS_MAX):
+        a, b = rng.normal(size=n), rng.normal(size=n)
+        if _dot(a, b) != np.dot(a, b) or _dot(-a, a) != np.dot(-a, a):
+            return False
+    return True

@@ -356,6 +356,19 @@ class _Energy:
         return energy, np.column_stack([gx, gy]).ravel()
 
 
+    def minimise(self, x, iterations, first_step, memory=8, tol=1e-7):
+        """:func:`_lbfgs` on this energy from ``x`` (compiled whole when the
+        kernel is there: the same steps and numbers)."""
+        _kernels.load(len(self.base))
+        if _kernels.lbfgs_energy is None or len(x) > _kernels.LBFGS_MAX:
+            return _lbfgs(self, x, iterations, first_step, memory, tol)
+        k = len(self.v)
+        slots = (self.idx[2 * k:], self.idx[:k], self.idx[k:2 * k])
+        return _kernels.lbfgs_energy(np.asarray(x, float), self.base, self.free, self.v, self.nx, self.pv, slots,
+                                     self.n, self.delta2, self.target, self.weight, int(iterations),
+                                     float(first_step), int(memory), float(tol))
+
+
 def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
     """Minimise ``fun`` (returning value and gradient) from ``x``: L-BFGS
     with a backtracking (Armijo) line search, the first step moving the
@@ -443,7 +456,7 @@ def relax(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: fl
     origin, scale = _normalised(start, quads)
     unit = (start - origin) / scale
     energy = _Energy(unit, quads, free, target, weight)
-    moved = _lbfgs(energy, unit[free].ravel(), iterations, 0.1).reshape(-1, 2)
+    moved = energy.minimise(unit[free].ravel(), iterations, 0.1).reshape(-1, 2)
     out = start.copy()
     out[free] = origin + scale * moved
     if corner_jacobians(out, quads).min() <= 0 < corner_jacobians(points, quads).min():

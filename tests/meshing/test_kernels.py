@@ -41,3 +41,39 @@ def test_small_meshes_leave_numba_alone_until_it_is_in_use():
         assert _kernels.polish_sweeps is not None
     finally:
         jit.enabled(True, min_size=jit.MIN_SIZE)
+
+
+def test_compiled_lbfgs_takes_the_numpy_steps(monkeypatch):
+    """The whole L-BFGS loop compiled (used where numba's np.dot is numpy's,
+    as the probe finds here) lands on the numpy loop's points bit for bit,
+    from a jittered grid that needs many steps and line-search cuts."""
+    from medial_cad.meshing import _kernels, smoothing
+
+    jit.enabled(True, min_size=0)
+    try:
+        _kernels.load(100)
+        assert _kernels.lbfgs_energy is not None  # the BLAS libraries agree on this machine
+        rng = np.random.default_rng(3)
+        n = 12
+        x, y = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n), indexing="ij")
+        points = np.column_stack([x.ravel(), y.ravel()])
+        border = (points == 0).any(axis=1) | (points == 1).any(axis=1)
+        points[~border] += 0.35 / (n - 1) * rng.uniform(-1, 1, (int((~border).sum()), 2))
+        ids = np.arange(n * n).reshape(n, n)
+        quads = np.column_stack([ids[:-1, :-1].ravel(), ids[1:, :-1].ravel(), ids[1:, 1:].ravel(),
+                                 ids[:-1, 1:].ravel()])
+        calls = []
+        kernel = _kernels.lbfgs_energy
+        monkeypatch.setattr(_kernels, "load", lambda size=None: None)  # keep the binding below
+        monkeypatch.setattr(_kernels, "lbfgs_energy", lambda *a: calls.append(1) or kernel(*a))
+        compiled = relax(points, quads, ~border, iterations=40, warm=0)
+        monkeypatch.setattr(_kernels, "lbfgs_energy", None)
+        plain = relax(points, quads, ~border, iterations=40, warm=0)
+        assert calls and np.array_equal(compiled, plain)
+        assert not np.array_equal(plain, points)  # it moved
+        energy = smoothing._Energy(points, quads, ~border, 0.9, 100.0)
+        start = points[~border].ravel()
+        floor = len(energy.v)  # κ >= 1 at every corner counted, 1 on a square one
+        assert energy(start)[0] > 1.5 * floor and energy(plain[~border].ravel())[0] < 1.01 * floor
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
