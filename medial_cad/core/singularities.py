@@ -109,19 +109,31 @@ def expected_index_sum(boundary) -> int:
     return int(np.sum(2 - boundary.corners.n_c)) - 4 * boundary.euler_characteristic
 
 
-def _flow_types(axis: MedialAxis, edge: MedialEdge, cross: CrossAngles):
-    """Flow type n per point with concave-vertex radii turned onto their cross arm."""
-    def adjusted(points, side):
+def _cross_at_contacts(cross: CrossAngles, edges) -> list:
+    """``((psi, s) left, (psi, s) right)`` of every medial edge's touching
+    points: :meth:`CrossAngles.at` (point by point) called once on them all."""
+    sides = [side for e in edges for side in (e.left, e.right)]
+    if not sides:
+        return []
+    psi, s = cross.at(*(np.concatenate([getattr(side, f) for side in sides]) for f in ("curve", "param", "corner")))
+    cuts = np.cumsum([len(side.curve) for side in sides])[:-1]
+    parts = list(zip(np.split(psi, cuts), np.split(s, cuts)))
+    return [(parts[2 * i], parts[2 * i + 1]) for i in range(len(edges))]
+
+
+def _flow_types(edge: MedialEdge, psi_left, psi_right):
+    """Flow type n per point with concave-vertex radii turned onto their cross
+    arm (``psi_*``: Ψ at the touching points, :meth:`CrossAngles.at`)."""
+    def adjusted(points, side, psi):
         u = side.points - points
         ang = np.arctan2(u[:, 1], u[:, 0])
         at_corner = side.corner >= 0
         if at_corner.any():
-            psi, _ = cross.at(side.curve[at_corner], side.param[at_corner], side.corner[at_corner])
-            ang[at_corner] = ang[at_corner] - wrap_quarter(ang[at_corner] - psi)
+            ang[at_corner] = ang[at_corner] - wrap_quarter(ang[at_corner] - psi[at_corner])
         return ang
 
-    a = adjusted(edge.points, edge.left)
-    b = adjusted(edge.points, edge.right)
+    a = adjusted(edge.points, edge.left, psi_left)
+    b = adjusted(edge.points, edge.right, psi_right)
     theta = np.abs(np.mod(a - b + math.pi, 2 * math.pi) - math.pi)
     # a flare end or curvature contact (r = 0 or one touching point): the
     # geometric medial angle is the right one
@@ -156,9 +168,9 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
     pos, typ, host, hidx, hseg = [], [], [], [], []
     slivers = []  # (edge index, edge, sliver, flux, steps) of the slivers that may hold switches
     total = 0.0
+    located = _cross_at_contacts(cross, axis.edges)
     for ei, e in enumerate(axis.edges):
-        pl, sl = cross.at(e.left.curve, e.left.param, e.left.corner)
-        pr, sr = cross.at(e.right.curve, e.right.param, e.right.corner)
+        (pl, sl), (pr, sr) = located[ei]
         ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
         # slivers between points i and i + 1 (Fig. 7)
         left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
@@ -166,7 +178,7 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         rho = _settle_end_ties(wrap_quarter(pl - pr), left_turn + right_turn)
         vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
             np.linalg.norm(e.left.points - e.right.points, axis=1) > 1e-12)
-        flow = _continuous_flow(_flow_types(axis, e, cross), rho, vertex_contact)
+        flow = _continuous_flow(_flow_types(e, pl, pr), rho, vertex_contact)
         flows.append(FlowField(rho, flow, pl, pr))
         states.append(((pl, sl, ll), (pr, sr, lr)))
         turn = rho[1:] - rho[:-1] + left_turn + right_turn

@@ -115,6 +115,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     from .sides import edge_nodes
 
     out, cuts = [], []
+    sampled = {}
     for sides, tpl in zip(graph.blocks, templates):
         if tpl.kind is not TemplateKind.MIDPOINT:
             out.append(tpl)
@@ -126,7 +127,9 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
             total = starts[-1]
             best = None  # (distance, arc position)
             for (e, forward), s0, length in zip(side, starts, lengths):
-                xy, _, _ = edge_nodes(boundary, graph.edges[e], 64)
+                if e not in sampled:  # an edge two blocks share: sampled once
+                    sampled[e] = edge_nodes(boundary, graph.edges[e], 64)[0]
+                xy = sampled[e]
                 xy = xy if forward else xy[::-1]
                 arc = s0 + np.linspace(0.0, length, len(xy))
                 k = int(np.argmin(np.linalg.norm(xy - tpl.centre, axis=1)))
