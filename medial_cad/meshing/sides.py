@@ -103,22 +103,30 @@ class EdgeGraph:
         return [i for i, e in enumerate(self.edges) if e.curve == curve]
 
 
-def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None):
+def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None):
     """(kind, key data, start xy, end xy) for every atom of a block's outer
     cycle, cut at the ``cuts`` lying inside them (``by_curve``: curve -> the
     parameters of its boundary cuts, ``split_xy`` (k, 2): the split cuts'
-    points, both taken from ``cuts`` when not given)."""
+    points, both taken from ``cuts`` when not given; ``memo``: curve points
+    already evaluated, by (curve, parameter))."""
     if by_curve is None:
         by_curve, split_xy = _cut_index(cuts)
+    memo = {} if memo is None else memo
+
+    def at(c, t):
+        key = (c, t)
+        if key not in memo:
+            memo[key] = boundary.curves[c].evaluate(t)[0]
+        return memo[key]
+
     out = []
     for piece in block.pieces:
         if piece.on_boundary:
             for c, t0, t1 in piece.intervals:
-                crv = boundary.curves[int(c)]
                 inner = sorted(t for t in by_curve.get(int(c), ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
                 ts = [float(t0)] + inner + [float(t1)]
                 for ta, tb in zip(ts[:-1], ts[1:]):
-                    out.append(("b", (int(c), ta, tb), crv.evaluate(ta)[0], crv.evaluate(tb)[0]))
+                    out.append(("b", (int(c), ta, tb), at(int(c), ta), at(int(c), tb)))
         else:
             p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
             d = p1 - p0
@@ -144,14 +152,16 @@ def _cut_index(cuts):
     return by_curve, split_xy
 
 
-def edge_graph(decomposition, cuts=()) -> EdgeGraph:
+def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     """The :class:`EdgeGraph` of a decomposition whose blocks are discs.
 
     ``cuts`` are extra vertices on block outlines (where midpoint templates
     put their spoke ends): ``("b", curve, param, xy)`` on the boundary or
-    ``("s", split, nan, xy)`` on a split segment. Raises
-    :class:`MeshingError` for a block with a hole or without corners.
+    ``("s", split, nan, xy)`` on a split segment. ``memo`` (a dict) keeps
+    curve points and lengths for another graph of the same decomposition.
+    Raises :class:`MeshingError` for a block with a hole or without corners.
     """
+    memo = {} if memo is None else memo
     b = decomposition.singularities.medial_axis.boundary
     tol = 1e-9 * b.diagonal
     blocks = decomposition.blocks
@@ -164,7 +174,7 @@ def edge_graph(decomposition, cuts=()) -> EdgeGraph:
     by_curve, split_xy = _cut_index(cuts)
     for blk in blocks:
         row = []
-        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy):
+        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy, memo):
             row.append([kind, data, len(ends), len(ends) + 1])
             ends.extend([p0, p1])
         atoms.append(row)
@@ -233,7 +243,7 @@ def edge_graph(decomposition, cuts=()) -> EdgeGraph:
                             for a in chain)
             if key not in edge_of:
                 edge_of[key] = len(edges)
-                edges.append(_make_edge(b, vertices, chain))
+                edges.append(_make_edge(b, vertices, chain, memo))
             e = edge_of[key]
             walked.append((e, edges[e].start == chain[0][2] and edges[e].end == chain[-1][3]))
         block_chains.append(walked)
@@ -252,13 +262,15 @@ def edge_graph(decomposition, cuts=()) -> EdgeGraph:
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
 
 
-def _make_edge(b, vertices, chain) -> Edge:
+def _make_edge(b, vertices, chain, memo=None) -> Edge:
     start, end = chain[0][2], chain[-1][3]
     if chain[0][0] == "b":
         c, t0, t1 = chain[0][1]
-        crv = b.curves[c]
-        return Edge(start, end, c, t0, t1, vertices[[start, end]], -1,
-                    float(crv.length_between(t0, t1)[0]))
+        key = ("length", c, t0, t1)
+        memo = {} if memo is None else memo
+        if key not in memo:
+            memo[key] = float(b.curves[c].length_between(t0, t1)[0])
+        return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
     pts = np.asarray([vertices[start]] + [vertices[a[3]] for a in chain], float)
     return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
                 float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1))))

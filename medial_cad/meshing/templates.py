@@ -231,8 +231,9 @@ def template_layout(decomposition) -> Layout:
     from .sides import edge_graph
 
     boundary = decomposition.singularities.medial_axis.boundary
-    graph = edge_graph(decomposition)
+    memo = {}  # curve points and lengths, for the second graph
+    graph = edge_graph(decomposition, memo=memo)
     templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
     if cuts:
-        graph = edge_graph(decomposition, cuts)
+        graph = edge_graph(decomposition, cuts, memo)
     return Layout(graph, templates)
