@@ -126,3 +126,25 @@ def test_a_decomposition_whose_rules_cannot_close_names_its_blocks():
         medial_cad.mesh(d)
     named = [int(x) for x in re.search(r"blocks \[([\d, ]+)\]", str(err.value)).group(1).split(",")]
     assert named and all(0 <= b < len(d.blocks) for b in named) and len(named) < len(d.blocks)
+
+
+@pytest.mark.parametrize("name", ["annulus", "two_element_aerofoil", "stadium", "pinched_rectangle", "regular_3_gon"])
+def test_chord_rows_keep_the_optimum(name, monkeypatch):
+    """The chord lower bounds on each deviation cut off no integer point:
+    the optimum is the one the plain formulation finds (to HiGHS's relative
+    gap, 1e-4), and no worse."""
+    from medial_cad.meshing import intervals
+
+    _, dec = decomposed(name)
+    solve = intervals._solve_bounded
+    found = {}
+    for chords in (True, False):
+        got = []
+        monkeypatch.setattr(intervals, "_CHORDS", chords)
+        monkeypatch.setattr(intervals, "_solve_bounded", lambda *a, got=got: got.append(solve(*a)) or got[-1])
+        mesh = medial_cad.mesh(dec)
+        found[chords] = (got[-1].fun, got[-1].x)
+        assert mesh.intervals.max_deviation <= got[-1].fun  # the max is part of the objective
+    (with_fun, with_x), (plain_fun, plain_x) = found[True], found[False]
+    assert with_fun <= plain_fun * (1 + 2e-4) and plain_fun <= with_fun * (1 + 2e-4)
+    assert len(with_x) == len(plain_x)  # rows only: the same unknowns
