@@ -162,24 +162,17 @@ class _Graph:
     def _build(self):
         b = self.b
         for si, sp in enumerate(self.splits):
-            pts = np.asarray(sp.points, float)
-            nodes = []
-            for k, end in ((0, sp.start), (-1, sp.end)):
-                if end is None:  # ends on another split's inner point
-                    nodes.append(self._node(pts[k]))
-                else:
-                    c, t = _normalise(b, *end)
-                    nodes.append(self._node(b.curves[c].evaluate(t)[0], (c, t)))
-            nodes[1:1] = [self._node(p) for p in pts[1:-1]]
-            for u, v in zip(nodes[:-1], nodes[1:]):
+            specs, segments = _split_nodes(b, sp, self.tol)
+            nodes = [self._node(xy, on) for xy, on in specs]
+            nodes = [nodes[0]] + nodes[2:] + [nodes[1]]  # registered start, end, inner points: walked in order
+            for j, (u, v) in enumerate(zip(nodes[:-1], nodes[1:])):
                 pu, pv = self.node_xy[u], self.node_xy[v]
-                d = pv - pu
-                if np.hypot(*d) <= self.tol:
-                    raise DecompositionError(f"split {si} has a zero-length segment")
-                d = d / np.hypot(*d)
-                seg = np.array([pu, pv])
-                self._add(u, v, d, d, Piece(seg, (), si))
-                self._add(v, u, -d, -d, Piece(seg[::-1], (), si))
+                made = segments.get((si, j))
+                if made is None or made[0] is not pu or made[1] is not pv:
+                    made = segments[si, j] = (pu, pv) + _segment(pu, pv, si, self.tol)
+                _, _, d, back, fwd, bwd = made
+                self._add(u, v, d, d, fwd)
+                self._add(v, u, back, back, bwd)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
         for lp in range(b.n_loops):
@@ -210,24 +203,33 @@ class _Graph:
         return [iv for iv in out if iv[2] > iv[1]]
 
     def trace(self):
-        used = np.zeros(len(self.half), dtype=bool)
+        half, out = self.half, self.out
+        n = len(half)
+        # each half-edge's departing angle and the angle back along its arrival, once
+        depart = [math.atan2(hf[2][1], hf[2][0]) for hf in half]
+        back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in half]
+        owner = [hf[4].split for hf in half]
+        full = 2 * math.pi
+        used = [False] * n
         cycles = []
-        for h0 in range(len(self.half)):
+        for h0 in range(n):
             if used[h0]:
                 continue
             cycle, h = [], h0
-            for _ in range(len(self.half) + 1):
+            for _ in range(n + 1):
                 used[h] = True
                 cycle.append(h)
-                u, v, _, arrive, _ = self.half[h]
-                back = _angle(-arrive)
+                u, v = half[h][0], half[h][1]
+                back = back_of[h]
+                own = owner[h]
+                leaving = out.get(v, [])
+                several = len(leaving) > 1
                 best, best_rot = None, None
-                for o in self.out.get(v, []):
-                    if self.half[o][1] == u and self.half[o][4].split == self.half[h][4].split >= 0 and \
-                            len(self.out[v]) > 1:
+                for o in leaving:
+                    if half[o][1] == u and owner[o] == own >= 0 and several:
                         continue  # the twin: only to leave a dead end
-                    rot = (back - _angle(self.half[o][2])) % (2 * math.pi)
-                    rot = rot if rot > 1e-12 else 2 * math.pi
+                    rot = (back - depart[o]) % full
+                    rot = rot if rot > 1e-12 else full
                     if best_rot is None or rot < best_rot:
                         best, best_rot = o, rot
                 if best is None:
@@ -239,6 +241,56 @@ class _Graph:
                 raise DecompositionError("could not close a block boundary")
             cycles.append(cycle)
         return cycles
+
+
+def _split_nodes(b: Boundary, sp, tol) -> tuple:
+    """The nodes of a split as (xy, boundary (curve, param) or None), in the
+    order :class:`_Graph` registers them (start, end, inner points), and a
+    dict of its segments' half-edge data made so far; remembered per
+    boundary for the last few hundred splits (kept with them, so their ids
+    stay theirs): every trial cut rebuilds the graph of all the splits."""
+    memo = _memo(b).setdefault("split_nodes", {})
+    hit = memo.get(id(sp))
+    if hit is not None and hit[0] is sp and hit[1] == tol:
+        return hit[2], hit[3]
+    pts = np.asarray(sp.points, float)
+    specs = []
+    for k, end in ((0, sp.start), (-1, sp.end)):
+        if end is None:  # ends on another split's inner point
+            specs.append((pts[k], None))
+        else:
+            c, t = _normalise(b, *end)
+            specs.append((_end_point(b, c, t), (c, t)))
+    specs += [(p, None) for p in pts[1:-1]]
+    if len(memo) >= 512:
+        memo.clear()
+    memo[id(sp)] = (sp, tol, specs, {})
+    return specs, memo[id(sp)][3]
+
+
+def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:
+    """``b.curves[c].evaluate(t)[0]``, remembered (read-only: graphs share it)."""
+    memo = _memo(b).setdefault("end_points", {})
+    key = (c, t)
+    if key not in memo:
+        xy = b.curves[c].evaluate(t)[0]
+        xy.setflags(write=False)
+        memo[key] = xy
+    return memo[key]
+
+
+def _segment(pu, pv, si, tol) -> tuple:
+    """(direction, reversed direction, forward piece, backward piece) of the
+    split segment pu → pv."""
+    d = pv - pu
+    if np.hypot(*d) <= tol:
+        raise DecompositionError(f"split {si} has a zero-length segment")
+    d = d / np.hypot(*d)
+    seg = np.array([pu, pv])
+    back = -d
+    for arr in (d, back, seg):
+        arr.setflags(write=False)
+    return d, back, Piece(seg, (), si), Piece(seg[::-1], (), si)
 
 
 def _cycle_area(pieces) -> float:
