@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import functools
 import math
+import weakref
 
 import numpy as np
 
@@ -50,9 +51,9 @@ def _ray_end(b, origin, d, splits):
         return None
     dist, p, where = hit
     if where[0] == "boundary":
-        tangent = b.curves[where[1]].tangent(where[2])[0]
         if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
             return dist, None
+        tangent = _tangent(b, where[1], where[2])
         end = (where[1], where[2])
     else:
         seg = splits[where[1]].points[where[2]:where[2] + 2]
@@ -70,6 +71,19 @@ def _ray_end(b, origin, d, splits):
     return dist, (p, end, where, deviation)
 
 
+_TANGENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _tangent(b, curve, param) -> np.ndarray:
+    """``b.curves[curve].tangent(param)[0]``, remembered per boundary: rays
+    are cast again, to the same boundary points, whenever the splits change."""
+    memo = _TANGENTS.setdefault(b, {})
+    key = (curve, param)
+    if key not in memo:
+        memo[key] = b.curves[curve].tangent(param)[0]
+    return memo[key]
+
+
 def _edge_arc(e) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
 
@@ -82,6 +96,7 @@ class _Paths:
         from scipy.sparse.csgraph import dijkstra
 
         self.axis = axis
+        self.arcs = {}
         n = len(axis.vertices)
         self.best_edge = {}
         for ei, e in enumerate(axis.edges):
@@ -103,7 +118,9 @@ class _Paths:
             return [(int(sing.host_index[i]), None, 0.0)]
         ei, s = int(sing.host_index[i]), int(sing.host_segment[i])
         e = self.axis.edges[ei]
-        arc = _edge_arc(e)
+        if ei not in self.arcs:
+            self.arcs[ei] = _edge_arc(e)
+        arc = self.arcs[ei]
         out = []
         if e.start >= 0:
             out.append((e.start, (ei, 1, s), arc[s]))
@@ -245,9 +262,11 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 c = lasting["pair", pair, ei, i]
                 out.append((c[0], len(out) + len(pending), c))
             if n_rays % 3 == 0 and with_rays:  # straight rays from every third path point (and every junction)
-                rays(q, spokes(("spokes", ei, i), q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
-                                                      (e.right.points[i], e.right.curve[i], e.right.param[i])]),
-                     r, balance_at(("balance", pair, ei, i), q))
+                where = ("spokes", ei, i)
+                directions = lasting[where] if where in lasting else spokes(
+                    where, q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
+                               (e.right.points[i], e.right.curve[i], e.right.param[i])])
+                rays(q, directions, r, balance_at(("balance", pair, ei, i), q))
             n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
