@@ -123,29 +123,53 @@ def _segments(splits):
         np.concatenate([np.arange(len(sp.points) - 1) for sp in sps])))
 
 
+_COLUMNS: dict = {}
+
+
+def _segment_rows(splits):
+    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, owning split,
+    segment index) of :func:`_segments`, remembered like it."""
+    def make(sps):
+        a, b, owner, segment = _segments(sps)
+        d2 = b - a
+        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), owner, segment
+
+    return _per_split_set(_COLUMNS, splits, make)
+
+
 def _split_hit(origin, direction, splits, far, tol):
     """First hit of the segment origin → origin + far·direction with a split:
-    (t, point, split index, segment index) or None."""
+    (t, point, split index, segment index) or None. The crossing test runs
+    on plain floats, segment by segment (a few dozen: numpy's per-call cost
+    was most of it), with the arithmetic numpy did element by element."""
     if not splits:
         return None
-    a, b, owner, segment = _segments(splits)
+    rows, owner, segment = _segment_rows(splits)
     d1 = far * direction
-    d2 = b - a
-    den = d1[0] * d2[:, 1] - d1[1] * d2[:, 0]
-    w = a - origin
-    safe = np.where(np.abs(den) >= 1e-300, den, 1.0)  # parallel segments: no hit (np.errstate costs more)
-    t = (w[:, 0] * d2[:, 1] - w[:, 1] * d2[:, 0]) / safe
-    u = (w[:, 0] * d1[1] - w[:, 1] * d1[0]) / safe
-    ok = (np.abs(den) >= 1e-300) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
-    if not ok.any():
+    d1x, d1y = float(d1[0]), float(d1[1])
+    ox, oy = float(origin[0]), float(origin[1])
+    ok, ts = [], []
+    for k, (ax, ay, d2x, d2y) in enumerate(rows):
+        den = d1x * d2y - d1y * d2x
+        if not abs(den) >= 1e-300:  # parallel segments: no hit
+            continue
+        wx, wy = ax - ox, ay - oy
+        t = (wx * d2y - wy * d2x) / den
+        if not 0 <= t <= 1:
+            continue
+        u = (wx * d1y - wy * d1x) / den
+        if 0 <= u <= 1:
+            ok.append(k)
+            ts.append(t)
+    if not ok:
         return None
-    hits = origin + t[ok, None] * d1
+    hits = origin + np.array(ts)[:, None] * d1
     dist = (hits - origin) @ direction
     good = np.nonzero(dist > tol)[0]
     if not len(good):
         return None
     j = good[np.argmin(dist[good])]  # the first segment of the nearest (ties: split order)
-    i = np.nonzero(ok)[0][j]
+    i = ok[j]
     return float(dist[j]), hits[j], int(owner[i]), int(segment[i])
 
 

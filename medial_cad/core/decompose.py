@@ -49,7 +49,7 @@ from .crossfield import CrossAngles
 from .graphs import components
 from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolate, with_cut
 from .ogrid import half_o_grids, o_grids
-from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair
+from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair, split_lines
 from .singularities import Singularities
 
 __all__ = ["Decomposition", "decompose"]
@@ -182,20 +182,40 @@ def _hole_cuts(sing, splits):
         if not curves:
             raise DecompositionError("a block's hole has no piece of the face's boundary")
         hole_loop = int(b.curve_loop[curves[0]])
-        best = None
-        for e in axis.edges:
-            ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
-            ok = ((ll == hole_loop) ^ (lr == hole_loop)) & (e.radius > 0)
-            for i in np.nonzero(ok)[0]:
-                score = abs(e.medial_angle[i] - math.pi)
-                if (best is None or score < best[0]) and clear_of(splits, e, i):
-                    best = (score, e, i)
+        best = _straightest_clear(axis, b, splits, hole_loop)
         if best is None:
             raise DecompositionError(f"no medial radii join loop {hole_loop} to the rest of the face")
         _, e, i = best
         splits.append(Split(np.array([e.left.points[i], e.points[i], e.right.points[i]]),
                             (int(e.left.curve[i]), float(e.left.param[i])),
                             (int(e.right.curve[i]), float(e.right.param[i])), "disc"))
+
+
+def _straightest_clear(axis, b, splits, hole_loop):
+    """(score, edge, i) of the medial point joining ``hole_loop`` to another
+    loop with θ_m closest to π whose pair of radii is clear of the splits,
+    the first such in edge and point order among equals; or None. The same
+    as testing every point in turn and keeping a strictly better clear one,
+    but the clearance (a shapely distance per point) is tested best first,
+    only until one passes."""
+    found = []
+    for e in axis.edges:
+        ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
+        ok = ((ll == hole_loop) ^ (lr == hole_loop)) & (e.radius > 0)
+        idx = np.nonzero(ok)[0]
+        found += [(score, e, i) for score, i in zip(np.abs(e.medial_angle[idx] - math.pi), idx)]
+    if any(math.isnan(score) for score, _, _ in found):  # no order to sort by: every point in turn
+        best = None
+        for score, e, i in found:
+            if (best is None or score < best[0]) and clear_of(splits, e, i):
+                best = (score, e, i)
+        return best
+    lines = split_lines(splits)  # clear_of's union of the splits, made once
+    for n in sorted(range(len(found)), key=lambda n: found[n][0]):  # stable: ties keep their order
+        score, e, i = found[n]
+        if clear_of(lines if lines is not None else splits, e, i):
+            return found[n]
+    return None
 
 
 def _clusters(sing, fraction, resolved) -> list:

@@ -84,6 +84,12 @@ def _tangent(b, curve, param) -> np.ndarray:
     return memo[key]
 
 
+def _length(dx, dy) -> float:
+    """np.linalg.norm of the vector (dx, dy), which is √(dx² + dy²), on floats."""
+    dx, dy = float(dx), float(dy)
+    return math.sqrt(dx * dx + dy * dy)
+
+
 def _edge_arc(e) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
 
@@ -159,7 +165,12 @@ def _rank(kind, deviation, balance, stretch=0.0):
     """Lower is better: the kind first, then the deviation from straight (or
     from π/2) with a quarter weight on imbalance between the two clusters
     and on length beyond the local inscribed diameter."""
-    return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
+    x = deviation + 0.25 * balance + 0.25 * max(stretch, 0.0)
+    if type(x) is np.float64 and 0.0 <= x < 1e9:
+        # numpy's round(x, 6) is rint(x · 1e6) / 1e6 (round half to even, as
+        # Python's round to an integer), without its per-call array set-up
+        return kind, np.float64(round(float(x) * 1e6) / 1e6)
+    return kind, round(x, 6)
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
@@ -181,8 +192,13 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
     own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
 
+    pax, pay, pbx, pby = (float(v) for v in (*pa, *pb))
+
     def balance(q):
-        da, db = np.linalg.norm(q - pa), np.linalg.norm(q - pb)
+        # |q − pa|, |q − pb| as np.linalg.norm gives them (√(x² + y²)), on floats
+        qx, qy = float(q[0]), float(q[1])
+        da = np.float64(math.sqrt((qx - pax) * (qx - pax) + (qy - pay) * (qy - pay)))
+        db = np.float64(math.sqrt((qx - pbx) * (qx - pbx) + (qy - pby) * (qy - pby)))
         return abs(da - db) / max(da + db, 1e-300)
 
     # the second, loose pass lets cuts come closer to singularities and splits
@@ -213,7 +229,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
 
     def ray(q, r, bal, p, d, curve, param):
-        hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit,
+        hit = _perpendicular_hit(b, p, d, splits, past=_length(q[0] - p[0], q[1] - p[1]) + near * r, limit=limit,
                                  memo=rays_cast)
         if hit is None:
             return None
