@@ -63,6 +63,17 @@ def _root(f, lo, hi, f_lo, f_hi, xtol):
 _HITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+_SAME: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _same_curve(boundary):
+    """Whether consecutive samples of :func:`_curve_samples` are on one curve."""
+    if boundary not in _SAME:
+        curve = _curve_samples(boundary)[0]
+        _SAME[boundary] = curve[:-1] == curve[1:]
+    return _SAME[boundary]
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
@@ -73,11 +84,12 @@ def _boundary_hit(boundary, origin, direction):
     best = None
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
-    side = (pts - origin) @ normal
-    along = (pts - origin) @ direction
+    rel = pts - origin
+    side = rel @ normal
+    along = rel @ direction
     # sign changes between consecutive samples of one curve, ahead of the origin
-    k = np.nonzero((np.sign(side[:-1]) * np.sign(side[1:]) <= 0) & (curve[:-1] == curve[1:])
-                   & (np.maximum(along[:-1], along[1:]) > 0))[0]
+    sign = np.sign(side)
+    k = np.nonzero((sign[:-1] * sign[1:] <= 0) & _same_curve(boundary) & (np.maximum(along[:-1], along[1:]) > 0))[0]
     # chord estimates of the hit distance; only the nearest few are refined
     w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
     approx = along[k] + w * (along[k + 1] - along[k])
@@ -314,9 +326,13 @@ def medial_pair(singularities, k, direction):
 
 def _on_ray(b, v, d, hint, t_lo, t_hi):
     """The medial point on the ray v + t d: |q − v| equals the distance to the other side."""
-    def gap(t):
-        foot, curve, param, dist = b.closest_among(v + t * d, *hint)
-        return t - dist, (dist, foot, curve, param)
+    seen = {}
+
+    def gap(t):  # remembered: the root's last step is asked for again below
+        if t not in seen:
+            foot, curve, param, dist = b.closest_among(v + t * d, *hint)
+            seen[t] = (t - dist, (dist, foot, curve, param))
+        return seen[t]
 
     lo, hi = min(t_lo, t_hi) * 0.5, max(t_lo, t_hi) * 2 + 1e-12
     g_lo, _ = gap(lo)

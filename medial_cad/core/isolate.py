@@ -201,11 +201,12 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         # passes: nearly straight pairs of medial radii alone (cheap, and best
         # when they balance), then every candidate, then every candidate loosely
         pairs_only = []
+        neighbours = _neighbour_pairs(sing, members)  # the same for every pass
         for loose, with_rays in ((False, False), (False, True), (True, True)):
             # ordered as one stable sort of the pairs' candidates in turn would
             ready = [(c[0], (0, n), c) for n, c in enumerate(pairs_only)] if with_rays and not loose else []
             pending = []
-            for k, pair in enumerate(_neighbour_pairs(sing, members), start=1):
+            for k, pair in enumerate(neighbours, start=1):
                 intervals, inner = paths.between(sing, *pair)
                 found, later = _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
                                                  with_rays, with_pairs=loose or not with_rays, memo=memo,

@@ -103,6 +103,7 @@ class _Paths:
 
         self.axis = axis
         self.arcs = {}
+        self.paths = {}
         n = len(axis.vertices)
         self.best_edge = {}
         for ei, e in enumerate(axis.edges):
@@ -136,7 +137,15 @@ class _Paths:
 
     def between(self, sing, a, b):
         """(edge intervals (edge, lo, hi), inner vertices) of the shortest medial
-        path between singularities a and b."""
+        path between singularities a and b, remembered (each pass of step 2
+        asks again)."""
+        key = (id(sing), a, b)
+        hit = self.paths.get(key)
+        if hit is None or hit[0] is not sing:
+            hit = self.paths[key] = (sing, self._between(sing, a, b))
+        return hit[1]
+
+    def _between(self, sing, a, b):
         if sing.host[a] == sing.host[b] == Host.EDGE and sing.host_index[a] == sing.host_index[b]:
             lo, hi = sorted((int(sing.host_segment[a]), int(sing.host_segment[b])))
             return [(int(sing.host_index[a]), lo + 1, hi)], []
