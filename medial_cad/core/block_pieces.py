@@ -38,7 +38,19 @@ def _boundary_piece(b: Boundary, intervals: tuple) -> tuple:
         pts.setflags(write=False)
         c0, t0, _ = intervals[0]
         c1, _, t1 = intervals[-1]
-        memo[key] = (pts, b.curves[c0].tangent(t0)[0], b.curves[c1].tangent(t1)[0])
+        memo[key] = (pts, _tangent_at(b, c0, t0), _tangent_at(b, c1, t1))
+    return memo[key]
+
+
+def _tangent_at(b: Boundary, curve: int, param: float) -> np.ndarray:
+    """``b.curves[curve].tangent(param)[0]``, remembered (read-only): a node
+    inside a curve ends one boundary piece and starts the next."""
+    memo = _memo(b)
+    key = ("t", curve, param)
+    if key not in memo:
+        tangent = b.curves[curve].tangent(param)[0]
+        tangent.setflags(write=False)
+        memo[key] = tangent
     return memo[key]
 
 

@@ -141,11 +141,9 @@ class _Graph:
         self.half = []  # (u, v, depart_dir, arrive_dir, piece)
         self._build()
 
-    def _node(self, xy, on_boundary=None):
-        if on_boundary is not None:
-            key = ("b", on_boundary[0], round(on_boundary[1], 12))
-        else:
-            key = ("p", round(xy[0] / self.tol), round(xy[1] / self.tol))
+    def _node(self, xy, on_boundary=None, key=None):
+        if key is None:
+            key = _node_key(xy, on_boundary, self.tol)
         if key not in self.node_key:
             self.node_key[key] = len(self.node_xy)
             self.node_xy.append(np.asarray(xy, float))
@@ -163,7 +161,7 @@ class _Graph:
         b = self.b
         for si, sp in enumerate(self.splits):
             specs, segments = _split_nodes(b, sp, self.tol)
-            nodes = [self._node(xy, on) for xy, on in specs]
+            nodes = [self._node(xy, on, key) for xy, on, key in specs]
             nodes = [nodes[0]] + nodes[2:] + [nodes[1]]  # registered start, end, inner points: walked in order
             for j, (u, v) in enumerate(zip(nodes[:-1], nodes[1:])):
                 pu, pv = self.node_xy[u], self.node_xy[v]
@@ -171,8 +169,11 @@ class _Graph:
                 if made is None or made[0] is not pu or made[1] is not pv:
                     made = segments[si, j] = (pu, pv) + _segment(pu, pv, si, self.tol)
                 _, _, d, back, fwd, bwd = made
-                self._add(u, v, d, d, fwd)
-                self._add(v, u, back, back, bwd)
+                half, out = self.half, self.out  # two _add calls, inlined
+                half.append((u, v, d, d, fwd))
+                out.setdefault(u, []).append(len(half) - 1)
+                half.append((v, u, back, back, bwd))
+                out.setdefault(v, []).append(len(half) - 1)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
         for lp in range(b.n_loops):
@@ -244,7 +245,7 @@ class _Graph:
 
 
 def _split_nodes(b: Boundary, sp, tol) -> tuple:
-    """The nodes of a split as (xy, boundary (curve, param) or None), in the
+    """The nodes of a split as (xy, boundary (curve, param) or None, key), in the
     order :class:`_Graph` registers them (start, end, inner points), and a
     dict of its segments' half-edge data made so far; remembered per
     boundary for the last few hundred splits (kept with them, so their ids
@@ -262,10 +263,19 @@ def _split_nodes(b: Boundary, sp, tol) -> tuple:
             c, t = _normalise(b, *end)
             specs.append((_end_point(b, c, t), (c, t)))
     specs += [(p, None) for p in pts[1:-1]]
+    specs = [(xy, on, _node_key(xy, on, tol)) for xy, on in specs]
     if len(memo) >= 512:
         memo.clear()
     memo[id(sp)] = (sp, tol, specs, {})
     return specs, memo[id(sp)][3]
+
+
+def _node_key(xy, on_boundary, tol) -> tuple:
+    """A graph node's key: a boundary point by (curve, param), an inner one
+    by its position on the grid of ``tol``."""
+    if on_boundary is not None:
+        return "b", on_boundary[0], round(on_boundary[1], 12)
+    return "p", round(xy[0] / tol), round(xy[1] / tol)
 
 
 def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:

@@ -246,7 +246,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
         host = where[1] if where[0] == "split" else -1
         key = ("line", p.tobytes(), d.tobytes())
         if key not in memo:  # the cut's length and its distances to the splits
-            line = shapely.LineString([p, point])
+            line = shapely.linestrings([p, point])  # LineString([p, point]) without its checks
             memo[key] = (line.length, shapely.distance(line, split_geoms) if len(split_geoms) else None)
         length, gaps = memo[key]
         if len(split_geoms):
