@@ -303,6 +303,18 @@ def _segment(pu, pv, si, tol) -> tuple:
     return d, back, Piece(seg, (), si), Piece(seg[::-1], (), si)
 
 
+def _pattern(b: Boundary, angles) -> np.ndarray:
+    """``corner_pattern(angles)`` for an outline's (read-only, remembered)
+    corner angles, remembered with them (kept, so their ids stay theirs)."""
+    memo = _memo(b).setdefault("patterns", {})
+    hit = memo.get(id(angles))
+    if hit is None or hit[0] is not angles:
+        if len(memo) >= 4096:
+            memo.clear()
+        hit = memo[id(angles)] = (angles, corner_pattern(angles))
+    return hit[1]
+
+
 def _cycle_area(pieces) -> float:
     total = 0.0
     for pc in pieces:
@@ -371,7 +383,7 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     blocks = []
     keys = []
     for (_, pieces, area), (poly, pts, angles, lowest), holes in zip(outer, outlines, holes_of):
-        quads = corner_pattern(angles)
+        quads = _pattern(b, angles).copy()
         for key, n in (node_quads or {}).items():
             at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
             quads[at] = n
