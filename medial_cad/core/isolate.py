@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 
 import numpy as np
 
@@ -74,6 +75,11 @@ def with_cut(splits, split, where=None) -> list:
     return out
 
 
+# block -> (scale, key): the blocks before a trial are the same objects trial
+# after trial, and a finely sampled block's centroid is not free
+_KEYS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     """Whether a trial's new blocks are discs that satisfy the index balance
     (and the blocks still cover the face: a cut can close a sliver cycle
@@ -84,8 +90,11 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     scale = sing.medial_axis.boundary.diagonal
 
     def key(blk):  # relative to the face's size: the same at 1e-3 and 1e4 scale
-        c = blk.polygon.centroid
-        return round(blk.area / scale**2, 9), round(c.x / scale, 7), round(c.y / scale, 7)
+        hit = _KEYS.get(blk)
+        if hit is None or hit[0] != scale:
+            c = blk.polygon.centroid
+            hit = _KEYS[blk] = (scale, (round(blk.area / scale**2, 9), round(c.x / scale, 7), round(c.y / scale, 7)))
+        return hit[1]
 
     old = {key(blk) for blk in before}
     fresh = [blk for blk in after if key(blk) not in old]
