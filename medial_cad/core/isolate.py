@@ -144,6 +144,22 @@ def _around(b, splits, blk) -> list:
     return sorted(keep)
 
 
+_AROUND: dict = {}
+
+
+def _around_remembered(b, splits, blk) -> list:
+    """:func:`_around`, remembered for the last few (splits, block): each
+    pass of step 2 asks again for the same block (kept with the entry, so
+    the ids stay theirs)."""
+    key = (id(b), id(blk), tuple(id(sp) for sp in splits))
+    hit = _AROUND.get(key)
+    if hit is None:
+        if len(_AROUND) >= 8:
+            _AROUND.pop(next(iter(_AROUND)))
+        hit = _AROUND[key] = (b, blk, tuple(splits), _around(b, splits, blk))
+    return list(hit[3])
+
+
 def _separates(after, pair) -> bool:
     holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
     return pair[0] in holder and holder.get(pair[0]) != holder.get(pair[1])
@@ -155,7 +171,7 @@ def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, reso
     candidates cut, each is tried on the splits around it first."""
     local = None
     if target is not None:
-        keep = _around(b, splits, target)
+        keep = _around_remembered(b, splits, target)
         try:
             local = (keep, blocks_from_splits(b, [splits[i] for i in keep], sing, node_quads))
         except DecompositionError:

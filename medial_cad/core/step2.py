@@ -275,18 +275,19 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                                                  e.points[idx[usable]][:, 1])
             memo[key] = idx[usable]
         for i in memo[key]:
-            q, r = e.points[i], float(e.radius[i])
             if with_pairs:
-                if ("pair", pair, ei, i) not in lasting:
-                    bal = balance_at(("balance", pair, ei, i), q)
+                c = lasting.get(("pair", pair, ei, i))
+                if c is None:
+                    bal = balance_at(("balance", pair, ei, i), e.points[i])
                     sp, theta = sample_cut(e, i, "singularity")
                     if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
-                        lasting["pair", pair, ei, i] = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
+                        c = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
                     else:
-                        lasting["pair", pair, ei, i] = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
-                c = lasting["pair", pair, ei, i]
+                        c = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
+                    lasting["pair", pair, ei, i] = c
                 out.append((c[0], len(out) + len(pending), c))
             if n_rays % 3 == 0 and with_rays:  # straight rays from every third path point (and every junction)
+                q, r = e.points[i], float(e.radius[i])
                 where = ("spokes", ei, i)
                 directions = lasting[where] if where in lasting else spokes(
                     where, q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
