@@ -153,10 +153,10 @@ def _around_remembered(b, splits, blk) -> list:
     the ids stay theirs)."""
     key = (id(b), id(blk), tuple(id(sp) for sp in splits))
     hit = _AROUND.get(key)
-    if hit is None:
+    if hit is None or hit[0]() is not b:  # the boundary weakly: its memos go with it
         if len(_AROUND) >= 8:
             _AROUND.pop(next(iter(_AROUND)))
-        hit = _AROUND[key] = (b, blk, tuple(splits), _around(b, splits, blk))
+        hit = _AROUND[key] = (weakref.ref(b), blk, tuple(splits), _around(b, splits, blk))
     return list(hit[3])
 
 
