@@ -320,7 +320,8 @@ def _cycle_area(pieces) -> float:
     for pc in pieces:
         if pc.on_boundary:
             continue
-        (x0, y0), (x1, y1) = pc.points[0], pc.points[-1]
+        p = pc.points
+        (x0, y0), (x1, y1) = p[0].tolist(), p[-1].tolist()  # plain floats: numpy's scalar arithmetic, faster
         total += 0.5 * (x0 * y1 - x1 * y0)
     return total
 
