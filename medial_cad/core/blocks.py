@@ -141,11 +141,9 @@ class _Graph:
         self.half = []  # (u, v, depart_dir, arrive_dir, piece)
         self._build()
 
-    def _node(self, xy, on_boundary=None):
-        if on_boundary is not None:
-            key = ("b", on_boundary[0], round(on_boundary[1], 12))
-        else:
-            key = ("p", round(xy[0] / self.tol), round(xy[1] / self.tol))
+    def _node(self, xy, on_boundary=None, key=None):
+        if key is None:
+            key = _node_key(xy, on_boundary, self.tol)
         if key not in self.node_key:
             self.node_key[key] = len(self.node_xy)
             self.node_xy.append(np.asarray(xy, float))
@@ -162,24 +160,20 @@ class _Graph:
     def _build(self):
         b = self.b
         for si, sp in enumerate(self.splits):
-            pts = np.asarray(sp.points, float)
-            nodes = []
-            for k, end in ((0, sp.start), (-1, sp.end)):
-                if end is None:  # ends on another split's inner point
-                    nodes.append(self._node(pts[k]))
-                else:
-                    c, t = _normalise(b, *end)
-                    nodes.append(self._node(b.curves[c].evaluate(t)[0], (c, t)))
-            nodes[1:1] = [self._node(p) for p in pts[1:-1]]
-            for u, v in zip(nodes[:-1], nodes[1:]):
+            specs, segments = _split_nodes(b, sp, self.tol)
+            nodes = [self._node(xy, on, key) for xy, on, key in specs]
+            nodes = [nodes[0]] + nodes[2:] + [nodes[1]]  # registered start, end, inner points: walked in order
+            for j, (u, v) in enumerate(zip(nodes[:-1], nodes[1:])):
                 pu, pv = self.node_xy[u], self.node_xy[v]
-                d = pv - pu
-                if np.hypot(*d) <= self.tol:
-                    raise DecompositionError(f"split {si} has a zero-length segment")
-                d = d / np.hypot(*d)
-                seg = np.array([pu, pv])
-                self._add(u, v, d, d, Piece(seg, (), si))
-                self._add(v, u, -d, -d, Piece(seg[::-1], (), si))
+                made = segments.get((si, j))
+                if made is None or made[0] is not pu or made[1] is not pv:
+                    made = segments[si, j] = (pu, pv) + _segment(pu, pv, si, self.tol)
+                _, _, d, back, fwd, bwd = made
+                half, out = self.half, self.out  # two _add calls, inlined
+                half.append((u, v, d, d, fwd))
+                out.setdefault(u, []).append(len(half) - 1)
+                half.append((v, u, back, back, bwd))
+                out.setdefault(v, []).append(len(half) - 1)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
         for lp in range(b.n_loops):
@@ -210,24 +204,33 @@ class _Graph:
         return [iv for iv in out if iv[2] > iv[1]]
 
     def trace(self):
-        used = np.zeros(len(self.half), dtype=bool)
+        half, out = self.half, self.out
+        n = len(half)
+        # each half-edge's departing angle and the angle back along its arrival, once
+        depart = [math.atan2(hf[2][1], hf[2][0]) for hf in half]
+        back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in half]
+        owner = [hf[4].split for hf in half]
+        full = 2 * math.pi
+        used = [False] * n
         cycles = []
-        for h0 in range(len(self.half)):
+        for h0 in range(n):
             if used[h0]:
                 continue
             cycle, h = [], h0
-            for _ in range(len(self.half) + 1):
+            for _ in range(n + 1):
                 used[h] = True
                 cycle.append(h)
-                u, v, _, arrive, _ = self.half[h]
-                back = _angle(-arrive)
+                u, v = half[h][0], half[h][1]
+                back = back_of[h]
+                own = owner[h]
+                leaving = out.get(v, [])
+                several = len(leaving) > 1
                 best, best_rot = None, None
-                for o in self.out.get(v, []):
-                    if self.half[o][1] == u and self.half[o][4].split == self.half[h][4].split >= 0 and \
-                            len(self.out[v]) > 1:
+                for o in leaving:
+                    if half[o][1] == u and owner[o] == own >= 0 and several:
                         continue  # the twin: only to leave a dead end
-                    rot = (back - _angle(self.half[o][2])) % (2 * math.pi)
-                    rot = rot if rot > 1e-12 else 2 * math.pi
+                    rot = (back - depart[o]) % full
+                    rot = rot if rot > 1e-12 else full
                     if best_rot is None or rot < best_rot:
                         best, best_rot = o, rot
                 if best is None:
@@ -241,12 +244,84 @@ class _Graph:
         return cycles
 
 
+def _split_nodes(b: Boundary, sp, tol) -> tuple:
+    """The nodes of a split as (xy, boundary (curve, param) or None, key), in the
+    order :class:`_Graph` registers them (start, end, inner points), and a
+    dict of its segments' half-edge data made so far; remembered per
+    boundary for the last few hundred splits (kept with them, so their ids
+    stay theirs): every trial cut rebuilds the graph of all the splits."""
+    memo = _memo(b).setdefault("split_nodes", {})
+    hit = memo.get(id(sp))
+    if hit is not None and hit[0] is sp and hit[1] == tol:
+        return hit[2], hit[3]
+    pts = np.asarray(sp.points, float)
+    specs = []
+    for k, end in ((0, sp.start), (-1, sp.end)):
+        if end is None:  # ends on another split's inner point
+            specs.append((pts[k], None))
+        else:
+            c, t = _normalise(b, *end)
+            specs.append((_end_point(b, c, t), (c, t)))
+    specs += [(p, None) for p in pts[1:-1]]
+    specs = [(xy, on, _node_key(xy, on, tol)) for xy, on in specs]
+    if len(memo) >= 512:
+        memo.clear()
+    memo[id(sp)] = (sp, tol, specs, {})
+    return specs, memo[id(sp)][3]
+
+
+def _node_key(xy, on_boundary, tol) -> tuple:
+    """A graph node's key: a boundary point by (curve, param), an inner one
+    by its position on the grid of ``tol``."""
+    if on_boundary is not None:
+        return "b", on_boundary[0], round(on_boundary[1], 12)
+    return "p", round(xy[0] / tol), round(xy[1] / tol)
+
+
+def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:
+    """``b.curves[c].evaluate(t)[0]``, remembered (read-only: graphs share it)."""
+    memo = _memo(b).setdefault("end_points", {})
+    key = (c, t)
+    if key not in memo:
+        xy = b.curves[c].evaluate(t)[0]
+        xy.setflags(write=False)
+        memo[key] = xy
+    return memo[key]
+
+
+def _segment(pu, pv, si, tol) -> tuple:
+    """(direction, reversed direction, forward piece, backward piece) of the
+    split segment pu → pv."""
+    d = pv - pu
+    if np.hypot(*d) <= tol:
+        raise DecompositionError(f"split {si} has a zero-length segment")
+    d = d / np.hypot(*d)
+    seg = np.array([pu, pv])
+    back = -d
+    for arr in (d, back, seg):
+        arr.setflags(write=False)
+    return d, back, Piece(seg, (), si), Piece(seg[::-1], (), si)
+
+
+def _pattern(b: Boundary, angles) -> np.ndarray:
+    """``corner_pattern(angles)`` for an outline's (read-only, remembered)
+    corner angles, remembered with them (kept, so their ids stay theirs)."""
+    memo = _memo(b).setdefault("patterns", {})
+    hit = memo.get(id(angles))
+    if hit is None or hit[0] is not angles:
+        if len(memo) >= 4096:
+            memo.clear()
+        hit = memo[id(angles)] = (angles, corner_pattern(angles))
+    return hit[1]
+
+
 def _cycle_area(pieces) -> float:
     total = 0.0
     for pc in pieces:
         if pc.on_boundary:
             continue
-        (x0, y0), (x1, y1) = pc.points[0], pc.points[-1]
+        p = pc.points
+        (x0, y0), (x1, y1) = p[0].tolist(), p[-1].tolist()  # plain floats: numpy's scalar arithmetic, faster
         total += 0.5 * (x0 * y1 - x1 * y0)
     return total
 
@@ -309,7 +384,7 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     blocks = []
     keys = []
     for (_, pieces, area), (poly, pts, angles, lowest), holes in zip(outer, outlines, holes_of):
-        quads = corner_pattern(angles)
+        quads = _pattern(b, angles).copy()
         for key, n in (node_quads or {}).items():
             at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
             quads[at] = n

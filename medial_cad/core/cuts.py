@@ -63,6 +63,17 @@ def _root(f, lo, hi, f_lo, f_hi, xtol):
 _HITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+_SAME: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _same_curve(boundary):
+    """Whether consecutive samples of :func:`_curve_samples` are on one curve."""
+    if boundary not in _SAME:
+        curve = _curve_samples(boundary)[0]
+        _SAME[boundary] = curve[:-1] == curve[1:]
+    return _SAME[boundary]
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
@@ -73,11 +84,12 @@ def _boundary_hit(boundary, origin, direction):
     best = None
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
-    side = (pts - origin) @ normal
-    along = (pts - origin) @ direction
+    rel = pts - origin
+    side = rel @ normal
+    along = rel @ direction
     # sign changes between consecutive samples of one curve, ahead of the origin
-    k = np.nonzero((np.sign(side[:-1]) * np.sign(side[1:]) <= 0) & (curve[:-1] == curve[1:])
-                   & (np.maximum(along[:-1], along[1:]) > 0))[0]
+    sign = np.sign(side)
+    k = np.nonzero((sign[:-1] * sign[1:] <= 0) & _same_curve(boundary) & (np.maximum(along[:-1], along[1:]) > 0))[0]
     # chord estimates of the hit distance; only the nearest few are refined
     w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
     approx = along[k] + w * (along[k + 1] - along[k])
@@ -123,29 +135,53 @@ def _segments(splits):
         np.concatenate([np.arange(len(sp.points) - 1) for sp in sps])))
 
 
+_COLUMNS: dict = {}
+
+
+def _segment_rows(splits):
+    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, owning split,
+    segment index) of :func:`_segments`, remembered like it."""
+    def make(sps):
+        a, b, owner, segment = _segments(sps)
+        d2 = b - a
+        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), owner, segment
+
+    return _per_split_set(_COLUMNS, splits, make)
+
+
 def _split_hit(origin, direction, splits, far, tol):
     """First hit of the segment origin → origin + far·direction with a split:
-    (t, point, split index, segment index) or None."""
+    (t, point, split index, segment index) or None. The crossing test runs
+    on plain floats, segment by segment (a few dozen: numpy's per-call cost
+    was most of it), with the arithmetic numpy did element by element."""
     if not splits:
         return None
-    a, b, owner, segment = _segments(splits)
+    rows, owner, segment = _segment_rows(splits)
     d1 = far * direction
-    d2 = b - a
-    den = d1[0] * d2[:, 1] - d1[1] * d2[:, 0]
-    w = a - origin
-    safe = np.where(np.abs(den) >= 1e-300, den, 1.0)  # parallel segments: no hit (np.errstate costs more)
-    t = (w[:, 0] * d2[:, 1] - w[:, 1] * d2[:, 0]) / safe
-    u = (w[:, 0] * d1[1] - w[:, 1] * d1[0]) / safe
-    ok = (np.abs(den) >= 1e-300) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
-    if not ok.any():
+    d1x, d1y = float(d1[0]), float(d1[1])
+    ox, oy = float(origin[0]), float(origin[1])
+    ok, ts = [], []
+    for k, (ax, ay, d2x, d2y) in enumerate(rows):
+        den = d1x * d2y - d1y * d2x
+        if not abs(den) >= 1e-300:  # parallel segments: no hit
+            continue
+        wx, wy = ax - ox, ay - oy
+        t = (wx * d2y - wy * d2x) / den
+        if not 0 <= t <= 1:
+            continue
+        u = (wx * d1y - wy * d1x) / den
+        if 0 <= u <= 1:
+            ok.append(k)
+            ts.append(t)
+    if not ok:
         return None
-    hits = origin + t[ok, None] * d1
+    hits = origin + np.array(ts)[:, None] * d1
     dist = (hits - origin) @ direction
     good = np.nonzero(dist > tol)[0]
     if not len(good):
         return None
     j = good[np.argmin(dist[good])]  # the first segment of the nearest (ties: split order)
-    i = np.nonzero(ok)[0][j]
+    i = ok[j]
     return float(dist[j]), hits[j], int(owner[i]), int(segment[i])
 
 
@@ -290,9 +326,13 @@ def medial_pair(singularities, k, direction):
 
 def _on_ray(b, v, d, hint, t_lo, t_hi):
     """The medial point on the ray v + t d: |q − v| equals the distance to the other side."""
-    def gap(t):
-        foot, curve, param, dist = b.closest_among(v + t * d, *hint)
-        return t - dist, (dist, foot, curve, param)
+    seen = {}
+
+    def gap(t):  # remembered: the root's last step is asked for again below
+        if t not in seen:
+            foot, curve, param, dist = b.closest_among(v + t * d, *hint)
+            seen[t] = (t - dist, (dist, foot, curve, param))
+        return seen[t]
 
     lo, hi = min(t_lo, t_hi) * 0.5, max(t_lo, t_hi) * 2 + 1e-12
     g_lo, _ = gap(lo)

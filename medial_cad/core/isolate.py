@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 
 import numpy as np
 
@@ -74,6 +75,11 @@ def with_cut(splits, split, where=None) -> list:
     return out
 
 
+# block -> (scale, key): the blocks before a trial are the same objects trial
+# after trial, and a finely sampled block's centroid is not free
+_KEYS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
 def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     """Whether a trial's new blocks are discs that satisfy the index balance
     (and the blocks still cover the face: a cut can close a sliver cycle
@@ -84,8 +90,11 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     scale = sing.medial_axis.boundary.diagonal
 
     def key(blk):  # relative to the face's size: the same at 1e-3 and 1e4 scale
-        c = blk.polygon.centroid
-        return round(blk.area / scale**2, 9), round(c.x / scale, 7), round(c.y / scale, 7)
+        hit = _KEYS.get(blk)
+        if hit is None or hit[0] != scale:
+            c = blk.polygon.centroid
+            hit = _KEYS[blk] = (scale, (round(blk.area / scale**2, 9), round(c.x / scale, 7), round(c.y / scale, 7)))
+        return hit[1]
 
     old = {key(blk) for blk in before}
     fresh = [blk for blk in after if key(blk) not in old]
@@ -135,6 +144,22 @@ def _around(b, splits, blk) -> list:
     return sorted(keep)
 
 
+_AROUND: dict = {}
+
+
+def _around_remembered(b, splits, blk) -> list:
+    """:func:`_around`, remembered for the last few (splits, block): each
+    pass of step 2 asks again for the same block (kept with the entry, so
+    the ids stay theirs)."""
+    key = (id(b), id(blk), tuple(id(sp) for sp in splits))
+    hit = _AROUND.get(key)
+    if hit is None or hit[0]() is not b:  # the boundary weakly: its memos go with it
+        if len(_AROUND) >= 8:
+            _AROUND.pop(next(iter(_AROUND)))
+        hit = _AROUND[key] = (weakref.ref(b), blk, tuple(splits), _around(b, splits, blk))
+    return list(hit[3])
+
+
 def _separates(after, pair) -> bool:
     holder = {j: bi for bi, blk in enumerate(after) for j in blk.singularities}
     return pair[0] in holder and holder.get(pair[0]) != holder.get(pair[1])
@@ -146,7 +171,7 @@ def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, reso
     candidates cut, each is tried on the splits around it first."""
     local = None
     if target is not None:
-        keep = _around(b, splits, target)
+        keep = _around_remembered(b, splits, target)
         try:
             local = (keep, blocks_from_splits(b, [splits[i] for i in keep], sing, node_quads))
         except DecompositionError:
@@ -201,11 +226,12 @@ def isolate(sing, splits, clusters, node_quads, resolved, cross, tries=40) -> li
         # passes: nearly straight pairs of medial radii alone (cheap, and best
         # when they balance), then every candidate, then every candidate loosely
         pairs_only = []
+        neighbours = _neighbour_pairs(sing, members)  # the same for every pass
         for loose, with_rays in ((False, False), (False, True), (True, True)):
             # ordered as one stable sort of the pairs' candidates in turn would
             ready = [(c[0], (0, n), c) for n, c in enumerate(pairs_only)] if with_rays and not loose else []
             pending = []
-            for k, pair in enumerate(_neighbour_pairs(sing, members), start=1):
+            for k, pair in enumerate(neighbours, start=1):
                 intervals, inner = paths.between(sing, *pair)
                 found, later = _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose,
                                                  with_rays, with_pairs=loose or not with_rays, memo=memo,

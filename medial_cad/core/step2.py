@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import functools
 import math
+import weakref
 
 import numpy as np
 
@@ -50,9 +51,9 @@ def _ray_end(b, origin, d, splits):
         return None
     dist, p, where = hit
     if where[0] == "boundary":
-        tangent = b.curves[where[1]].tangent(where[2])[0]
         if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
             return dist, None
+        tangent = _tangent(b, where[1], where[2])
         end = (where[1], where[2])
     else:
         seg = splits[where[1]].points[where[2]:where[2] + 2]
@@ -70,6 +71,25 @@ def _ray_end(b, origin, d, splits):
     return dist, (p, end, where, deviation)
 
 
+_TANGENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _tangent(b, curve, param) -> np.ndarray:
+    """``b.curves[curve].tangent(param)[0]``, remembered per boundary: rays
+    are cast again, to the same boundary points, whenever the splits change."""
+    memo = _TANGENTS.setdefault(b, {})
+    key = (curve, param)
+    if key not in memo:
+        memo[key] = b.curves[curve].tangent(param)[0]
+    return memo[key]
+
+
+def _length(dx, dy) -> float:
+    """np.linalg.norm of the vector (dx, dy), which is √(dx² + dy²), on floats."""
+    dx, dy = float(dx), float(dy)
+    return math.sqrt(dx * dx + dy * dy)
+
+
 def _edge_arc(e) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
 
@@ -82,6 +102,8 @@ class _Paths:
         from scipy.sparse.csgraph import dijkstra
 
         self.axis = axis
+        self.arcs = {}
+        self.paths = {}
         n = len(axis.vertices)
         self.best_edge = {}
         for ei, e in enumerate(axis.edges):
@@ -103,7 +125,9 @@ class _Paths:
             return [(int(sing.host_index[i]), None, 0.0)]
         ei, s = int(sing.host_index[i]), int(sing.host_segment[i])
         e = self.axis.edges[ei]
-        arc = _edge_arc(e)
+        if ei not in self.arcs:
+            self.arcs[ei] = _edge_arc(e)
+        arc = self.arcs[ei]
         out = []
         if e.start >= 0:
             out.append((e.start, (ei, 1, s), arc[s]))
@@ -113,7 +137,15 @@ class _Paths:
 
     def between(self, sing, a, b):
         """(edge intervals (edge, lo, hi), inner vertices) of the shortest medial
-        path between singularities a and b."""
+        path between singularities a and b, remembered (each pass of step 2
+        asks again)."""
+        key = (id(sing), a, b)
+        hit = self.paths.get(key)
+        if hit is None or hit[0] is not sing:
+            hit = self.paths[key] = (sing, self._between(sing, a, b))
+        return hit[1]
+
+    def _between(self, sing, a, b):
         if sing.host[a] == sing.host[b] == Host.EDGE and sing.host_index[a] == sing.host_index[b]:
             lo, hi = sorted((int(sing.host_segment[a]), int(sing.host_segment[b])))
             return [(int(sing.host_index[a]), lo + 1, hi)], []
@@ -142,7 +174,12 @@ def _rank(kind, deviation, balance, stretch=0.0):
     """Lower is better: the kind first, then the deviation from straight (or
     from π/2) with a quarter weight on imbalance between the two clusters
     and on length beyond the local inscribed diameter."""
-    return (kind, round(deviation + 0.25 * balance + 0.25 * max(stretch, 0.0), 6))
+    x = deviation + 0.25 * balance + 0.25 * max(stretch, 0.0)
+    if type(x) is np.float64 and 0.0 <= x < 1e9:
+        # numpy's round(x, 6) is rint(x · 1e6) / 1e6 (round half to even, as
+        # Python's round to an integer), without its per-call array set-up
+        return kind, np.float64(round(float(x) * 1e6) / 1e6)
+    return kind, round(x, 6)
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
@@ -164,8 +201,13 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
     own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
 
+    pax, pay, pbx, pby = (float(v) for v in (*pa, *pb))
+
     def balance(q):
-        da, db = np.linalg.norm(q - pa), np.linalg.norm(q - pb)
+        # |q − pa|, |q − pb| as np.linalg.norm gives them (√(x² + y²)), on floats
+        qx, qy = float(q[0]), float(q[1])
+        da = np.float64(math.sqrt((qx - pax) * (qx - pax) + (qy - pay) * (qy - pay)))
+        db = np.float64(math.sqrt((qx - pbx) * (qx - pbx) + (qy - pby) * (qy - pby)))
         return abs(da - db) / max(da + db, 1e-300)
 
     # the second, loose pass lets cuts come closer to singularities and splits
@@ -196,7 +238,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
 
     def ray(q, r, bal, p, d, curve, param):
-        hit = _perpendicular_hit(b, p, d, splits, past=float(np.linalg.norm(q - p)) + near * r, limit=limit,
+        hit = _perpendicular_hit(b, p, d, splits, past=_length(q[0] - p[0], q[1] - p[1]) + near * r, limit=limit,
                                  memo=rays_cast)
         if hit is None:
             return None
@@ -204,7 +246,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
         host = where[1] if where[0] == "split" else -1
         key = ("line", p.tobytes(), d.tobytes())
         if key not in memo:  # the cut's length and its distances to the splits
-            line = shapely.LineString([p, point])
+            line = shapely.linestrings([p, point])  # LineString([p, point]) without its checks
             memo[key] = (line.length, shapely.distance(line, split_geoms) if len(split_geoms) else None)
         length, gaps = memo[key]
         if len(split_geoms):
@@ -233,21 +275,24 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                                                  e.points[idx[usable]][:, 1])
             memo[key] = idx[usable]
         for i in memo[key]:
-            q, r = e.points[i], float(e.radius[i])
             if with_pairs:
-                if ("pair", pair, ei, i) not in lasting:
-                    bal = balance_at(("balance", pair, ei, i), q)
+                c = lasting.get(("pair", pair, ei, i))
+                if c is None:
+                    bal = balance_at(("balance", pair, ei, i), e.points[i])
                     sp, theta = sample_cut(e, i, "singularity")
                     if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
-                        lasting["pair", pair, ei, i] = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
+                        c = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
                     else:
-                        lasting["pair", pair, ei, i] = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
-                c = lasting["pair", pair, ei, i]
+                        c = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
+                    lasting["pair", pair, ei, i] = c
                 out.append((c[0], len(out) + len(pending), c))
             if n_rays % 3 == 0 and with_rays:  # straight rays from every third path point (and every junction)
-                rays(q, spokes(("spokes", ei, i), q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
-                                                      (e.right.points[i], e.right.curve[i], e.right.param[i])]),
-                     r, balance_at(("balance", pair, ei, i), q))
+                q, r = e.points[i], float(e.radius[i])
+                where = ("spokes", ei, i)
+                directions = lasting[where] if where in lasting else spokes(
+                    where, q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
+                               (e.right.points[i], e.right.curve[i], e.right.param[i])])
+                rays(q, directions, r, balance_at(("balance", pair, ei, i), q))
             n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
