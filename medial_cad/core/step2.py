@@ -84,10 +84,23 @@ def _tangent(b, curve, param) -> np.ndarray:
     return memo[key]
 
 
+@functools.lru_cache(maxsize=None)
+def _norm_is_sqrt() -> bool:
+    """Whether np.linalg.norm of a 2-vector is √(x² + y²) bit for bit here.
+    It is a BLAS dot product, which some CPUs' kernels may sum with a fused
+    multiply-add; where a probe finds that, :func:`_length` calls numpy."""
+    rng = np.random.default_rng(7)
+    vectors = rng.standard_normal((400, 2)) * rng.uniform(1e-3, 1e3, (400, 1))
+    return all(math.sqrt(x * x + y * y) == float(np.linalg.norm(v)) for v, (x, y) in zip(vectors, vectors.tolist()))
+
+
 def _length(dx, dy) -> float:
-    """np.linalg.norm of the vector (dx, dy), which is √(dx² + dy²), on floats."""
+    """np.linalg.norm of the vector (dx, dy), which is √(dx² + dy²), on floats
+    (numpy's own where the probe finds otherwise)."""
     dx, dy = float(dx), float(dy)
-    return math.sqrt(dx * dx + dy * dy)
+    if _norm_is_sqrt():
+        return math.sqrt(dx * dx + dy * dy)
+    return float(np.linalg.norm(np.array([dx, dy])))
 
 
 def _edge_arc(e) -> np.ndarray:
@@ -204,10 +217,10 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     pax, pay, pbx, pby = (float(v) for v in (*pa, *pb))
 
     def balance(q):
-        # |q − pa|, |q − pb| as np.linalg.norm gives them (√(x² + y²)), on floats
+        # |q − pa|, |q − pb| as np.linalg.norm gives them, on floats
         qx, qy = float(q[0]), float(q[1])
-        da = np.float64(math.sqrt((qx - pax) * (qx - pax) + (qy - pay) * (qy - pay)))
-        db = np.float64(math.sqrt((qx - pbx) * (qx - pbx) + (qy - pby) * (qy - pby)))
+        da = np.float64(_length(qx - pax, qy - pay))
+        db = np.float64(_length(qx - pbx, qy - pby))
         return abs(da - db) / max(da + db, 1e-300)
 
     # the second, loose pass lets cuts come closer to singularities and splits

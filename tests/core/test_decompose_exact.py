@@ -24,9 +24,18 @@ def test_rank_rounds_as_numpy_does():
 
 
 def test_lengths_are_numpys_norms():
+    """On any machine: √(x² + y²) where numpy's norm is that, numpy's otherwise."""
     rng = np.random.default_rng(2)
     for v in rng.standard_normal((20000, 2)) * rng.uniform(1e-3, 1e3, (20000, 1)):
         assert _length(v[0], v[1]) == float(np.linalg.norm(v))
+
+
+def test_lengths_fall_back_to_numpy_where_the_probe_fails(monkeypatch):
+    from medial_cad.core import step2
+
+    monkeypatch.setattr(step2, "_norm_is_sqrt", lambda: False)
+    v = np.array([0.1, 0.7])
+    assert step2._length(*v) == float(np.linalg.norm(v))
 
 
 def _split_hit_numpy(origin, direction, splits, far, tol):
