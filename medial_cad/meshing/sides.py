@@ -23,6 +23,7 @@ import dataclasses
 import numpy as np
 
 from ..core.graphs import components
+from ._numeric import linspace, row_norm
 from .errors import MeshingError
 
 __all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "side_polyline"]
@@ -273,7 +274,7 @@ def _make_edge(b, vertices, chain, memo=None) -> Edge:
         return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
     pts = np.asarray([vertices[start]] + [vertices[a[3]] for a in chain], float)
     return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
-                float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1))))
+                float(np.sum(row_norm(np.diff(pts, axis=0)))))
 
 
 def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
@@ -288,9 +289,9 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
     n = int(n)
     if n < 1:
         raise MeshingError(f"an edge needs at least one interval, got {n}")
-    fraction = np.linspace(0.0, 1.0, n + 1)
+    fraction = linspace(0.0, 1.0, n + 1)
     if not edge.on_boundary:
-        seg = np.linalg.norm(np.diff(edge.points, axis=0), axis=1)
+        seg = row_norm(np.diff(edge.points, axis=0))
         cum = np.concatenate([[0.0], np.cumsum(seg)])
         s = fraction * cum[-1]
         xy = np.column_stack([np.interp(s, cum, edge.points[:, 0]), np.interp(s, cum, edge.points[:, 1])])
@@ -300,14 +301,14 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
     if sizing is not None:
         t = sizing.params(crv, edge.t0, edge.t1, n)
         return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
-    grid = np.linspace(edge.t0, edge.t1, 129)
+    grid = linspace(edge.t0, edge.t1, 129)
     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
     goal = fraction * cum[-1]
     t = np.interp(goal, cum, grid)
     for _ in range(3):  # Newton on s(t) = goal, exact arc length
         inner = t[1:-1]
         s = crv.length_between(np.full(len(inner), edge.t0), inner)
-        speed = np.linalg.norm(crv.derivative(inner), axis=1)
+        speed = row_norm(crv.derivative(inner))
         t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), edge.t0, edge.t1)
     t[0], t[-1] = edge.t0, edge.t1
     return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
@@ -321,4 +322,4 @@ def side_polyline(boundary, graph: EdgeGraph, walk, per_edge: int = 32) -> tuple
         xy, _, _ = edge_nodes(boundary, graph.edges[e], per_edge)
         pieces.append(xy if forward else xy[::-1])
     pts = np.concatenate([pieces[0]] + [p[1:] for p in pieces[1:]])
-    return pts, np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
+    return pts, np.concatenate([[0.0], np.cumsum(row_norm(np.diff(pts, axis=0)))])

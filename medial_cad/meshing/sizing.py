@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from ._numeric import linspace
+
 __all__ = ["Sizing"]
 
 
@@ -36,7 +38,7 @@ class Sizing:
         hit = self._memo.get(key)
         if hit is not None and hit[0] is curve:
             return hit[1]
-        grid = np.linspace(t0, t1, k + 1)
+        grid = linspace(t0, t1, k + 1)
         ds = curve.length_between(grid[:-1], grid[1:])
         kappa = np.abs(curve.curvature(0.5 * (grid[:-1] + grid[1:])))
         self._memo[key] = (curve, (grid, ds, kappa))
@@ -57,6 +59,6 @@ class Sizing:
         """(n + 1,) parameters in ``[t0, t1]`` equidistributing ρ."""
         grid, ds, kappa = self._samples(curve, t0, t1)
         cum = np.concatenate([[0.0], np.cumsum(self.density(kappa) * ds)])
-        t = np.interp(np.linspace(0.0, cum[-1], n + 1), cum, grid)
+        t = np.interp(linspace(0.0, cum[-1], n + 1), cum, grid)
         t[0], t[-1] = t0, t1
         return t

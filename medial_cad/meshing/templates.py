@@ -28,6 +28,7 @@ import enum
 
 import numpy as np
 
+from ._numeric import linspace, row_norm
 from .errors import MeshingError
 
 __all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
@@ -131,10 +132,11 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                     sampled[e] = edge_nodes(boundary, graph.edges[e], 64)[0]
                 xy = sampled[e]
                 xy = xy if forward else xy[::-1]
-                arc = s0 + np.linspace(0.0, length, len(xy))
-                k = int(np.argmin(np.linalg.norm(xy - tpl.centre, axis=1)))
-                if best is None or np.linalg.norm(xy[k] - tpl.centre) < best[0]:
-                    best = (np.linalg.norm(xy[k] - tpl.centre), arc[k])
+                k = int(np.argmin(row_norm(xy - tpl.centre)))
+                dist = np.linalg.norm(xy[k] - tpl.centre)
+                if best is None or dist < best[0]:
+                    # s0 + linspace(0, length, len(xy))[k], one element of it
+                    best = (dist, s0 + linspace(0.0, length, len(xy))[k])
             at = float(np.clip(best[1], keep_off * total, (1 - keep_off) * total))
             near = np.abs(starts[1:-1] - at)
             if len(near) and near.min() <= snap * total:  # an existing vertex of the side
@@ -149,13 +151,13 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
             local = local if forward else 1.0 - local
             if edge.on_boundary:
                 crv = boundary.curves[edge.curve]
-                grid = np.linspace(edge.t0, edge.t1, 129)
+                grid = linspace(edge.t0, edge.t1, 129)
                 cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
                 t = float(np.interp(local * cum[-1], cum, grid))
                 point = crv.evaluate(t)[0]
                 cuts.append(("b", edge.curve, t, point))
             else:
-                seg = np.linalg.norm(np.diff(edge.points, axis=0), axis=1)
+                seg = row_norm(np.diff(edge.points, axis=0))
                 cum = np.concatenate([[0.0], np.cumsum(seg)])
                 point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
                                   np.interp(local * cum[-1], cum, edge.points[:, 1])])

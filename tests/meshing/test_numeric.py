@@ -1,0 +1,23 @@
+"""The mesh stage's small numeric helpers are numpy's calls bit for bit."""
+
+import numpy as np
+
+from medial_cad.meshing._numeric import linspace, row_norm
+
+
+def test_linspace_is_numpys():
+    rng = np.random.default_rng(5)
+    for _ in range(2000):
+        a, b = rng.normal(size=2) * 10.0 ** rng.integers(-6, 6, size=2)
+        a = 0.0 if rng.random() < 0.2 else a
+        b = a if rng.random() < 0.1 else b
+        n = int(rng.integers(1, 200))
+        assert np.array_equal(linspace(a, b, n), np.linspace(a, b, n))
+    for n in (1, 2, 3, 65, 129):
+        assert np.array_equal(linspace(0, 1, n), np.linspace(0, 1, n))
+
+
+def test_row_norm_is_numpys():
+    rng = np.random.default_rng(6)
+    v = rng.normal(size=(5000, 2)) * 10.0 ** rng.integers(-8, 8, size=(5000, 1))
+    assert np.array_equal(row_norm(v), np.linalg.norm(v, axis=1))
