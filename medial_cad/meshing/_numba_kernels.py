@@ -264,3 +264,56 @@ def dot_agrees() -> bool:
         if _dot(a, b) != np.dot(a, b) or _dot(-a, a) != np.dot(-a, a):
             return False
     return True
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _arc_fraction(p):
+    # tfi._arc_fraction: 0, then the running sum of |p_k+1 − p_k| (np.cumsum
+    # adds in order), over its last value; evenly spaced for a point side
+    n = p.shape[0]
+    s = np.zeros(n)
+    acc = 0.0
+    for k in range(1, n):
+        dx, dy = p[k, 0] - p[k - 1, 0], p[k, 1] - p[k - 1, 1]
+        acc = acc + math.sqrt(dx * dx + dy * dy)  # 0.0 + the first: the first
+        s[k] = acc
+    total = s[n - 1]
+    if total > 0:
+        for k in range(n):
+            s[k] = s[k] / total
+        return s
+    # np.linspace(0.0, 1.0, n): k · (1 / (n − 1)), the last one 1
+    if n > 1:
+        step = 1.0 / (n - 1)
+        for k in range(n):
+            s[k] = k * step + 0.0
+        s[n - 1] = 1.0
+    return s
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _transfinite(bottom, right, top, left):
+    """tfi.transfinite's grid, element by element in the same order."""
+    ni, nj = bottom.shape[0] - 1, left.shape[0] - 1
+    xb, xt = _arc_fraction(bottom), _arc_fraction(top)
+    yl, yr = _arc_fraction(left), _arc_fraction(right)
+    grid = np.empty((ni + 1, nj + 1, 2))
+    for i in range(ni + 1):
+        for j in range(nj + 1):
+            den = 1.0 - (xt[i] - xb[i]) * (yr[j] - yl[j])
+            xi = (xb[i] + yl[j] * (xt[i] - xb[i])) / den
+            eta = (yl[j] + xb[i] * (yr[j] - yl[j])) / den
+            for c in range(2):
+                grid[i, j, c] = ((1 - eta) * bottom[i, c] + eta * top[i, c]
+                                 + (1 - xi) * left[j, c] + xi * right[j, c]
+                                 - ((1 - xi) * (1 - eta) * bottom[0, c] + xi * (1 - eta) * bottom[ni, c]
+                                    + (1 - xi) * eta * top[0, c] + xi * eta * top[ni, c]))
+    for i in range(ni + 1):
+        for c in range(2):
+            grid[i, 0, c] = bottom[i, c]
+            grid[i, nj, c] = top[i, c]
+    for j in range(nj + 1):
+        for c in range(2):
+            grid[0, j, c] = left[j, c]
+            grid[ni, j, c] = right[j, c]
+    return grid

@@ -15,6 +15,8 @@ import math
 
 import numpy as np
 
+from . import _kernels
+from ._numeric import linspace
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .sides import edge_nodes
@@ -104,22 +106,51 @@ class QuadMesh:
 
 
 class _Nodes:
-    def __init__(self):
-        self.xy, self.curve, self.param = [], [], []
+    """The mesh nodes so far: positions in a growing (capacity, 2) buffer,
+    boundary curve and parameter in lists."""
+
+    def __init__(self, capacity: int = 1024):
+        self.buf = np.empty((capacity, 2))
+        self.n = 0
+        self.curve, self.param = [], []
+
+    def _grow(self, k: int) -> int:
+        start = self.n
+        if start + k > len(self.buf):
+            buf = np.empty((max(2 * len(self.buf), start + k), 2))
+            buf[:start] = self.buf[:start]
+            self.buf = buf
+        self.n = start + k
+        return start
 
     def add(self, xy, curve=-1, param=np.nan) -> int:
-        self.xy.append(np.asarray(xy, float))
+        at = self._grow(1)
+        self.buf[at] = xy
         self.curve.append(int(curve))
         self.param.append(float(param))
-        return len(self.xy) - 1
+        return at
 
-    def add_many(self, xy) -> np.ndarray:
-        start = len(self.xy)
+    def add_many(self, xy, curve=None, param=None) -> np.ndarray:
         rows = np.asarray(xy, float).reshape(-1, 2)
-        self.xy.extend(rows.copy())
-        self.curve.extend([-1] * len(rows))
-        self.param.extend([np.nan] * len(rows))
-        return np.arange(start, len(self.xy))
+        start = self._grow(len(rows))
+        self.buf[start:self.n] = rows
+        self.curve.extend([-1] * len(rows) if curve is None else [int(c) for c in curve])
+        self.param.extend([np.nan] * len(rows) if param is None else [float(t) for t in param])
+        return np.arange(start, self.n)
+
+    def reserve(self, k: int) -> np.ndarray:
+        """Ids for ``k`` inner nodes whose positions come later (:meth:`fill`)."""
+        start = self._grow(k)
+        self.curve.extend([-1] * k)
+        self.param.extend([np.nan] * k)
+        return np.arange(start, self.n)
+
+    def xy(self, ids) -> np.ndarray:
+        return self.buf[ids]
+
+    @property
+    def points(self) -> np.ndarray:
+        return self.buf[:self.n].copy()
 
 
 def mesh_decomposition(decomposition, size: float | None = None, counts: dict | None = None,
@@ -173,14 +204,17 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     edge_ids = []
     for e, n in zip(graph.edges, assignment.edges):
         xy, curve, param = edge_nodes(boundary, e, int(n), sizing)
-        ids = [vnode(e.start)] + [nodes.add(p, c, t) for p, c, t in zip(xy[1:-1], curve[1:-1], param[1:-1])] \
-            + [vnode(e.end)]
+        ids = np.empty(len(xy), dtype=np.int64)
+        ids[0] = vnode(e.start)
+        ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])
+        ids[-1] = vnode(e.end)
         if e.on_boundary:
             for k, at in ((0, ids[0]), (-1, ids[-1])):
                 nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
-                nodes.xy[at] = xy[k]
-        edge_ids.append(np.asarray(ids, dtype=np.int64))
+                nodes.buf[at] = xy[k]
+        edge_ids.append(ids)
     sub_blocks, grids, centre_nodes = [], [], {}
+    pending = []  # (sides' node ids, inner ids): interpolated once all nodes are in
     for sides, tpl in zip(graph.blocks, templates):
         chains = []
         for side in sides.sides:
@@ -189,7 +223,6 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
                 run = edge_ids[e] if forward else edge_ids[e][::-1]
                 ids.extend(run[1:].tolist())
             chains.append(np.asarray(ids, dtype=np.int64))
-        xy = lambda ids: np.asarray([nodes.xy[i] for i in ids])  # noqa: E731
         if tpl.kind is TemplateKind.GRID:
             parts = [(0, chains[0], chains[1], chains[2][::-1], chains[3][::-1])]
         else:
@@ -199,8 +232,8 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
             mids = [chains[i][s[(i - 1) % m]] for i in range(m)]
             spokes = []
             for i in range(m):
-                a, c = nodes.xy[mids[i]], np.asarray(tpl.centre, float)
-                inner = a + np.linspace(0, 1, int(s[i]) + 1)[1:-1, None] * (c - a)
+                a, c = nodes.buf[mids[i]].copy(), np.asarray(tpl.centre, float)
+                inner = a + linspace(0, 1, int(s[i]) + 1)[1:-1, None] * (c - a)
                 spokes.append(np.concatenate([[mids[i]], nodes.add_many(inner), [centre]]).astype(np.int64))
             parts = []
             for i in range(m):
@@ -211,14 +244,21 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
             if len(bottom) != len(top) or len(left) != len(right):
                 raise MeshingError(f"block {sides.block}: opposite sides of sub-block {part} have "
                                    f"{len(bottom) - 1}/{len(top) - 1} and {len(left) - 1}/{len(right) - 1} intervals")
-            grid_xy = transfinite(xy(bottom), xy(right), xy(top), xy(left))
-            ids = np.empty(grid_xy.shape[:2], dtype=np.int64)
+            ids = np.empty((len(bottom), len(left)), dtype=np.int64)
             ids[:, 0], ids[:, -1], ids[0, :], ids[-1, :] = bottom, top, left, right
-            ids[1:-1, 1:-1] = nodes.add_many(grid_xy[1:-1, 1:-1].reshape(-1, 2)).reshape(
-                ids.shape[0] - 2, ids.shape[1] - 2)
+            inner = nodes.reserve((ids.shape[0] - 2) * (ids.shape[1] - 2))
+            ids[1:-1, 1:-1] = inner.reshape(ids.shape[0] - 2, ids.shape[1] - 2)
+            pending.append(((bottom, right, top, left), inner))
             sub_blocks.append(SubBlock(sides.block, part, ids))
             grids.append(ids)
-    points = np.asarray(nodes.xy, float)
+    # the interpolation reads only side nodes (edges, spokes, centres), never
+    # another sub-block's inner ones, so it can wait until the node count,
+    # which decides whether the compiled kernel is worth loading, is known
+    _kernels.load(nodes.n)
+    for (bottom, right, top, left), inner in pending:
+        grid_xy = transfinite(nodes.xy(bottom), nodes.xy(right), nodes.xy(top), nodes.xy(left))
+        nodes.buf[inner] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
+    points = nodes.points
     quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
                             for g in grids])
     node_curve = np.asarray(nodes.curve, dtype=np.int64)

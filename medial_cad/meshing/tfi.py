@@ -18,12 +18,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _kernels
+from ._numeric import linspace, row_norm
+
 __all__ = ["transfinite"]
 
 
 def _arc_fraction(points: np.ndarray) -> np.ndarray:
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
-    return s / s[-1] if s[-1] > 0 else np.linspace(0.0, 1.0, len(points))
+    s = np.concatenate([[0.0], np.cumsum(row_norm(np.diff(points, axis=0)))])
+    return s / s[-1] if s[-1] > 0 else linspace(0.0, 1.0, len(points))
 
 
 def transfinite(bottom, right, top, left) -> np.ndarray:
@@ -33,6 +36,8 @@ def transfinite(bottom, right, top, left) -> np.ndarray:
     ni, nj = len(bottom) - 1, len(left) - 1
     if len(top) != ni + 1 or len(right) != nj + 1:
         raise ValueError("opposite sides of a sub-block need equal node counts")
+    if _kernels.transfinite is not None:  # the same numbers, compiled (bound by _kernels.load)
+        return _kernels.transfinite(bottom, right, top, left)
     xb, xt = _arc_fraction(bottom), _arc_fraction(top)
     yl, yr = _arc_fraction(left), _arc_fraction(right)
     # ξ = (1−η) xb_i + η xt_i,  η = (1−ξ) yl_j + ξ yr_j  (solved exactly)

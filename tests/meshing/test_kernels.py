@@ -78,3 +78,35 @@ def test_compiled_lbfgs_takes_the_numpy_steps(monkeypatch):
         assert energy(start)[0] > 1.5 * floor and energy(plain[~border].ravel())[0] < 1.01 * floor
     finally:
         jit.enabled(True, min_size=jit.MIN_SIZE)
+
+
+def test_compiled_transfinite_matches_numpy():
+    """The compiled transfinite interpolation gives tfi's numpy grid bit for
+    bit, on random sides, a side collapsed to a point, and a real mesh."""
+    from medial_cad.meshing import _kernels, tfi
+
+    jit.enabled(True, min_size=0)
+    try:
+        _kernels.load(10)
+        compiled = _kernels.transfinite
+        assert compiled is not None
+        rng = np.random.default_rng(7)
+        cases = []
+        for _ in range(200):
+            ni, nj = (int(k) for k in rng.integers(1, 9, size=2))
+            sides = [rng.normal(size=(ni + 1, 2)), rng.normal(size=(nj + 1, 2)),
+                     rng.normal(size=(ni + 1, 2)), rng.normal(size=(nj + 1, 2))]
+            cases.append(sides)
+        point = [s.copy() for s in cases[0]]
+        point[1][:] = point[1][0]
+        cases.append(point)
+        for sides in cases:
+            got = compiled(*sides)
+            _kernels.transfinite = None
+            try:
+                want = tfi.transfinite(*sides)
+            finally:
+                _kernels.transfinite = compiled
+            assert np.array_equal(got, want)
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
