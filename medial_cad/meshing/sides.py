@@ -26,7 +26,7 @@ from ..core.graphs import components
 from ._numeric import linspace, row_norm
 from .errors import MeshingError
 
-__all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "side_polyline"]
+__all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "side_polyline"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -312,6 +312,52 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
         t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), edge.t0, edge.t1)
     t[0], t[-1] = edge.t0, edge.t1
     return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
+
+
+def _elementwise_curves() -> tuple:
+    # curves whose length_between, derivative and evaluate work element by
+    # element (no sums along the array), so one call on many edges' samples
+    # gives each edge's own numbers
+    from ..core.geometry import Arc, Line
+
+    return Line, Arc
+
+
+def edge_samples(boundary, edges, n: int) -> list:
+    """``[edge_nodes(boundary, e, n)[0] for e in edges]`` (arc-length spacing,
+    no sizing), bit for bit, with the boundary edges on one line or arc
+    sampled together: the same element-wise operations on the rows of one
+    array instead of one small array per edge."""
+    n = int(n)
+    out = [None] * len(edges)
+    groups = {}
+    batched = _elementwise_curves()
+    for k, e in enumerate(edges):
+        if n >= 2 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
+            groups.setdefault(e.curve, []).append(k)
+        else:
+            out[k] = edge_nodes(boundary, e, n)[0]
+    fraction = linspace(0.0, 1.0, n + 1)
+    for c, ks in groups.items():
+        crv, m = boundary.curves[c], len(ks)
+        t0 = np.array([edges[k].t0 for k in ks], float)
+        t1 = np.array([edges[k].t1 for k in ks], float)
+        grid = np.stack([linspace(edges[k].t0, edges[k].t1, 129) for k in ks])
+        ds = crv.length_between(grid[:, :-1].ravel(), grid[:, 1:].ravel()).reshape(m, 128)
+        cum = np.concatenate([np.zeros((m, 1)), np.cumsum(ds, axis=1)], axis=1)
+        goal = fraction[None, :] * cum[:, -1:]
+        t = np.stack([np.interp(goal[i], cum[i], grid[i]) for i in range(m)])
+        lo, hi, inner_goal = np.repeat(t0, n - 1), np.repeat(t1, n - 1), goal[:, 1:-1].ravel()
+        for _ in range(3):  # edge_nodes' Newton steps
+            inner = t[:, 1:-1].ravel()
+            s = crv.length_between(lo, inner)
+            speed = row_norm(crv.derivative(inner))
+            t[:, 1:-1] = np.clip(inner - (s - inner_goal) / np.maximum(speed, 1e-300), lo, hi).reshape(m, n - 1)
+        t[:, 0], t[:, -1] = t0, t1
+        xy = crv.evaluate(t.ravel()).reshape(m, n + 1, 2)
+        for i, k in enumerate(ks):
+            out[k] = xy[i]
+    return out
 
 
 def side_polyline(boundary, graph: EdgeGraph, walk, per_edge: int = 32) -> tuple:

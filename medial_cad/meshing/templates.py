@@ -28,7 +28,7 @@ import enum
 
 import numpy as np
 
-from ._numeric import linspace, row_norm
+from ._numeric import linspace, linspace_at, norm_is_sqrt, row_norm
 from .errors import MeshingError
 
 __all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
@@ -113,10 +113,14 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
     the new vertices for :func:`~.sides.edge_graph` (``cuts``).
     """
-    from .sides import edge_nodes
+    from .sides import edge_samples
 
     out, cuts = [], []
-    sampled = {}
+    # every side edge of a midpoint template sampled once (an edge two blocks
+    # share too), all in one call
+    needed = list(dict.fromkeys(e for sides, tpl in zip(graph.blocks, templates)
+                                if tpl.kind is TemplateKind.MIDPOINT for side in sides.sides for e, _ in side))
+    sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64)))
     for sides, tpl in zip(graph.blocks, templates):
         if tpl.kind is not TemplateKind.MIDPOINT:
             out.append(tpl)
@@ -126,25 +130,28 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
             lengths = np.array([graph.edges[e].length for e, _ in side])
             starts = np.concatenate([[0.0], np.cumsum(lengths)])
             total = starts[-1]
+            # each edge's sample nearest the centre (the first of equals), all at once
+            rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in side]) - tpl.centre
+            dist = row_norm(rows.reshape(-1, 2)).reshape(len(side), -1)
+            nearest = np.argmin(dist, axis=1)
+            if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
+                dist = dist[np.arange(len(side)), nearest].tolist()
+            else:
+                dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
             best = None  # (distance, arc position)
-            for (e, forward), s0, length in zip(side, starts, lengths):
-                if e not in sampled:  # an edge two blocks share: sampled once
-                    sampled[e] = edge_nodes(boundary, graph.edges[e], 64)[0]
-                xy = sampled[e]
-                xy = xy if forward else xy[::-1]
-                k = int(np.argmin(row_norm(xy - tpl.centre)))
-                dist = np.linalg.norm(xy[k] - tpl.centre)
-                if best is None or dist < best[0]:
-                    # s0 + linspace(0, length, len(xy))[k], one element of it
-                    best = (dist, s0 + linspace(0.0, length, len(xy))[k])
-            at = float(np.clip(best[1], keep_off * total, (1 - keep_off) * total))
+            for i, k in enumerate(nearest.tolist()):
+                if best is None or dist[i] < best[0]:
+                    # s0 + linspace(0, length, samples)[k], the one element
+                    best = (dist[i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], k))
+            lo, hi = keep_off * total, (1 - keep_off) * total
+            at = float(min(max(best[1], lo), hi))  # np.clip's value (NaN kept)
             near = np.abs(starts[1:-1] - at)
             if len(near) and near.min() <= snap * total:  # an existing vertex of the side
                 j = int(np.argmin(near)) + 1
                 e, forward = side[j]
                 ends.append(graph.vertices[graph.edges[e].start if forward else graph.edges[e].end])
                 continue
-            j = int(np.clip(np.searchsorted(starts, at, side="right") - 1, 0, len(side) - 1))
+            j = min(max(int(np.searchsorted(starts, at, side="right")) - 1, 0), len(side) - 1)
             e, forward = side[j]
             edge = graph.edges[e]
             local = (at - starts[j]) / lengths[j]

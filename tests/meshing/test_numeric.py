@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from medial_cad.meshing._numeric import linspace, row_norm
+from medial_cad.meshing._numeric import linspace, linspace_at, norm_is_sqrt, row_norm
 
 
 def test_linspace_is_numpys():
@@ -21,3 +21,21 @@ def test_row_norm_is_numpys():
     rng = np.random.default_rng(6)
     v = rng.normal(size=(5000, 2)) * 10.0 ** rng.integers(-8, 8, size=(5000, 1))
     assert np.array_equal(row_norm(v), np.linalg.norm(v, axis=1))
+
+
+def test_linspace_at_is_numpys_element():
+    rng = np.random.default_rng(8)
+    for _ in range(300):
+        a, b = rng.normal(size=2) * 10.0 ** rng.integers(-6, 6, size=2)
+        a = 0.0 if rng.random() < 0.3 else a
+        b = a if rng.random() < 0.1 else b
+        n = int(rng.integers(1, 130))
+        want = np.linspace(a, b, n)
+        assert all(linspace_at(a, b, n, k) == want[k] for k in range(n))
+
+
+def test_norm_probe_agrees_with_numpy_where_it_says_so():
+    if not norm_is_sqrt():
+        return  # callers use np.linalg.norm on this machine
+    v = np.random.default_rng(9).normal(size=(2000, 2))
+    assert all(float(np.linalg.norm(x)) == float(r) for x, r in zip(v, row_norm(v)))
