@@ -33,14 +33,18 @@ from . import _kernels
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
 
+_NEXT, _PREV = np.array([1, 2, 3, 0]), np.array([3, 0, 1, 2])
+
+
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
     """(q, 4) scaled Jacobian at each corner of each quad: the sine of the
     corner angle, signed (negative where the quad folds)."""
     p = points[quads]
-    nxt = np.roll(p, -1, axis=1) - p
-    prv = np.roll(p, 1, axis=1) - p
-    cross = nxt[..., 0] * prv[..., 1] - nxt[..., 1] * prv[..., 0]
-    norm = np.linalg.norm(nxt, axis=2) * np.linalg.norm(prv, axis=2)
+    nxt = p[:, _NEXT] - p  # np.roll(p, ∓1, axis=1) − p
+    prv = p[:, _PREV] - p
+    nx, ny, px, py = nxt[..., 0], nxt[..., 1], prv[..., 0], prv[..., 1]
+    cross = nx * py - ny * px
+    norm = np.sqrt(nx * nx + ny * ny) * np.sqrt(px * px + py * py)  # np.linalg.norm(·, axis=2)'s numbers
     return np.where(norm > 0, cross / np.where(norm > 0, norm, 1.0), -1.0)
 
 
