@@ -19,7 +19,7 @@ from . import _kernels
 from ._numeric import linspace
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
-from .sides import edge_nodes
+from .sides import edges_nodes
 from .sizing import Sizing
 from .smoothing import corner_jacobians, polish, relax, untangle
 from .templates import TemplateKind, template_layout
@@ -202,8 +202,7 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
         return vertex_node[v]
 
     edge_ids = []
-    for e, n in zip(graph.edges, assignment.edges):
-        xy, curve, param = edge_nodes(boundary, e, int(n), sizing)
+    for e, (xy, curve, param) in zip(graph.edges, edges_nodes(boundary, graph.edges, assignment.edges, sizing)):
         ids = np.empty(len(xy), dtype=np.int64)
         ids[0] = vnode(e.start)
         ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])

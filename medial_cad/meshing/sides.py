@@ -26,7 +26,7 @@ from ..core.graphs import components
 from ._numeric import linspace, row_norm
 from .errors import MeshingError
 
-__all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "side_polyline"]
+__all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "edges_nodes", "side_polyline"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -104,12 +104,13 @@ class EdgeGraph:
         return [i for i, e in enumerate(self.edges) if e.curve == curve]
 
 
-def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None):
+def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None, split_inner=None):
     """(kind, key data, start xy, end xy) for every atom of a block's outer
     cycle, cut at the ``cuts`` lying inside them (``by_curve``: curve -> the
     parameters of its boundary cuts, ``split_xy`` (k, 2): the split cuts'
     points, both taken from ``cuts`` when not given; ``memo``: curve points
-    already evaluated, by (curve, parameter))."""
+    already evaluated, by (curve, parameter); ``split_inner``: id(piece) ->
+    :func:`_split_cuts` of each split piece, computed for all at once)."""
     if by_curve is None:
         by_curve, split_xy = _cut_index(cuts)
     memo = {} if memo is None else memo
@@ -130,17 +131,31 @@ def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None):
                     out.append(("b", (int(c), ta, tb), at(int(c), ta), at(int(c), tb)))
         else:
             p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
-            d = p1 - p0
-            inner = []
-            if len(split_xy):  # the cuts' positions along the segment, all at once
-                rel = split_xy - p0
-                f = (rel[:, 0] * d[0] + rel[:, 1] * d[1]) / (d[0] * d[0] + d[1] * d[1])
-                off = p0 + f[:, None] * d - split_xy
-                near = (1e-6 < f) & (f < 1 - 1e-6) & (np.sqrt(off[:, 0] ** 2 + off[:, 1] ** 2) <= 1e3 * tol)
-                inner = [(float(f[k]), split_xy[k]) for k in np.nonzero(near)[0]]
+            if split_inner is not None:
+                inner = split_inner[id(piece)]
+            else:
+                inner = _split_cuts(p0[None], p1[None], split_xy, tol)[0]
             pts = [p0] + [xy for _, xy in sorted(inner, key=lambda x: x[0])] + [p1]
             for pa, pb in zip(pts[:-1], pts[1:]):
                 out.append(("s", int(piece.split), pa, pb))
+    return out
+
+
+def _split_cuts(p0, p1, split_xy, tol) -> list:
+    """For each segment p0[i] → p1[i] ((s, 2) arrays), the split cuts inside
+    it: ``[(f, xy)]``, f its fraction along the segment. Element-wise on an
+    (s, k) array, so one call for many segments gives each its own numbers."""
+    if not len(split_xy):
+        return [[] for _ in range(len(p0))]
+    d = p1 - p0
+    rel = split_xy[None, :, :] - p0[:, None, :]
+    dx, dy = d[:, 0, None], d[:, 1, None]
+    f = (rel[..., 0] * dx + rel[..., 1] * dy) / (dx * dx + dy * dy)
+    off = p0[:, None, :] + f[..., None] * d[:, None, :] - split_xy[None, :, :]
+    near = (1e-6 < f) & (f < 1 - 1e-6) & (np.sqrt(off[..., 0] ** 2 + off[..., 1] ** 2) <= 1e3 * tol)
+    out = [[] for _ in range(len(p0))]
+    for i, k in zip(*np.nonzero(near)):
+        out[i].append((float(f[i, k]), split_xy[k]))
     return out
 
 
@@ -173,9 +188,15 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     atoms = []  # per block, list of [kind, data, p0, p1]
     ends = []
     by_curve, split_xy = _cut_index(cuts)
+    split_inner = None
+    if len(split_xy):  # the split cuts inside every split piece, in one call
+        pieces = [piece for blk in blocks for piece in blk.pieces if not piece.on_boundary]
+        p0 = np.array([np.asarray(piece.points[0], float) for piece in pieces]).reshape(-1, 2)
+        p1 = np.array([np.asarray(piece.points[-1], float) for piece in pieces]).reshape(-1, 2)
+        split_inner = {id(piece): inner for piece, inner in zip(pieces, _split_cuts(p0, p1, split_xy, tol))}
     for blk in blocks:
         row = []
-        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy, memo):
+        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy, memo, split_inner):
             row.append([kind, data, len(ends), len(ends) + 1])
             ends.extend([p0, p1])
         atoms.append(row)
@@ -289,6 +310,9 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
     n = int(n)
     if n < 1:
         raise MeshingError(f"an edge needs at least one interval, got {n}")
+    if edge.on_boundary and sizing is not None:
+        t = sizing.params(boundary.curves[edge.curve], edge.t0, edge.t1, n)
+        return boundary.curves[edge.curve].evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
     fraction = linspace(0.0, 1.0, n + 1)
     if not edge.on_boundary:
         seg = row_norm(np.diff(edge.points, axis=0))
@@ -298,9 +322,6 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
         xy[0], xy[-1] = edge.points[0], edge.points[-1]
         return xy, np.full(n + 1, -1, dtype=np.int64), np.full(n + 1, np.nan)
     crv = boundary.curves[edge.curve]
-    if sizing is not None:
-        t = sizing.params(crv, edge.t0, edge.t1, n)
-        return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
     grid = linspace(edge.t0, edge.t1, 129)
     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
     goal = fraction * cum[-1]
@@ -323,11 +344,13 @@ def _elementwise_curves() -> tuple:
     return Line, Arc
 
 
-def edge_samples(boundary, edges, n: int) -> list:
+def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
     """``[edge_nodes(boundary, e, n)[0] for e in edges]`` (arc-length spacing,
     no sizing), bit for bit, with the boundary edges on one line or arc
     sampled together: the same element-wise operations on the rows of one
-    array instead of one small array per edge."""
+    array instead of one small array per edge. ``arcs`` (a dict), if given,
+    receives index -> (parameter grid (129,), arc length from the edge's
+    start (129,)) of those edges: edge_nodes' first guess, for reuse."""
     n = int(n)
     out = [None] * len(edges)
     groups = {}
@@ -357,6 +380,30 @@ def edge_samples(boundary, edges, n: int) -> list:
         xy = crv.evaluate(t.ravel()).reshape(m, n + 1, 2)
         for i, k in enumerate(ks):
             out[k] = xy[i]
+            if arcs is not None:
+                arcs[k] = (grid[i], cum[i])
+    return out
+
+
+def edges_nodes(boundary, edges, counts, sizing) -> list:
+    """``[edge_nodes(boundary, e, n, sizing) for e, n in zip(edges, counts)]``,
+    bit for bit, with the nodes of all edges on one line or arc evaluated in
+    one call (the parameters are each edge's own)."""
+    out = [None] * len(edges)
+    groups = {}
+    batched = _elementwise_curves()
+    for k, (e, n) in enumerate(zip(edges, counts)):
+        n = int(n)
+        if n >= 1 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
+            groups.setdefault(e.curve, []).append((k, sizing.params(boundary.curves[e.curve], e.t0, e.t1, n)))
+        else:
+            out[k] = edge_nodes(boundary, e, n, sizing)
+    for c, items in groups.items():
+        xy = boundary.curves[c].evaluate(np.concatenate([t for _, t in items]))
+        at = 0
+        for k, t in items:
+            out[k] = xy[at:at + len(t)], np.full(len(t), c, dtype=np.int64), t
+            at += len(t)
     return out
 
 

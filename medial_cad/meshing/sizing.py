@@ -44,6 +44,18 @@ class Sizing:
         self._memo[key] = (curve, (grid, ds, kappa))
         return grid, ds, kappa
 
+    def _weights(self, curve, t0: float, t1: float):
+        # ρ Δs of each sample interval: the goal's sum and the placement's
+        # running sum of the same numbers, computed once
+        key = ("w", id(curve), float(t0), float(t1))
+        hit = self._memo.get(key)
+        if hit is not None and hit[0] is curve:
+            return hit[1]
+        grid, ds, kappa = self._samples(curve, t0, t1)
+        w = self.density(kappa) * ds
+        self._memo[key] = (curve, w)
+        return w
+
     def density(self, kappa) -> np.ndarray:
         """ρ: intervals per unit length at curvature ``kappa``."""
         return np.sqrt(1.0 / self.size ** 2 + np.abs(kappa) / (8.0 * self.sagitta * self.size))
@@ -51,14 +63,14 @@ class Sizing:
     def goal_and_least(self, curve, t0: float, t1: float) -> tuple:
         """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
         _, ds, kappa = self._samples(curve, t0, t1)
-        goal = float(np.sum(self.density(kappa) * ds))
+        goal = float(np.sum(self._weights(curve, t0, t1)))
         least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
         return goal, max(1, int(math.ceil(least - 1e-9)))
 
     def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:
         """(n + 1,) parameters in ``[t0, t1]`` equidistributing ρ."""
-        grid, ds, kappa = self._samples(curve, t0, t1)
-        cum = np.concatenate([[0.0], np.cumsum(self.density(kappa) * ds)])
+        grid = self._samples(curve, t0, t1)[0]
+        cum = np.concatenate([[0.0], np.cumsum(self._weights(curve, t0, t1))])
         t = np.interp(linspace(0.0, cum[-1], n + 1), cum, grid)
         t[0], t[-1] = t0, t1
         return t

@@ -23,6 +23,7 @@ carry the index, as at a 120° corner). A 4-sided block holding a merged
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import enum
 
@@ -120,46 +121,58 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     # share too), all in one call
     needed = list(dict.fromkeys(e for sides, tpl in zip(graph.blocks, templates)
                                 if tpl.kind is TemplateKind.MIDPOINT for side in sides.sides for e, _ in side))
-    sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64)))
+    arcs = {}
+    sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64, arcs)))
+    arc_table = {needed[k]: v for k, v in arcs.items()}
     for sides, tpl in zip(graph.blocks, templates):
         if tpl.kind is not TemplateKind.MIDPOINT:
             out.append(tpl)
             continue
+        # each side edge's sample nearest the centre (the first of equals),
+        # for all the template's sides at once
+        walk = [ef for side in sides.sides for ef in side]
+        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in walk]) - tpl.centre
+        dist = row_norm(rows.reshape(-1, 2)).reshape(len(walk), -1)
+        nearest = np.argmin(dist, axis=1)
+        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
+            dist = dist[np.arange(len(walk)), nearest].tolist()
+        else:
+            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
+        nearest = nearest.tolist()
         ends = []
+        first = 0  # the side's first edge in walk
         for side in sides.sides:
-            lengths = np.array([graph.edges[e].length for e, _ in side])
-            starts = np.concatenate([[0.0], np.cumsum(lengths)])
+            lengths = [graph.edges[e].length for e, _ in side]
+            starts = [0.0]  # np.cumsum's running sums, in the same order
+            for length in lengths:
+                starts.append(starts[-1] + length)
             total = starts[-1]
-            # each edge's sample nearest the centre (the first of equals), all at once
-            rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in side]) - tpl.centre
-            dist = row_norm(rows.reshape(-1, 2)).reshape(len(side), -1)
-            nearest = np.argmin(dist, axis=1)
-            if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
-                dist = dist[np.arange(len(side)), nearest].tolist()
-            else:
-                dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
             best = None  # (distance, arc position)
-            for i, k in enumerate(nearest.tolist()):
-                if best is None or dist[i] < best[0]:
+            for i in range(len(side)):
+                if best is None or dist[first + i] < best[0]:
                     # s0 + linspace(0, length, samples)[k], the one element
-                    best = (dist[i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], k))
+                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], nearest[first + i]))
+            first += len(side)
             lo, hi = keep_off * total, (1 - keep_off) * total
             at = float(min(max(best[1], lo), hi))  # np.clip's value (NaN kept)
-            near = np.abs(starts[1:-1] - at)
-            if len(near) and near.min() <= snap * total:  # an existing vertex of the side
-                j = int(np.argmin(near)) + 1
+            near = [abs(s0 - at) for s0 in starts[1:-1]]
+            if near and min(near) <= snap * total:  # an existing vertex of the side
+                j = near.index(min(near)) + 1  # np.argmin: the first of equals
                 e, forward = side[j]
                 ends.append(graph.vertices[graph.edges[e].start if forward else graph.edges[e].end])
                 continue
-            j = min(max(int(np.searchsorted(starts, at, side="right")) - 1, 0), len(side) - 1)
+            j = min(max(bisect.bisect_right(starts, at) - 1, 0), len(side) - 1)  # np.searchsorted(…, "right")
             e, forward = side[j]
             edge = graph.edges[e]
-            local = (at - starts[j]) / lengths[j]
+            local = np.float64(at - starts[j]) / lengths[j]
             local = local if forward else 1.0 - local
             if edge.on_boundary:
                 crv = boundary.curves[edge.curve]
-                grid = linspace(edge.t0, edge.t1, 129)
-                cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
+                if e in arc_table:  # edge_samples' own parameter grid and arc lengths
+                    grid, cum = arc_table[e]
+                else:
+                    grid = linspace(edge.t0, edge.t1, 129)
+                    cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
                 t = float(np.interp(local * cum[-1], cum, grid))
                 point = crv.evaluate(t)[0]
                 cuts.append(("b", edge.curve, t, point))
