@@ -317,3 +317,18 @@ def _transfinite(bottom, right, top, left):
             grid[0, j, c] = left[j, c]
             grid[ni, j, c] = right[j, c]
     return grid
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _corner_jacobians(points, quads):
+    """smoothing.corner_jacobians, corner by corner in the same order."""
+    out = np.empty((quads.shape[0], 4))
+    for q in range(quads.shape[0]):
+        for c in range(4):
+            v, n, p = quads[q, c], quads[q, (c + 1) % 4], quads[q, (c + 3) % 4]
+            nx, ny = points[n, 0] - points[v, 0], points[n, 1] - points[v, 1]
+            px, py = points[p, 0] - points[v, 0], points[p, 1] - points[v, 1]
+            cross = nx * py - ny * px
+            norm = math.sqrt(nx * nx + ny * ny) * math.sqrt(px * px + py * py)
+            out[q, c] = cross / norm if norm > 0 else -1.0
+    return out

@@ -39,6 +39,10 @@ _NEXT, _PREV = np.array([1, 2, 3, 0]), np.array([3, 0, 1, 2])
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
     """(q, 4) scaled Jacobian at each corner of each quad: the sine of the
     corner angle, signed (negative where the quad folds)."""
+    kernel = _kernels.corner_jacobians
+    if (kernel is not None and points.dtype == np.float64 and quads.dtype == np.int64 and points.ndim == 2
+            and quads.ndim == 2 and quads.shape[1] == 4 and points.flags.c_contiguous and quads.flags.c_contiguous):
+        return kernel(points, quads)  # the same numbers, compiled (its one signature)
     p = points[quads]
     nxt = p[:, _NEXT] - p  # np.roll(p, ∓1, axis=1) − p
     prv = p[:, _PREV] - p

@@ -110,3 +110,29 @@ def test_compiled_transfinite_matches_numpy():
             assert np.array_equal(got, want)
     finally:
         jit.enabled(True, min_size=jit.MIN_SIZE)
+
+
+def test_compiled_corner_jacobians_match_numpy():
+    """The compiled scaled Jacobians are corner_jacobians' numpy numbers bit
+    for bit, folded and collapsed corners included."""
+    from medial_cad.meshing import _kernels, smoothing
+
+    _, _, mesh = meshed("two_element_aerofoil", smoothing=0)
+    rng = np.random.default_rng(11)
+    points = mesh.points + rng.normal(size=mesh.points.shape) * 0.3 * float(np.ptp(mesh.points)) / 40
+    points[mesh.quads[0, 1]] = points[mesh.quads[0, 0]]  # a collapsed edge: -1 there
+    jit.enabled(True, min_size=0)
+    try:
+        _kernels.load(10)
+        compiled = _kernels.corner_jacobians
+        assert compiled is not None
+        got = smoothing.corner_jacobians(points, mesh.quads)
+        _kernels.corner_jacobians = None
+        try:
+            want = smoothing.corner_jacobians(points, mesh.quads)
+        finally:
+            _kernels.corner_jacobians = compiled
+        assert np.array_equal(got, want) and np.array_equal(compiled(points, mesh.quads), want)
+        assert (want < 0).any() and (want == -1.0).any()
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
