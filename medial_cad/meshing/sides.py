@@ -206,28 +206,32 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     labels = components(len(ends), np.array(sorted(cKDTree(ends).query_pairs(tol)), dtype=np.int64))
     _, first, vertex_of = np.unique(labels, return_index=True, return_inverse=True)
     vertices = ends[first]
+    vertex_of = vertex_of.tolist()
     for row in atoms:
         for atom in row:
-            atom[2], atom[3] = int(vertex_of[atom[2]]), int(vertex_of[atom[3]])
+            atom[2], atom[3] = vertex_of[atom[2]], vertex_of[atom[3]]
     # a split ending within rounding of a curve end leaves a sliver of that
     # curve shorter than the tolerance: its two ends are one vertex, drop it
     atoms = [[a for a in row if a[2] != a[3]] for row in atoms]
     # 2. which vertices are corners of the edge graph
     is_vertex = np.zeros(len(vertices), dtype=bool)
     touching = [set() for _ in vertices]
+    on_curve = []  # both ends of every boundary atom
     for row in atoms:
         for kind, data, u, v in row:
             key = (kind, data) if kind == "b" else (kind, data, min(u, v), max(u, v))
             touching[u].add(key)
             touching[v].add(key)
             if kind == "b":
-                is_vertex[[u, v]] = True
+                on_curve += (u, v)
+    is_vertex[on_curve] = True
     is_vertex |= np.array([len(t) != 2 for t in touching])
+    tree = cKDTree(vertices)  # one tree for every look-up below
     quads_at = []  # per block: vertex -> n
     for blk in blocks:
         at = {}
         if len(blk.corner_points):
-            d, idx = cKDTree(vertices).query(blk.corner_points)
+            d, idx = tree.query(blk.corner_points)
             for dist, vi, n in zip(d, idx, blk.corner_quads):
                 if dist <= 1e3 * tol:
                     at[int(vi)] = int(n)
@@ -235,17 +239,18 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
                         is_vertex[vi] = True
         quads_at.append(at)
     if len(b.corners):
-        d, idx = cKDTree(vertices).query(b.corners.position)
+        d, idx = tree.query(b.corners.position)
         is_vertex[idx[d <= 1e3 * tol]] = True
     cut_vertices = np.zeros(0, dtype=np.int64)
     if len(cuts):
-        d, cut_vertices = cKDTree(vertices).query(np.array([c[3] for c in cuts], float))
+        d, cut_vertices = tree.query(np.array([c[3] for c in cuts], float))
         if np.any(d > 1e3 * tol):
             raise MeshingError("a template's spoke end is not on its block's outline")
         is_vertex[cut_vertices] = True
     # 3. edges: chains of atoms between vertices
     edges, edge_of = [], {}
     block_chains = []
+    is_vertex = is_vertex.tolist()
     for bi, row in enumerate(atoms):
         starts = [k for k, a in enumerate(row) if is_vertex[a[2]]]
         if not starts:
@@ -293,7 +298,7 @@ def _make_edge(b, vertices, chain, memo=None) -> Edge:
         if key not in memo:
             memo[key] = float(b.curves[c].length_between(t0, t1)[0])
         return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
-    pts = np.asarray([vertices[start]] + [vertices[a[3]] for a in chain], float)
+    pts = vertices[[start] + [a[3] for a in chain]]  # the same rows, one fancy index
     return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
                 float(np.sum(row_norm(np.diff(pts, axis=0)))))
 
