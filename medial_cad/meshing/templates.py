@@ -194,7 +194,7 @@ def side_halves(graph, sides, template) -> list:
     out = []
     for side, end in zip(sides.sides, template.spoke_ends):
         starts = [graph.edges[e].start if fw else graph.edges[e].end for e, fw in side]
-        d = np.linalg.norm(graph.vertices[starts] - end, axis=1)
+        d = row_norm(graph.vertices[starts] - end)
         k = int(np.argmin(d))
         if k == 0 or d[k] > 1e-6 * max(graph.edges[side[0][0]].length, 1e-300):
             raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")
