@@ -141,24 +141,21 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     scale = np.maximum(goals, 1.0)
     n_goals = len(targets)
     n_var = n_int + n_goals + 1  # x, d, z
-    rows, lo, hi = [], [], []
+    rows, lo, hi = [], [], []  # rows: {column: value}, the constraint matrix's nonzeros
     rule_block = []  # the block of each template rule (the rows before the goal rows)
 
-    def row():
-        r = np.zeros(n_var)
-        rows.append(r)
+    def counted(edges, r=None):  # r[e] += 1.0 for each edge, as a dense row would
+        r = {} if r is None else r
+        for e, _ in edges:
+            r[e] = r.get(e, 0.0) + 1.0
         return r
 
     for sides, tpl in zip(graph.blocks, templates):
-        side_rows = []
-        for side in sides.sides:
-            r = np.zeros(n_var)
-            for e, _ in side:
-                r[e] += 1.0
-            side_rows.append(r)
         if tpl.kind is TemplateKind.GRID:
+            side_rows = [counted(side) for side in sides.sides]
             for a, b in ((0, 2), (1, 3)):
-                rows.append(side_rows[a] - side_rows[b])
+                ra, rb = side_rows[a], side_rows[b]
+                rows.append({e: ra.get(e, 0.0) - rb.get(e, 0.0) for e in {**ra, **rb}})
                 lo.append(0.0)
                 hi.append(0.0)
                 rule_block.append(sides.block)
@@ -167,35 +164,29 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
             m = sides.m
             for i, halves in enumerate(side_halves(graph, sides, tpl)):
                 for half, spoke in zip(halves, (s[(i - 1) % m], s[(i + 1) % m])):
-                    r = np.zeros(n_var)
-                    for e, _ in half:
-                        r[e] += 1.0
-                    r[spoke] -= 1.0
+                    r = counted(half)
+                    r[int(spoke)] = r.get(int(spoke), 0.0) - 1.0
                     rows.append(r)
                     lo.append(0.0)
                     hi.append(0.0)
                     rule_block.append(sides.block)
-    for j, (x, g, sc) in enumerate(zip(unknown, goals, scale)):  # d_j >= ±(x - g)/scale ; z >= d_j
-        r = row()
-        r[x], r[n_int + j] = -1.0 / sc, 1.0
+    for j, (x, g, sc) in enumerate(zip(unknown.tolist(), goals, scale)):  # d_j >= ±(x - g)/scale ; z >= d_j
+        rows.append({x: -1.0 / sc, n_int + j: 1.0})
         lo.append(-g / sc)
         hi.append(np.inf)
-        r = row()
-        r[x], r[n_int + j] = 1.0 / sc, 1.0
+        rows.append({x: 1.0 / sc, n_int + j: 1.0})
         lo.append(g / sc)
         hi.append(np.inf)
-        r = row()
-        r[n_int + j], r[-1] = -1.0, 1.0
+        rows.append({n_int + j: -1.0, n_var - 1: 1.0})
         lo.append(0.0)
         hi.append(np.inf)
         fl = math.floor(g)
         if _CHORDS and fl < g:  # d_j >= the chord through (⌊g⌋, (g − ⌊g⌋)/scale) and (⌊g⌋ + 1, (⌊g⌋ + 1 − g)/scale)
             slope = (2 * fl + 1 - 2 * g) / sc
-            r = row()
-            r[x], r[n_int + j] = -slope, 1.0
+            rows.append({x: -slope, n_int + j: 1.0})
             lo.append((g - fl) / sc - slope * fl)
             hi.append(np.inf)
-    base = (np.array(rows), np.array(lo), np.array(hi))
+    base = (_csr(rows, n_var), np.array(lo), np.array(hi))
     fixed_rows = {}
     for c, n in counts.items():
         r = np.zeros(n_var)
@@ -219,10 +210,11 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
 
         a, lo_, hi_ = base
         if fixed:
-            a = np.vstack([a] + [fixed_rows[c][0] for c in fixed])
+            a = np.vstack([a.toarray()] + [fixed_rows[c][0] for c in fixed])
             vals = np.array([fixed_rows[c][1] for c in fixed])
             lo_, hi_ = np.concatenate([lo_, vals]), np.concatenate([hi_, vals])
-        return LinearConstraint(csr_array(a), lo_, hi_)
+            a = csr_array(a)
+        return LinearConstraint(a, lo_, hi_)
 
     def solve(fixed, box=bounds, constraints=None):
         with warnings.catch_warnings():  # an option milp passes to HiGHS verbatim
@@ -233,7 +225,7 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int)
     if result.status == 2 or result.x is None:
         if not fixed_rows:
-            blocks = _rules_in_conflict(np.array(rows[:len(rule_block)]), np.array(rule_block), n_int,
+            blocks = _rules_in_conflict(base[0][:len(rule_block)].toarray(), np.array(rule_block), n_int,
                                         integrality[:n_int], bounds.lb[:n_int])
             raise MeshingError(
                 f"the interval assignment has no solution: the template rules of blocks {blocks} (opposite "
@@ -244,6 +236,22 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     spokes = {blk: x[idx] for blk, idx in spoke_at.items()}
     deviation = float(np.max(np.abs(x[unknown] - goals) / scale)) if n_goals else 0.0
     return IntervalAssignment(x[:n_edges], spokes, deviation)
+
+
+def _csr(rows, n_var):
+    """The CSR matrix of the rows ({column: value}) that csr_array of their
+    dense form gives: columns sorted in each row, zeros left out."""
+    from scipy.sparse import csr_array
+
+    indptr, indices, data = [0], [], []
+    for r in rows:
+        for c in sorted(r):
+            if r[c] != 0:
+                indices.append(c)
+                data.append(r[c])
+        indptr.append(len(indices))
+    return csr_array((np.array(data, dtype=float), np.array(indices, dtype=np.int32),
+                      np.array(indptr, dtype=np.int32)), shape=(len(rows), n_var))
 
 
 def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int):
