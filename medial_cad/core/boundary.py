@@ -447,18 +447,40 @@ class Boundary:
         split into ``pieces`` equal parameter steps (an int, or one per segment)."""
         segments = np.asarray(segments, dtype=np.int64)
         pieces = np.broadcast_to(np.asarray(pieces, dtype=np.int64), segments.shape)
-        params = self._params_per_curve()
-        nxt = self.next_sample
-        for s, k in zip(segments.tolist(), pieces.tolist()):
-            c = self.curve[s]
-            t_a = self.param[s]
-            # the segment runs to the next sample on this curve, or to the
-            # curve's end (the next curve's, or a closed curve's own start)
-            t_b = self.param[nxt[s]]
-            if self.curve[nxt[s]] != c or t_b <= t_a:
-                t_b = self.curves[c].t1
-            params[c].extend(np.linspace(t_a, t_b, k + 1)[1:-1].tolist())
-        params = [np.unique(np.asarray(p)) for p in params]
+        nxt = self.next_sample[segments]
+        c = self.curve[segments]
+        t_a = self.param[segments]
+        # the segment runs to the next sample on this curve, or to the
+        # curve's end (the next curve's, or a closed curve's own start)
+        t_b = self.param[nxt]
+        ends = np.array([cv.t1 for cv in self.curves], dtype=float)
+        t_b = np.where((self.curve[nxt] != c) | (t_b <= t_a), ends[c], t_b)
+        # np.linspace(t_a, t_b, k + 1)[1:-1] for every segment at once, with
+        # linspace's arithmetic: i * step + t_a, step = (t_b - t_a) / k (and
+        # where the step underflows to 0, i / k * (t_b - t_a) + t_a)
+        inner = np.maximum(pieces - 1, 0)
+        seg = np.repeat(np.arange(len(segments)), inner)
+        first = np.cumsum(inner) - inner
+        i = (np.arange(len(seg)) - first[seg] + 1).astype(float)
+        delta = t_b - t_a
+        div = pieces.astype(float)
+        step = delta / div
+        new = i * step[seg] + t_a[seg]
+        zero = step[seg] == 0
+        if zero.any():
+            new[zero] = i[zero] / div[seg[zero]] * delta[seg[zero]] + t_a[seg[zero]]
+        # per curve: its samples' parameters in order, then the new ones in
+        # segment order (the sequence np.unique always saw)
+        new_curve = c[seg]
+        order = np.argsort(new_curve, kind="stable")
+        new, new_curve = new[order], new_curve[order]
+        n_c = len(self.curves)
+        old_order = np.argsort(self.curve, kind="stable")
+        old, old_curve = self.param[old_order], self.curve[old_order]
+        old_cut = np.searchsorted(old_curve, np.arange(n_c + 1))
+        new_cut = np.searchsorted(new_curve, np.arange(n_c + 1))
+        params = [np.unique(np.concatenate([old[old_cut[k]:old_cut[k + 1]], new[new_cut[k]:new_cut[k + 1]]]))
+                  for k in range(n_c)]
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
                               self.frame, self.spacing, self.options)
 
