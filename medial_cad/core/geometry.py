@@ -331,19 +331,41 @@ class EllipticArc(Curve):
         c, s = math.cos(self.rotation), math.sin(self.rotation)
         object.__setattr__(self, "_rot", np.array([[c, -s], [s, c]]))
 
-    def _local(self, t, f):
-        t = _as_t(t)
-        x, y = f(t)
-        return np.column_stack([self.a * x, self.b * y]) @ self._rot.T
+    def _stack(self, x, y):
+        """``np.column_stack([a x, b y]) @ rot.T``: the same (k, 2) array
+        (C order, so the same product) without column_stack's dispatch."""
+        if x.ndim != 1:
+            return np.column_stack([self.a * x, self.b * y]) @ self._rot.T
+        m = np.empty((len(x), 2))
+        m[:, 0] = self.a * x
+        m[:, 1] = self.b * y
+        return m @ self._rot.T
 
     def evaluate(self, t):
-        return self.centre[None, :] + self._local(t, lambda t: (np.cos(t), np.sin(t)))
+        t = _as_t(t)
+        return self.centre[None, :] + self._stack(np.cos(t), np.sin(t))
 
     def derivative(self, t):
-        return self._local(t, lambda t: (-np.sin(t), np.cos(t)))
+        t = _as_t(t)
+        return self._stack(-np.sin(t), np.cos(t))
 
     def second_derivative(self, t):
-        return self._local(t, lambda t: (-np.cos(t), -np.sin(t)))
+        t = _as_t(t)
+        return self._stack(-np.cos(t), -np.sin(t))
+
+    def derivatives(self, t):
+        t = _as_t(t)
+        c, s = np.cos(t), np.sin(t)
+        return self.centre[None, :] + self._stack(c, s), self._stack(-s, c), self._stack(-c, -s)
+
+    def curvature(self, t):
+        # Curve.curvature with the sine and cosine computed once
+        t = _as_t(t)
+        c, s = np.cos(t), np.sin(t)
+        d1 = self._stack(-s, c)
+        d2 = self._stack(-c, -s)
+        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        return cross / np.linalg.norm(d1, axis=1) ** 3
 
 
 def _span_form(knots, ctrl, weights, degree):

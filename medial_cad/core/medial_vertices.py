@@ -146,8 +146,6 @@ def max_gap_complement(angles) -> float:
 def _curvature_vertex(bd, samples):
     """The end of a branch inside a smooth curve: its centre of curvature at
     the curvature maximum (θ_m = 0)."""
-    from scipy.optimize import minimize_scalar
-
     b = bd.b
     best = None
     for s in samples:
@@ -163,15 +161,93 @@ def _curvature_vertex(bd, samples):
     crv = b.curves[b.curve[s]]
     window = 4 * (crv.t1 - crv.t0) * max(b.spacing / max(crv.length, 1e-300), 1e-6)
     lo, hi = max(crv.t0, b.param[s] - window), min(crv.t1, b.param[s] + window)
-    res = minimize_scalar(lambda t: -float(crv.curvature(t)[0]), bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-12 * (crv.t1 - crv.t0)})
-    t = float(res.x)
+    t = _minimize_bounded(lambda t: -float(crv.curvature(t)[0]), lo, hi, 1e-12 * (crv.t1 - crv.t0))
     kappa = float(crv.curvature(t)[0])
     p = crv.evaluate(t)[0]
     tan = crv.tangent(t)[0]
     normal = np.array([-tan[1], tan[0]])
     cont = bd.contacts(p[None], np.array([b.curve[s]]), np.array([t]))
     return MedialVertex(p + normal / kappa, 1.0 / kappa, VertexKind.CURVATURE_CONTACT, 0.0, cont)
+
+
+def _minimize_bounded(func, x1, x2, xatol, maxfun=500) -> float:
+    """``scipy.optimize.minimize_scalar(func, bounds=(x1, x2), method="bounded",
+    options={"xatol": xatol}).x`` as a float: the same steps of Brent's
+    method (scipy 1.17's ``_minimize_scalar_bounded``, the same operations on
+    plain floats instead of numpy scalars: equal values) without its
+    per-step overheads, which cost more than the curvature evaluations."""
+    if not (math.isfinite(x1) and math.isfinite(x2)):
+        raise ValueError("Optimization bounds must be finite scalars.")
+    if x1 > x2:
+        raise ValueError("The lower bound exceeds the upper bound.")
+
+    def sign1(v):  # np.sign(v) + (v == 0)
+        return v if v != v else (-1.0 if v < 0 else 1.0)
+
+    sqrt_eps = math.sqrt(2.2e-16)
+    golden_mean = 0.5 * (3.0 - math.sqrt(5.0))
+    a, b = x1, x2
+    fulc = a + golden_mean * (b - a)
+    nfc, xf = fulc, fulc
+    rat = e = 0.0
+    x = xf
+    fx = func(x)
+    num = 1
+    ffulc = fnfc = fx
+    xm = 0.5 * (a + b)
+    tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    while abs(xf - xm) > (tol2 - 0.5 * (b - a)):
+        golden = 1
+        if abs(e) > tol1:  # parabolic fit
+            golden = 0
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r = e
+            e = rat
+            if (abs(p) < abs(0.5 * q * r)) and (p > q * (a - xf)) and (p < q * (b - xf)):
+                rat = (p + 0.0) / q
+                x = xf + rat
+                if ((x - a) < tol2) or ((b - x) < tol2):
+                    rat = tol1 * sign1(xm - xf)
+            else:
+                golden = 1
+        if golden:
+            e = a - xf if xf >= xm else b - xf
+            rat = golden_mean * e
+        ar = abs(rat)
+        x = xf + sign1(rat) * (ar if (ar != ar or ar >= tol1) else tol1)  # np.maximum keeps NaN
+        fu = func(x)
+        num += 1
+        if fu <= fx:
+            if x >= xf:
+                a = xf
+            else:
+                b = xf
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = xf, fx
+            xf, fx = x, fu
+        else:
+            if x < xf:
+                a = x
+            else:
+                b = x
+            if (fu <= fnfc) or (nfc == xf):
+                fulc, ffulc = nfc, fnfc
+                nfc, fnfc = x, fu
+            elif (fu <= ffulc) or (fulc == xf) or (fulc == nfc):
+                fulc, ffulc = x, fu
+        xm = 0.5 * (a + b)
+        tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+        tol2 = 2.0 * tol1
+        if num >= maxfun:
+            break
+    return float(xf)
 
 
 def contact_range_ends(b, v, left_sample, right_sample, near=None):
