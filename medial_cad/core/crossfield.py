@@ -111,7 +111,7 @@ class CrossAngles:
         corner = np.asarray(corner, dtype=np.int64)
         i, s = b.locate(curve, param)
         psi = np.zeros(len(curve))
-        for ci in np.unique(curve):
+        for ci in sorted(set(curve.tolist())):  # np.unique(curve)'s order
             sel = np.nonzero(curve == ci)[0]
             tangent = _angle(b.curves[ci].tangent(param[sel]))
             psi[sel] = self.at_sample[i[sel]] + _wrap_pi(tangent - _angle(b.tangents[i[sel]]))

@@ -79,19 +79,21 @@ class CurveTable:
         if self.all_lines:
             return slice(None), None, ()
         kind = self.kind[curve]
-        lines = np.nonzero(kind == LINE)[0]
-        arcs = np.nonzero(kind == ARC)[0]
+        lines = (kind == LINE).nonzero()[0]  # (the method: no dispatch wrapper)
+        arcs = (kind == ARC).nonzero()[0]
         other = []
         if len(self.others):
+            rest = (kind == OTHER).nonzero()[0]
             if len(self.others) <= 8:
-                # a few such curves (the usual case): one test for each
-                # (np.unique's fixed cost is many of these), in the same order
-                for ci in self._others_list:
-                    rows = np.nonzero(curve == ci)[0]
-                    if len(rows):
-                        other.append((ci, rows))
+                # a few such curves (the usual case): one test for each the
+                # queries are on (np.unique's fixed cost is many of these),
+                # in the same order
+                if len(rest):
+                    present = set(curve[rest].tolist())
+                    for ci in self._others_list:
+                        if ci in present:
+                            other.append((ci, (curve == ci).nonzero()[0]))
                 return lines, arcs, other
-            rest = np.nonzero(kind == OTHER)[0]
             if len(rest):
                 for ci in np.unique(curve[rest]):
                     other.append((int(ci), rest[curve[rest] == ci]))

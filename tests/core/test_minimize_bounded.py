@@ -24,7 +24,7 @@ def test_same_minimiser_as_scipy():
         centre = float(rng.uniform(0, 2 * math.pi))
         w = float(rng.choice([1e-6, 1e-3, 0.1, 1.0, 3.0]))
         lo, hi = centre - w, centre + w
-        func = lambda t: -float(crv.curvature(t)[0])  # noqa: E731
+        func = lambda t, crv=crv: -float(crv.curvature(t)[0])  # noqa: E731
         for xatol in (1e-12 * 2 * math.pi, 1e-5, 1e-9):
             assert _minimize_bounded(func, lo, hi, xatol) == _scipy(func, lo, hi, xatol)
             cases += 1
