@@ -358,6 +358,41 @@ class EllipticArc(Curve):
         c, s = np.cos(t), np.sin(t)
         return self.centre[None, :] + self._stack(c, s), self._stack(-s, c), self._stack(-c, -s)
 
+    def closest(self, points, t_hint):
+        """:meth:`Curve.closest`'s Newton steps with fewer array operations:
+        the second derivative as minus the local point (equal but maybe for
+        the sign of a zero component, which cannot change f' = C''·(C − p)
+        + |C'|²: a zero term adds nothing, and where both are zero the sum
+        is |C'|², or zero either way), the sums as ``add.reduce``."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        t = _clamp(_as_t(t_hint), self.t0, self.t1)
+        n = len(t)
+        add = np.add.reduce
+        centre = self.centre[None, :]
+        tol = 1e-14 * (self.t1 - self.t0)
+        for _ in range(12):
+            cos, sin = np.cos(t), np.sin(t)
+            local = self._stack(cos, sin)
+            d1 = self._stack(-sin, cos)
+            diff = (centre + local) - points
+            f = add(d1 * diff, axis=1)
+            speed2 = add(d1 * d1, axis=1)
+            fp = add(-local * diff, axis=1) + speed2
+            fp = np.where(fp > 1e-300, fp, speed2)
+            t_new = _clamp(t - f / fp, self.t0, self.t1)
+            done = (np.abs(t_new - t) <= tol).all()
+            t = t_new
+            if done:
+                break
+        at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
+        best = np.linalg.norm(at[:n] - points, axis=1)
+        for k, end in ((1, self.t0), (2, self.t1)):
+            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
+            better = dist < best
+            t = np.where(better, end, t)
+            best = np.where(better, dist, best)
+        return t
+
     def curvature(self, t):
         # Curve.curvature with the sine and cosine computed once
         t = _as_t(t)
