@@ -481,8 +481,10 @@ class Boundary:
         new_cut = np.searchsorted(new_curve, np.arange(n_c + 1))
         params = [np.unique(np.concatenate([old[old_cut[k]:old_cut[k + 1]], new[new_cut[k]:new_cut[k + 1]]]))
                   for k in range(n_c)]
+        # curves with no new parameter come out the same: reuse their
+        # evaluations (checked against their parameters bit for bit)
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
-                              self.frame, self.spacing, self.options)
+                              self.frame, self.spacing, self.options, self.__dict__.get("_per_curve"))
 
     def replace(self, **changes) -> "Boundary":
         return dataclasses.replace(self, **changes)
@@ -495,8 +497,14 @@ class Boundary:
         return out
 
     @classmethod
-    def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options) -> "Boundary":
+    def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options, reuse=None) -> "Boundary":
+        """The Boundary of these curves sampled at ``params`` (one array per
+        curve). ``reuse``: a Boundary of the same curves' per-curve results
+        (parameters, corner turn, segment lengths, points, tangents, length
+        of the tail to the curve's end), taken where the parameters are the
+        same bit for bit."""
         pts, tans, crv, par, loop, arc = [], [], [], [], [], []
+        per_curve = {}
         offsets, lengths = [0], []
         corner_samples, corner_angles = [], []
         n_loops = int(curve_loop.max()) + 1
@@ -509,23 +517,33 @@ class Boundary:
                 t = t[(t >= c.t0) & (t < c.t1)]
                 if len(t) == 0 or t[0] != c.t0:
                     t = np.concatenate([[c.t0], t])
-                # corner test at the curve's start against the previous curve's end
-                prev = curves[members[k - 1]]
-                t_in = prev.tangent(prev.t1)[0]
-                t_out = c.tangent(c.t0)[0]
-                turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
-                seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
+                hit = reuse.get(int(ci)) if reuse is not None else None
+                if hit is not None and hit[0].shape == t.shape and hit[0].tobytes() == t.tobytes():
+                    _, turn, seg, p_c, tan_c, tail = hit
+                else:
+                    if hit is not None:
+                        turn = hit[1]
+                    else:
+                        # corner test at the curve's start against the previous curve's end
+                        prev = curves[members[k - 1]]
+                        t_in = prev.tangent(prev.t1)[0]
+                        t_out = c.tangent(c.t0)[0]
+                        turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
+                    seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
+                    p_c, tan_c = c.evaluate(t), c.tangent(t)
+                    tail = float(c.length_between(t[-1], c.t1)[0])
+                per_curve[int(ci)] = (t, turn, seg, p_c, tan_c, tail)
                 s = s0 + np.concatenate([[0.0], np.cumsum(seg)])
                 if abs(turn) > options.corner_tolerance:
                     corner_samples.append(sum(len(x) for x in pts))
                     corner_angles.append(math.pi - turn)
-                pts.append(c.evaluate(t))
-                tans.append(c.tangent(t))
+                pts.append(p_c)
+                tans.append(tan_c)
                 crv.append(np.full(len(t), ci))
                 par.append(t)
                 loop.append(np.full(len(t), lp))
                 arc.append(s)
-                s0 = s[-1] + float(c.length_between(t[-1], c.t1)[0])
+                s0 = s[-1] + tail
             offsets.append(sum(len(x) for x in pts))
             lengths.append(s0)
         points = np.concatenate(pts)
@@ -533,11 +551,13 @@ class Boundary:
         angles = np.asarray(corner_angles, dtype=float)
         corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi,
                           corner_pattern(angles))
-        return cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
-                   points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
-                   param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),
-                   loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
-                   corners=corners, frame=frame, spacing=float(h), options=options)
+        out = cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
+                  points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
+                  param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),
+                  loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
+                  corners=corners, frame=frame, spacing=float(h), options=options)
+        object.__setattr__(out, "_per_curve", per_curve)  # for refined()
+        return out
 
     def _check_simple(self) -> None:
         import shapely

@@ -25,7 +25,12 @@ __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
 
+_F64 = np.dtype(np.float64)
+
+
 def _as_t(t) -> np.ndarray:
+    if type(t) is np.ndarray and t.ndim and t.dtype == _F64:
+        return t  # what asarray and atleast_1d return for it (the same object)
     return np.atleast_1d(np.asarray(t, dtype=float))
 
 
