@@ -34,6 +34,38 @@ def _as_t(t) -> np.ndarray:
     return np.atleast_1d(np.asarray(t, dtype=float))
 
 
+def linspace(start, stop, num: int) -> np.ndarray:
+    """``np.linspace(start, stop, num)`` for two real scalars, with its
+    arithmetic (``arange * step + start``, the end set to ``stop``; where the
+    step underflows to 0, ``arange / div * delta + start``) without its
+    dispatch cost."""
+    if num < 2:
+        return np.linspace(start, stop, num)
+    start, stop = float(start), float(stop)
+    div = num - 1
+    delta = stop - start
+    step = delta / div
+    y = np.arange(num, dtype=float)
+    if step == 0:
+        y /= div
+        y *= delta
+    else:
+        y *= step
+    y += start
+    y[-1] = stop
+    return y
+
+
+def _cols(x, y) -> np.ndarray:
+    """``np.column_stack([x, y])`` of two (k,) arrays."""
+    if x.ndim != 1:
+        return np.column_stack([x, y])
+    out = np.empty((len(x), 2))
+    out[:, 0] = x
+    out[:, 1] = y
+    return out
+
+
 def _clamp(t, lo, hi) -> np.ndarray:
     """``np.clip`` (same values, NaN kept) without its dispatch cost, which
     dominates on the one-point arrays of the closest-point iterations."""
@@ -100,11 +132,11 @@ class Curve:
 
     def _breaks(self, ta: float, tb: float, pieces: int) -> np.ndarray:
         """Quadrature break points from ``ta`` to ``tb`` (in that order)."""
-        return np.linspace(ta, tb, pieces + 1)
+        return linspace(ta, tb, pieces + 1)
 
     @property
     def length(self) -> float:
-        grid = np.linspace(self.t0, self.t1, 33)
+        grid = linspace(self.t0, self.t1, 33)
         return float(self.length_between(grid[:-1], grid[1:]).sum())
 
     def derivatives(self, t) -> tuple:
@@ -261,15 +293,15 @@ class Arc(Curve):
 
     def evaluate(self, t):
         a = self._angle(t)
-        return self.centre[None, :] + self.radius * np.column_stack([np.cos(a), np.sin(a)])
+        return self.centre[None, :] + self.radius * _cols(np.cos(a), np.sin(a))
 
     def derivative(self, t):
         a = self._angle(t)
-        return self.radius * self.sweep * np.column_stack([-np.sin(a), np.cos(a)])
+        return self.radius * self.sweep * _cols(-np.sin(a), np.cos(a))
 
     def second_derivative(self, t):
         a = self._angle(t)
-        return -self.radius * self.sweep**2 * np.column_stack([np.cos(a), np.sin(a)])
+        return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from . import jit
-from .geometry import Curve
+from .geometry import Curve, linspace
 
 __all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
 
@@ -21,14 +21,14 @@ def initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
     """Parameters meeting rules 1 and 2: equal steps of ∫ max(1/h, |κ|/max_turn) ds."""
     if curve.kind == "line":
         n = max(1, math.ceil(curve.length / h - 1e-9))
-        return np.linspace(curve.t0, curve.t1, n + 1)[:-1]
-    grid = np.linspace(curve.t0, curve.t1, 513)
+        return linspace(curve.t0, curve.t1, n + 1)[:-1]
+    grid = linspace(curve.t0, curve.t1, 513)
     speed = np.linalg.norm(curve.derivative(grid), axis=1)
     kappa = np.abs(curve.curvature(grid))
     density = speed * np.maximum(1.0 / h, kappa / max_turn)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
     n = max(2, math.ceil(cum[-1] - 1e-9))
-    return np.interp(np.linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)
+    return np.interp(linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)
 
 
 def _far(boundary, a, b, dist, counts) -> np.ndarray:

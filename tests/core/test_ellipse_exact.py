@@ -52,3 +52,17 @@ def test_closest_matches_generic_newton():
         assert _same(e.closest(on, np.full(k, e.t0)), Curve.closest(e, on, np.full(k, e.t0)))
         rev = e.reversed()
         assert _same(rev.closest(pts, hint), rev._flip(Curve.closest(e, pts, rev._flip(hint))))
+
+
+def test_linspace_and_cols_match_numpy():
+    from medial_cad.core.geometry import _cols, linspace
+
+    rng = np.random.default_rng(5)
+    cases = [(0.0, 1.0), (0, 1), (-0.0, 0.0), (1.0, 1.0), (5e-324, 1e-323), (0.0, 5e-324), (-3.5, 2.25),
+             (1e300, -1e300), (np.float64(0.1), 0.7), (2.0, -7.0)]
+    cases += [tuple(rng.uniform(-1e3, 1e3, 2)) for _ in range(200)]
+    for a, b in cases:
+        for num in (1, 2, 3, 9, 17, 33, 65, 513):
+            assert _same(linspace(a, b, num), np.linspace(a, b, num)), (a, b, num)
+    x, y = rng.normal(size=7), rng.normal(size=7)
+    assert _same(_cols(x, y), np.column_stack([x, y]))
