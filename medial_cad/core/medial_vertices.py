@@ -74,9 +74,9 @@ def _junctions(bd, clusters, mean_c, sides, order, lo, hi) -> list:
     for j in range(nj):
         a, z = start[j], start[j + 1]
         d = dist[a:z]
-        r0 = float(np.median(d))
         fj = foot[a:z].tolist()
         dl = d.tolist()
+        r0 = _median(dl) if dl and not any(x != x for x in dl) else float(np.median(d))
         keep = []
         for i in np.argsort(d).tolist():
             if dl[i] > r0 * 1.5 + 1e-9 * bd.diag:
@@ -111,6 +111,15 @@ def _junctions(bd, clusters, mean_c, sides, order, lo, hi) -> list:
         out.append(MedialVertex(centre[j].copy(), float(np.mean(dist[a:z])), VertexKind.JUNCTION,
                                 max_gap_complement(angles[a:z]), cont[a:z]))
     return out
+
+
+def _median(values: list) -> float:
+    """``np.median`` of a non-empty list of floats without NaN: the middle
+    value, or the mean of the middle two (their sum halved, as np.mean
+    gives it)."""
+    v = sorted(values)
+    m = len(v) // 2
+    return v[m] if len(v) % 2 else (v[m - 1] + v[m]) / 2.0
 
 
 def _finite_vertex(bd, cluster, members, centre):

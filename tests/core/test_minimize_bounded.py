@@ -40,3 +40,18 @@ def test_bad_bounds_raise_like_scipy():
         _minimize_bounded(lambda x: x, 1.0, 0.0, 1e-9)
     with pytest.raises(ValueError):
         _minimize_bounded(lambda x: x, 0.0, math.inf, 1e-9)
+
+
+def test_median_matches_numpy():
+    from medial_cad.core.medial_vertices import _median
+
+    rng = np.random.default_rng(11)
+    for _ in range(2000):
+        n = int(rng.integers(1, 12))
+        d = rng.uniform(0, 10, n) * float(rng.choice([1e-300, 1e-8, 1.0, 1e300]))
+        if rng.random() < 0.3:
+            d[rng.integers(0, n, n // 2 + 1)] = d[0]  # ties
+        if rng.random() < 0.1:
+            d[:] = 0.0
+        got, want = _median(d.tolist()), float(np.median(d))
+        assert np.float64(got).tobytes() == np.float64(want).tobytes()
