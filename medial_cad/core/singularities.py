@@ -204,11 +204,18 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
             host.append(Host.EDGE)
             hidx.append(ei)
             hseg.append(i)
-    # vertex regions (Fig. 8)
+    # vertex regions (Fig. 8); each vertex visits the edges at it, in order
+    n_v = len(axis.vertices)
+    at_vertex = [[] for _ in range(n_v)]
+    for ei, e in enumerate(axis.edges):
+        for end in {int(e.start), int(e.end)}:
+            if 0 <= end < n_v:
+                at_vertex[end].append(ei)
     for vi, v in enumerate(axis.vertices):
         turn = 0.0
         arrivals, starts = [], []
-        for ei, e in enumerate(axis.edges):
+        for ei in sorted(at_vertex[vi]):
+            e = axis.edges[ei]
             (left, right) = states[ei]
             rho = flows[ei].rho
             # round the region counter-clockwise: in from the medial point
