@@ -505,6 +505,7 @@ class Boundary:
         same bit for bit."""
         pts, tans, crv, par, loop, arc = [], [], [], [], [], []
         per_curve = {}
+        n_pts = 0
         offsets, lengths = [0], []
         corner_samples, corner_angles = [], []
         n_loops = int(curve_loop.max()) + 1
@@ -535,25 +536,29 @@ class Boundary:
                 per_curve[int(ci)] = (t, turn, seg, p_c, tan_c, tail)
                 s = s0 + np.concatenate([[0.0], np.cumsum(seg)])
                 if abs(turn) > options.corner_tolerance:
-                    corner_samples.append(sum(len(x) for x in pts))
+                    corner_samples.append(n_pts)
                     corner_angles.append(math.pi - turn)
                 pts.append(p_c)
                 tans.append(tan_c)
-                crv.append(np.full(len(t), ci))
+                crv.append(int(ci))
                 par.append(t)
-                loop.append(np.full(len(t), lp))
+                loop.append(lp)
                 arc.append(s)
                 s0 = s[-1] + tail
-            offsets.append(sum(len(x) for x in pts))
+                n_pts += len(t)
+            offsets.append(n_pts)
             lengths.append(s0)
         points = np.concatenate(pts)
+        counts = [len(t) for t in par]  # (np.full of each curve's and loop's number, at once)
+        crv = np.repeat(np.asarray(crv, dtype=np.int64), counts)
+        loop = np.repeat(np.asarray(loop, dtype=np.int64), counts)
         corner_samples = np.asarray(corner_samples, dtype=np.int64)
         angles = np.asarray(corner_angles, dtype=float)
         corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi,
                           corner_pattern(angles))
         out = cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
-                  points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
-                  param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),
+                  points=points, tangents=np.concatenate(tans), curve=crv,
+                  param=np.concatenate(par), loop=loop, arclength=np.concatenate(arc),
                   loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
                   corners=corners, frame=frame, spacing=float(h), options=options)
         object.__setattr__(out, "_per_curve", per_curve)  # for refined()
