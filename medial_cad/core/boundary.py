@@ -37,7 +37,7 @@ from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 from . import boundary_queries, jit
 from .curve_table import CurveTable
-from .geometry import Curve, Line
+from .geometry import Curve, Line, linspace
 from .frame import Frame
 from .patterns import corner_pattern
 from .sampling import initial_params, refine_to_features
@@ -190,7 +190,7 @@ class Boundary:
             raise InvalidFaceError(f"a coordinate is beyond ±{MAX_COORDINATE:g}: the face's areas and "
                                    "circumcentres would overflow; scale the face to sensible units")
         lo, hi = ends.reshape(-1, 2).min(axis=0), ends.reshape(-1, 2).max(axis=0)
-        preview = [np.concatenate([c.evaluate(np.linspace(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
+        preview = [np.concatenate([c.evaluate(linspace(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
         allp = np.concatenate(preview)
         diag = float(np.hypot(*(allp.max(axis=0) - allp.min(axis=0))))
         if not diag > 0:
@@ -209,7 +209,7 @@ class Boundary:
                     raise InvalidFaceError(
                         f"loop {li} is open: curve {lp_ids[k]} ends {gap:.3g} away from "
                         f"the start of the next curve; close the wire")
-            ring = np.concatenate([c.evaluate(np.linspace(c.t0, c.t1, 33))[:-1] for c in lp])
+            ring = np.concatenate([c.evaluate(linspace(c.t0, c.t1, 33))[:-1] for c in lp])
             if len(ring) >= 3 and not shapely.LinearRing(ring).is_simple:
                 raise InvalidFaceError(f"the face's boundary is not simple: loop {li} crosses itself")
             area = _signed_area(ring)
@@ -447,20 +447,44 @@ class Boundary:
         split into ``pieces`` equal parameter steps (an int, or one per segment)."""
         segments = np.asarray(segments, dtype=np.int64)
         pieces = np.broadcast_to(np.asarray(pieces, dtype=np.int64), segments.shape)
-        params = self._params_per_curve()
-        nxt = self.next_sample
-        for s, k in zip(segments.tolist(), pieces.tolist()):
-            c = self.curve[s]
-            t_a = self.param[s]
-            # the segment runs to the next sample on this curve, or to the
-            # curve's end (the next curve's, or a closed curve's own start)
-            t_b = self.param[nxt[s]]
-            if self.curve[nxt[s]] != c or t_b <= t_a:
-                t_b = self.curves[c].t1
-            params[c].extend(np.linspace(t_a, t_b, k + 1)[1:-1].tolist())
-        params = [np.unique(np.asarray(p)) for p in params]
+        nxt = self.next_sample[segments]
+        c = self.curve[segments]
+        t_a = self.param[segments]
+        # the segment runs to the next sample on this curve, or to the
+        # curve's end (the next curve's, or a closed curve's own start)
+        t_b = self.param[nxt]
+        ends = np.array([cv.t1 for cv in self.curves], dtype=float)
+        t_b = np.where((self.curve[nxt] != c) | (t_b <= t_a), ends[c], t_b)
+        # np.linspace(t_a, t_b, k + 1)[1:-1] for every segment at once, with
+        # linspace's arithmetic: i * step + t_a, step = (t_b - t_a) / k (and
+        # where the step underflows to 0, i / k * (t_b - t_a) + t_a)
+        inner = np.maximum(pieces - 1, 0)
+        seg = np.repeat(np.arange(len(segments)), inner)
+        first = np.cumsum(inner) - inner
+        i = (np.arange(len(seg)) - first[seg] + 1).astype(float)
+        delta = t_b - t_a
+        div = pieces.astype(float)
+        step = delta / div
+        new = i * step[seg] + t_a[seg]
+        zero = step[seg] == 0
+        if zero.any():
+            new[zero] = i[zero] / div[seg[zero]] * delta[seg[zero]] + t_a[seg[zero]]
+        # per curve: its samples' parameters in order, then the new ones in
+        # segment order (the sequence np.unique always saw)
+        new_curve = c[seg]
+        order = np.argsort(new_curve, kind="stable")
+        new, new_curve = new[order], new_curve[order]
+        n_c = len(self.curves)
+        old_order = np.argsort(self.curve, kind="stable")
+        old, old_curve = self.param[old_order], self.curve[old_order]
+        old_cut = np.searchsorted(old_curve, np.arange(n_c + 1))
+        new_cut = np.searchsorted(new_curve, np.arange(n_c + 1))
+        params = [np.unique(np.concatenate([old[old_cut[k]:old_cut[k + 1]], new[new_cut[k]:new_cut[k + 1]]]))
+                  for k in range(n_c)]
+        # curves with no new parameter come out the same: reuse their
+        # evaluations (checked against their parameters bit for bit)
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
-                              self.frame, self.spacing, self.options)
+                              self.frame, self.spacing, self.options, self.__dict__.get("_per_curve"))
 
     def replace(self, **changes) -> "Boundary":
         return dataclasses.replace(self, **changes)
@@ -473,8 +497,15 @@ class Boundary:
         return out
 
     @classmethod
-    def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options) -> "Boundary":
+    def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options, reuse=None) -> "Boundary":
+        """The Boundary of these curves sampled at ``params`` (one array per
+        curve). ``reuse``: a Boundary of the same curves' per-curve results
+        (parameters, corner turn, segment lengths, points, tangents, length
+        of the tail to the curve's end), taken where the parameters are the
+        same bit for bit."""
         pts, tans, crv, par, loop, arc = [], [], [], [], [], []
+        per_curve = {}
+        n_pts = 0
         offsets, lengths = [0], []
         corner_samples, corner_angles = [], []
         n_loops = int(curve_loop.max()) + 1
@@ -487,35 +518,51 @@ class Boundary:
                 t = t[(t >= c.t0) & (t < c.t1)]
                 if len(t) == 0 or t[0] != c.t0:
                     t = np.concatenate([[c.t0], t])
-                # corner test at the curve's start against the previous curve's end
-                prev = curves[members[k - 1]]
-                t_in = prev.tangent(prev.t1)[0]
-                t_out = c.tangent(c.t0)[0]
-                turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
-                seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
+                hit = reuse.get(int(ci)) if reuse is not None else None
+                if hit is not None and hit[0].shape == t.shape and hit[0].tobytes() == t.tobytes():
+                    _, turn, seg, p_c, tan_c, tail = hit
+                else:
+                    if hit is not None:
+                        turn = hit[1]
+                    else:
+                        # corner test at the curve's start against the previous curve's end
+                        prev = curves[members[k - 1]]
+                        t_in = prev.tangent(prev.t1)[0]
+                        t_out = c.tangent(c.t0)[0]
+                        turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
+                    seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
+                    p_c, tan_c = c.evaluate(t), c.tangent(t)
+                    tail = float(c.length_between(t[-1], c.t1)[0])
+                per_curve[int(ci)] = (t, turn, seg, p_c, tan_c, tail)
                 s = s0 + np.concatenate([[0.0], np.cumsum(seg)])
                 if abs(turn) > options.corner_tolerance:
-                    corner_samples.append(sum(len(x) for x in pts))
+                    corner_samples.append(n_pts)
                     corner_angles.append(math.pi - turn)
-                pts.append(c.evaluate(t))
-                tans.append(c.tangent(t))
-                crv.append(np.full(len(t), ci))
+                pts.append(p_c)
+                tans.append(tan_c)
+                crv.append(int(ci))
                 par.append(t)
-                loop.append(np.full(len(t), lp))
+                loop.append(lp)
                 arc.append(s)
-                s0 = s[-1] + float(c.length_between(t[-1], c.t1)[0])
-            offsets.append(sum(len(x) for x in pts))
+                s0 = s[-1] + tail
+                n_pts += len(t)
+            offsets.append(n_pts)
             lengths.append(s0)
         points = np.concatenate(pts)
+        counts = [len(t) for t in par]  # (np.full of each curve's and loop's number, at once)
+        crv = np.repeat(np.asarray(crv, dtype=np.int64), counts)
+        loop = np.repeat(np.asarray(loop, dtype=np.int64), counts)
         corner_samples = np.asarray(corner_samples, dtype=np.int64)
         angles = np.asarray(corner_angles, dtype=float)
         corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi,
                           corner_pattern(angles))
-        return cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
-                   points=points, tangents=np.concatenate(tans), curve=np.concatenate(crv),
-                   param=np.concatenate(par), loop=np.concatenate(loop), arclength=np.concatenate(arc),
-                   loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
-                   corners=corners, frame=frame, spacing=float(h), options=options)
+        out = cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
+                  points=points, tangents=np.concatenate(tans), curve=crv,
+                  param=np.concatenate(par), loop=loop, arclength=np.concatenate(arc),
+                  loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
+                  corners=corners, frame=frame, spacing=float(h), options=options)
+        object.__setattr__(out, "_per_curve", per_curve)  # for refined()
+        return out
 
     def _check_simple(self) -> None:
         import shapely

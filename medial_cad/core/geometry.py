@@ -25,8 +25,45 @@ __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
 
+_F64 = np.dtype(np.float64)
+
+
 def _as_t(t) -> np.ndarray:
+    if type(t) is np.ndarray and t.ndim and t.dtype == _F64:
+        return t  # what asarray and atleast_1d return for it (the same object)
     return np.atleast_1d(np.asarray(t, dtype=float))
+
+
+def linspace(start, stop, num: int) -> np.ndarray:
+    """``np.linspace(start, stop, num)`` for two real scalars, with its
+    arithmetic (``arange * step + start``, the end set to ``stop``; where the
+    step underflows to 0, ``arange / div * delta + start``) without its
+    dispatch cost."""
+    if num < 2:
+        return np.linspace(start, stop, num)
+    start, stop = float(start), float(stop)
+    div = num - 1
+    delta = stop - start
+    step = delta / div
+    y = np.arange(num, dtype=float)
+    if step == 0:
+        y /= div
+        y *= delta
+    else:
+        y *= step
+    y += start
+    y[-1] = stop
+    return y
+
+
+def _cols(x, y) -> np.ndarray:
+    """``np.column_stack([x, y])`` of two (k,) arrays."""
+    if x.ndim != 1:
+        return np.column_stack([x, y])
+    out = np.empty((len(x), 2))
+    out[:, 0] = x
+    out[:, 1] = y
+    return out
 
 
 def _clamp(t, lo, hi) -> np.ndarray:
@@ -95,11 +132,11 @@ class Curve:
 
     def _breaks(self, ta: float, tb: float, pieces: int) -> np.ndarray:
         """Quadrature break points from ``ta`` to ``tb`` (in that order)."""
-        return np.linspace(ta, tb, pieces + 1)
+        return linspace(ta, tb, pieces + 1)
 
     @property
     def length(self) -> float:
-        grid = np.linspace(self.t0, self.t1, 33)
+        grid = linspace(self.t0, self.t1, 33)
         return float(self.length_between(grid[:-1], grid[1:]).sum())
 
     def derivatives(self, t) -> tuple:
@@ -256,15 +293,15 @@ class Arc(Curve):
 
     def evaluate(self, t):
         a = self._angle(t)
-        return self.centre[None, :] + self.radius * np.column_stack([np.cos(a), np.sin(a)])
+        return self.centre[None, :] + self.radius * _cols(np.cos(a), np.sin(a))
 
     def derivative(self, t):
         a = self._angle(t)
-        return self.radius * self.sweep * np.column_stack([-np.sin(a), np.cos(a)])
+        return self.radius * self.sweep * _cols(-np.sin(a), np.cos(a))
 
     def second_derivative(self, t):
         a = self._angle(t)
-        return -self.radius * self.sweep**2 * np.column_stack([np.cos(a), np.sin(a)])
+        return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))
@@ -331,19 +368,76 @@ class EllipticArc(Curve):
         c, s = math.cos(self.rotation), math.sin(self.rotation)
         object.__setattr__(self, "_rot", np.array([[c, -s], [s, c]]))
 
-    def _local(self, t, f):
-        t = _as_t(t)
-        x, y = f(t)
-        return np.column_stack([self.a * x, self.b * y]) @ self._rot.T
+    def _stack(self, x, y):
+        """``np.column_stack([a x, b y]) @ rot.T``: the same (k, 2) array
+        (C order, so the same product) without column_stack's dispatch."""
+        if x.ndim != 1:
+            return np.column_stack([self.a * x, self.b * y]) @ self._rot.T
+        m = np.empty((len(x), 2))
+        m[:, 0] = self.a * x
+        m[:, 1] = self.b * y
+        return m @ self._rot.T
 
     def evaluate(self, t):
-        return self.centre[None, :] + self._local(t, lambda t: (np.cos(t), np.sin(t)))
+        t = _as_t(t)
+        return self.centre[None, :] + self._stack(np.cos(t), np.sin(t))
 
     def derivative(self, t):
-        return self._local(t, lambda t: (-np.sin(t), np.cos(t)))
+        t = _as_t(t)
+        return self._stack(-np.sin(t), np.cos(t))
 
     def second_derivative(self, t):
-        return self._local(t, lambda t: (-np.cos(t), -np.sin(t)))
+        t = _as_t(t)
+        return self._stack(-np.cos(t), -np.sin(t))
+
+    def derivatives(self, t):
+        t = _as_t(t)
+        c, s = np.cos(t), np.sin(t)
+        return self.centre[None, :] + self._stack(c, s), self._stack(-s, c), self._stack(-c, -s)
+
+    def closest(self, points, t_hint):
+        """:meth:`Curve.closest`'s Newton steps with fewer array operations:
+        the second derivative as minus the local point (equal but maybe for
+        the sign of a zero component, which cannot change f' = C''·(C − p)
+        + |C'|²: a zero term adds nothing, and where both are zero the sum
+        is |C'|², or zero either way), the sums as ``add.reduce``."""
+        points = np.atleast_2d(np.asarray(points, dtype=float))
+        t = _clamp(_as_t(t_hint), self.t0, self.t1)
+        n = len(t)
+        add = np.add.reduce
+        centre = self.centre[None, :]
+        tol = 1e-14 * (self.t1 - self.t0)
+        for _ in range(12):
+            cos, sin = np.cos(t), np.sin(t)
+            local = self._stack(cos, sin)
+            d1 = self._stack(-sin, cos)
+            diff = (centre + local) - points
+            f = add(d1 * diff, axis=1)
+            speed2 = add(d1 * d1, axis=1)
+            fp = add(-local * diff, axis=1) + speed2
+            fp = np.where(fp > 1e-300, fp, speed2)
+            t_new = _clamp(t - f / fp, self.t0, self.t1)
+            done = (np.abs(t_new - t) <= tol).all()
+            t = t_new
+            if done:
+                break
+        at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
+        best = np.linalg.norm(at[:n] - points, axis=1)
+        for k, end in ((1, self.t0), (2, self.t1)):
+            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
+            better = dist < best
+            t = np.where(better, end, t)
+            best = np.where(better, dist, best)
+        return t
+
+    def curvature(self, t):
+        # Curve.curvature with the sine and cosine computed once
+        t = _as_t(t)
+        c, s = np.cos(t), np.sin(t)
+        d1 = self._stack(-s, c)
+        d2 = self._stack(-c, -s)
+        cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+        return cross / np.linalg.norm(d1, axis=1) ** 3
 
 
 def _span_form(knots, ctrl, weights, degree):
