@@ -10,6 +10,7 @@ import weakref
 import numpy as np
 
 from .boundary import Boundary
+from .geometry import _GAUSS_W, _GAUSS_X, Curve, Nurbs, Reversed
 
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
@@ -94,5 +95,54 @@ def _green(curve, t0: float, t1: float) -> float:
     memo = _GREEN.setdefault(curve, {})
     key = (float(t0), float(t1))
     if key not in memo:
-        memo[key] = curve.green(t0, t1)
+        memo[key] = _green_of(curve, t0, t1)
     return memo[key]
+
+
+def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
+    """``curve.green(ta, tb)`` with the same arithmetic, its break points
+    made without a ``np.linspace`` call per knot span on a NURBS
+    (:func:`_nurbs_breaks`); other curves ask :meth:`Curve.green` itself."""
+    if type(curve).green is not Curve.green:
+        return curve.green(ta, tb, pieces)
+    if type(curve) is Nurbs and Nurbs._breaks is _NURBS_BREAKS:
+        grid = _nurbs_breaks(curve, ta, tb, pieces)
+    elif type(curve) is Reversed and type(curve.base) is Nurbs and Reversed._breaks is _REVERSED_BREAKS \
+            and Nurbs._breaks is _NURBS_BREAKS:
+        flip = curve._flip
+        grid = flip(_nurbs_breaks(curve.base, float(flip(ta)[0]), float(flip(tb)[0]), pieces))
+    else:
+        return curve.green(ta, tb, pieces)
+    # the rest as Curve.green
+    a, b = grid[:-1], grid[1:]
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
+    p, d = curve.evaluate(t), curve.derivative(t)
+    integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), len(_GAUSS_X))
+    return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
+
+
+_NURBS_BREAKS = Nurbs._breaks
+_REVERSED_BREAKS = Reversed._breaks
+_KNOTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _nurbs_breaks(crv, ta: float, tb: float, pieces: int) -> np.ndarray:
+    """``Nurbs._breaks``: the knot spans inside [ta, tb], each cut into
+    ``per`` pieces, as np.linspace(a, b, per + 1) for each span gives them
+    (i · ((b − a) / per) + a, the last b), in one array operation."""
+    knots = _KNOTS.get(crv)
+    if knots is None:
+        knots = _KNOTS[crv] = np.unique(np.asarray(crv.knots, float))
+    lo, hi = min(ta, tb), max(ta, tb)
+    edges = np.concatenate([[lo], knots[(knots > lo) & (knots < hi)], [hi]])
+    per = max(2, -(-pieces // max(len(edges) - 1, 1)))
+    a, b = edges[:-1], edges[1:]
+    step = (b - a) / per
+    if not (step != 0).all():  # np.linspace's other branch (a span of zero length)
+        return _NURBS_BREAKS(crv, ta, tb, pieces)
+    rows = np.arange(per + 1, dtype=float)[None, :] * step[:, None]
+    rows += a[:, None]
+    rows[:, -1] = b
+    grid = np.unique(rows.ravel())
+    return grid if ta <= tb else grid[::-1]
