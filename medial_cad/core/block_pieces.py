@@ -4,6 +4,7 @@ tangents, arclength positions and Green integrals) again and again."""
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 
@@ -97,6 +98,18 @@ def _green(curve, t0: float, t1: float) -> float:
     if key not in memo:
         memo[key] = _green_of(curve, t0, t1)
     return memo[key]
+
+
+def face_area(b: Boundary) -> float:
+    """``b.area`` (the face's Green integral over its curves, a cached
+    property), made from the remembered curve integrals :func:`_green`
+    (the same sum of the same values) and left in ``b``'s cache."""
+    prop = type(b).__dict__.get("area")
+    if "area" in b.__dict__ or not isinstance(prop, functools.cached_property) or prop.attrname != "area":
+        return b.area
+    value = float(sum(_green(c, c.t0, c.t1) for c in b.curves))
+    b.__dict__["area"] = value
+    return value
 
 
 def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:

@@ -44,6 +44,7 @@ import math
 
 import numpy as np
 
+from .block_pieces import face_area
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import CrossAngles
 from .graphs import components
@@ -310,7 +311,7 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     convexify(singularities, splits, node_quads, resolved)
     blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)
-    if abs(total - b.area) > 1e-9 * abs(b.area):
+    if abs(total - face_area(b)) > 1e-9 * abs(b.area):
         raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
     cancelled = _cancelled(blocks, singularities, resolved, clusters)
     problems = _problems(blocks, singularities, resolved, clusters, cancelled)

@@ -36,6 +36,7 @@ import weakref
 
 import numpy as np
 
+from .block_pieces import face_area
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .candidate_order import in_order
 from .crossfield import QUARTER
@@ -84,7 +85,7 @@ def _new_blocks_balanced(before, after, sing, resolved) -> bool:
     """Whether a trial's new blocks are discs that satisfy the index balance
     (and the blocks still cover the face: a cut can close a sliver cycle
     the graph does not keep)."""
-    area = sing.medial_axis.boundary.area
+    area = face_area(sing.medial_axis.boundary)
     if abs(sum(blk.area for blk in after) - area) > 1e-9 * abs(area):
         return False
     scale = sing.medial_axis.boundary.diagonal

@@ -22,3 +22,13 @@ def test_green_of_matches_curve_green_bit_for_bit():
             for ta, tb in ends:
                 assert _green_of(c, float(ta), float(tb)) == c.green(float(ta), float(tb))
     assert nurbs
+
+
+def test_face_area_is_boundary_area():
+    from medial_cad.core.block_pieces import face_area
+
+    for shape in shapes.paper_set():
+        fresh, primed = shape.boundary(), shape.boundary()
+        value = face_area(primed)
+        assert value == fresh.area == primed.area
+        assert face_area(primed) == value
