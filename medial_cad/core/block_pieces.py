@@ -11,7 +11,7 @@ import weakref
 import numpy as np
 
 from .boundary import Boundary
-from .geometry import _GAUSS_W, _GAUSS_X, Curve, Nurbs, Reversed
+from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Nurbs, Reversed
 
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
@@ -77,10 +77,20 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
         return crv.evaluate(np.linspace(t0, t1, n))
     grid = np.linspace(t0, t1, 513)
-    tangent = crv.derivative(grid)
-    heading = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
-    steps = np.linalg.norm(np.diff(crv.evaluate(grid), axis=0), axis=1) / (0.5 * b.spacing) \
-        + np.abs(np.diff(heading)) / math.radians(2.5)
+    if type(crv) is Arc:  # Arc.derivative and Arc.evaluate, one cosine and sine between them
+        a = crv._angle(grid)
+        cos, sin = np.cos(a), np.sin(a)
+        tangent = crv.radius * crv.sweep * np.column_stack([-sin, cos])
+        points = crv.centre[None, :] + crv.radius * np.column_stack([cos, sin])
+    else:
+        tangent, points = crv.derivative(grid), crv.evaluate(grid)
+    angle = np.arctan2(tangent[:, 1], tangent[:, 0])
+    turn = np.abs(np.diff(angle))
+    if not (turn < math.pi).all():  # else np.unwrap changes nothing (but the sign of a zero)
+        turn = np.abs(np.diff(np.unwrap(angle)))
+    chord = np.diff(points, axis=0)
+    # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
+    steps = np.sqrt(np.add.reduce(chord * chord, axis=1)) / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
     n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
     return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))

@@ -32,3 +32,48 @@ def test_face_area_is_boundary_area():
         value = face_area(primed)
         assert value == fresh.area == primed.area
         assert face_area(primed) == value
+
+
+def _sample_piece_reference(b, curve, t0, t1):
+    """block_pieces._sample_piece as it was written first (numpy's own calls)."""
+    import math
+
+    crv = b.curves[curve]
+    if crv.kind == "line":
+        n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
+        return crv.evaluate(np.linspace(t0, t1, n))
+    grid = np.linspace(t0, t1, 513)
+    tangent = crv.derivative(grid)
+    heading = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
+    steps = np.linalg.norm(np.diff(crv.evaluate(grid), axis=0), axis=1) / (0.5 * b.spacing) \
+        + np.abs(np.diff(heading)) / math.radians(2.5)
+    weight = np.concatenate([[0.0], np.cumsum(steps)])
+    n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
+    return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))
+
+
+def test_sample_piece_matches_reference_bit_for_bit():
+    from medial_cad.core.block_pieces import _sample_piece
+    from medial_cad.core.geometry import Arc
+
+    rng = np.random.default_rng(11)
+    arcs = 0
+    for shape in shapes.paper_set():
+        b = shape.boundary()
+        for ci, c in enumerate(b.curves):
+            arcs += isinstance(c, Arc)
+            ends = [(c.t0, c.t1), (c.t1, c.t0)] + [tuple(rng.uniform(c.t0, c.t1, 2)) for _ in range(8)]
+            for ta, tb in ends:
+                got = _sample_piece(b, ci, float(ta), float(tb))
+                want = _sample_piece_reference(b, ci, float(ta), float(tb))
+                assert got.shape == want.shape and got.tobytes() == want.tobytes()
+    # headings that wrap past ±π (np.unwrap's work) and that do not, on arcs of either sense
+    import types
+
+    for sweep in (-2 * np.pi, 2 * np.pi, 0.5, -1.0):
+        arc = Arc(np.array([0.5, -0.25]), 2.0, 3.0, sweep)
+        b = types.SimpleNamespace(curves=[arc], spacing=0.05)
+        for ta, tb in ((0.0, 1.0), (0.2, 0.9), (0.7, 0.1)):
+            got, want = _sample_piece(b, 0, ta, tb), _sample_piece_reference(b, 0, ta, tb)
+            assert got.shape == want.shape and got.tobytes() == want.tobytes()
+    assert arcs
