@@ -70,7 +70,8 @@ def _ring(pieces, tol) -> np.ndarray:
     start): a vertex 1e-12 off its twin makes a zero-length edge that GEOS
     calls a self-intersection, and ``make_valid`` then tears the block."""
     pts = np.concatenate([pc.points for pc in pieces])
-    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    d = np.diff(pts, axis=0)
+    step = np.sqrt(np.add.reduce(d * d, axis=1))  # np.linalg.norm(d, axis=1), as numpy computes it
     keep = np.concatenate([[True], step > tol])
     pts = pts[keep]
     if len(pts) > 3 and np.linalg.norm(pts[-1] - pts[0]) <= tol:
@@ -79,7 +80,17 @@ def _ring(pieces, tol) -> np.ndarray:
 
 
 def _lowest_left(points) -> np.ndarray:
-    """The lexicographically smallest point (x, then y) of (n, 2) points."""
+    """The lexicographically smallest point (x, then y) of (n, 2) points:
+    ``points[np.lexsort((y, x))[0]]`` (the first of equal ones, lexsort
+    being stable) without sorting them all."""
+    x = points[:, 0]
+    xmin = x.min()
+    if xmin == xmin:  # no NaN (lexsort puts them last, min() first)
+        at = np.flatnonzero(x == xmin)
+        ys = points[at, 1]
+        j = int(np.argmin(ys))
+        if ys[j] == ys[j]:
+            return points[at[j]]
     return points[np.lexsort((points[:, 1], points[:, 0]))[0]]
 
 

@@ -1,0 +1,27 @@
+"""block_outline's shortcuts give what the numpy calls they replace give."""
+
+import numpy as np
+
+from medial_cad.core.block_outline import _lowest_left
+
+
+def test_lowest_left_is_lexsort_first():
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 5, 40, 300):
+        for _ in range(50):
+            pts = rng.integers(-3, 3, size=(n, 2)).astype(float)  # many ties
+            if rng.random() < 0.3:
+                pts[rng.integers(n)] = [-0.0, 0.0]
+            if rng.random() < 0.2:
+                pts[rng.integers(n), rng.integers(2)] = np.nan
+            want = pts[np.lexsort((pts[:, 1], pts[:, 0]))[0]]
+            got = _lowest_left(pts)
+            assert got.tobytes() == want.tobytes()
+    pts = rng.normal(size=(500, 2))
+    assert _lowest_left(pts).tobytes() == pts[np.lexsort((pts[:, 1], pts[:, 0]))[0]].tobytes()
+
+
+def test_row_norm_is_numpy_norm():
+    rng = np.random.default_rng(5)
+    d = rng.normal(size=(1000, 2)) * 10.0 ** rng.integers(-8, 8, size=(1000, 1))
+    assert np.sqrt(np.add.reduce(d * d, axis=1)).tobytes() == np.linalg.norm(d, axis=1).tobytes()
