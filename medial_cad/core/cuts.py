@@ -11,6 +11,7 @@ import numpy as np
 
 from .blocks import Split
 from .crossfield import QUARTER
+from .geometry import Arc, Line
 from .switches import medial_point
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
@@ -74,6 +75,29 @@ def _same_curve(boundary):
     return _SAME[boundary]
 
 
+def _side_of(crv, origin, normal):
+    """u -> ``float((crv.evaluate(u)[0] - origin) @ normal)``: for a line or
+    an arc the point is made as their ``evaluate`` makes it (the same
+    products and sums, on floats; the arc's cosine and sine by numpy on a
+    one-point array, as there), without its array set-up."""
+    if type(crv) is Line:
+        (x0, y0), (dx, dy) = crv.p0.tolist(), (crv.p1 - crv.p0).tolist()
+
+        def side(u):
+            u = float(u)
+            return float((np.array([x0 + u * dx, y0 + u * dy]) - origin) @ normal)
+    elif type(crv) is Arc:
+        (cx, cy), r, a0, sweep = crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep
+
+        def side(u):
+            a = np.array([a0 + sweep * float(u)])
+            return float((np.array([cx + r * float(np.cos(a)[0]), cy + r * float(np.sin(a)[0])]) - origin) @ normal)
+    else:
+        def side(u):
+            return float((crv.evaluate(u)[0] - origin) @ normal)
+    return side
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
@@ -99,7 +123,7 @@ def _boundary_hit(boundary, origin, direction):
         if best is not None and approx[np.searchsorted(k, j)] > best[0] + 1e-2 * boundary.diagonal:
             break  # chords are within the sampling sagitta of the curve: no nearer hit
         crv = boundary.curves[curve[j]]
-        t = _root(lambda u, crv=crv: float((crv.evaluate(u)[0] - origin) @ normal), param[j], param[j + 1],
+        t = _root(_side_of(crv, origin, normal), param[j], param[j + 1],
                   side[j], side[j + 1], 1e-13 * max(1.0, abs(param[j + 1] - param[j])))
         p = crv.evaluate(t)[0]
         dist = float((p - origin) @ direction)
