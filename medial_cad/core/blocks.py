@@ -31,6 +31,7 @@ from .block_outline import _ring, outline, with_holes  # noqa: F401 (_ring for t
 from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
+from .fastnorm import row_norms
 
 __all__ = ["Split", "Piece", "Block", "blocks_from_splits", "DecompositionError"]
 
@@ -386,7 +387,7 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     for (_, pieces, area), (poly, pts, angles, lowest), holes in zip(outer, outlines, holes_of):
         quads = _pattern(b, angles).copy()
         for key, n in (node_quads or {}).items():
-            at = np.linalg.norm(pts - np.asarray(key, float), axis=1) <= graph.tol
+            at = row_norms(pts - np.asarray(key, float)) <= graph.tol
             quads[at] = n
         polygon, centroid = with_holes(graph, poly, pieces, [h[1] for h in holes], b)
         keys.append(lowest + centroid)

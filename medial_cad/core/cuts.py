@@ -13,6 +13,7 @@ from .blocks import Split
 from .crossfield import QUARTER
 from .geometry import Arc, Line
 from .switches import medial_point
+from .fastnorm import row_norms
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
@@ -402,7 +403,7 @@ def clear_mask(lines, e, idx, margin=0.5) -> np.ndarray:
 
     idx = np.asarray(idx, dtype=np.int64)
     ok = (idx > 0) & (idx < len(e.points) - 1)
-    ok[ok] = np.linalg.norm(e.left.points[idx[ok]] - e.right.points[idx[ok]], axis=1) > 1e-3 * e.radius[idx[ok]]
+    ok[ok] = row_norms(e.left.points[idx[ok]] - e.right.points[idx[ok]]) > 1e-3 * e.radius[idx[ok]]
     if lines is None or not ok.any():
         return ok
     j = idx[ok]

@@ -52,6 +52,7 @@ from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolat
 from .ogrid import half_o_grids, o_grids
 from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair, split_lines
 from .singularities import Singularities
+from .fastnorm import row_norms
 
 __all__ = ["Decomposition", "decompose"]
 
@@ -157,7 +158,7 @@ def _ring_cuts(sing, splits, cuts=4):
             continue
         if cross is None:
             cross = CrossAngles.of(b)
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+        arc = np.concatenate([[0.0], np.cumsum(row_norms(np.diff(e.points, axis=0)))])
         for j in range(cuts):
             target = arc[-1] * (j + 0.5) / cuts
             i = int(np.clip(np.searchsorted(arc, target) - 1, 0, len(arc) - 2))

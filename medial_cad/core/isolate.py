@@ -43,6 +43,7 @@ from .crossfield import QUARTER
 from .cuts import arms as face_arms
 from .cuts import crosses_any, straightest_cut
 from .step2 import _PERPENDICULAR, _Paths, _perpendicular_hit, _step2_candidates  # noqa: F401 (re-exported)
+from .fastnorm import row_norms
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
 
@@ -110,7 +111,7 @@ def _neighbour_pairs(sing, members, k=2):
     pos = sing.positions[lead]
     pairs = set()
     for x in range(len(lead)):
-        d = np.linalg.norm(pos - pos[x], axis=1)
+        d = row_norms(pos - pos[x])
         for y in np.argsort(d)[1:k + 1]:
             pairs.add((lead[min(x, y)], lead[max(x, y)]))
     return sorted(pairs)
@@ -139,7 +140,7 @@ def _around(b, splits, blk) -> list:
             if end is not None:
                 continue
             for i, host in enumerate(splits):
-                if i not in keep and np.linalg.norm(host.points[1:-1] - xy, axis=1).min(initial=np.inf) <= tol:
+                if i not in keep and row_norms(host.points[1:-1] - xy).min(initial=np.inf) <= tol:
                     keep.add(i)
                     todo.append(i)
     return sorted(keep)
@@ -266,14 +267,14 @@ def _concave_nodes(blk, b):
     for ci in np.nonzero(blk.corner_quads == 3)[0]:
         q = blk.corner_points[ci]
         if len(b.corners):
-            gap = np.linalg.norm(b.corners.position - q, axis=1)
+            gap = row_norms(b.corners.position - q)
             kf = int(np.argmin(gap))
             if gap[kf] <= 1e-9 * b.diagonal:
                 if b.corners.n_c[kf] == 3:  # nothing ends at it: the face's own corner, uncut
                     s = b.corners.sample[kf]
                     out.append((ci, q, [(d, False) for d in face_arms(b, kf)], (int(b.curve[s]), float(b.param[s]))))
                 continue
-        k = int(np.argmin(np.linalg.norm(pts - q, axis=1)))
+        k = int(np.argmin(row_norms(pts - q)))
         prev_pc, next_pc = blk.pieces[k - 1], blk.pieces[k]
         t_in = prev_pc.points[-1] - prev_pc.points[-2]
         t_out = next_pc.points[1] - next_pc.points[0]

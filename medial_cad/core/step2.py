@@ -14,6 +14,7 @@ import numpy as np
 from .blocks import Split
 from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
 from .singularities import Host
+from .fastnorm import row_norms
 
 _PERPENDICULAR = math.radians(20)
 
@@ -51,14 +52,14 @@ def _ray_end(b, origin, d, splits):
         return None
     dist, p, where = hit
     if where[0] == "boundary":
-        if len(b.corners) and np.linalg.norm(b.corners.position - p, axis=1).min() <= 1e-3 * dist:
+        if len(b.corners) and row_norms(b.corners.position - p).min() <= 1e-3 * dist:
             return dist, None
         tangent = _tangent(b, where[1], where[2])
         end = (where[1], where[2])
     else:
         seg = splits[where[1]].points[where[2]:where[2] + 2]
         tangent = (seg[1] - seg[0]) / max(np.linalg.norm(seg[1] - seg[0]), 1e-300)
-        at = np.linalg.norm(seg - p, axis=1)
+        at = row_norms(seg - p)
         if at.min() <= 1e-3 * dist:  # onto a node of the split: end there, nothing to insert
             node = where[2] + int(np.argmin(at))
             host = splits[where[1]]
@@ -104,7 +105,7 @@ def _length(dx, dy) -> float:
 
 
 def _edge_arc(e) -> np.ndarray:
-    return np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+    return np.concatenate([[0.0], np.cumsum(row_norms(np.diff(e.points, axis=0)))])
 
 
 class _Paths:
@@ -227,7 +228,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     near, margin, limit = (0.1, 0.05, math.radians(35)) if loose else (0.3, 0.1, _PERPENDICULAR)
 
     def far_from_singularities(q, r):
-        return not len(own) or np.linalg.norm(own - q, axis=1).min() >= near * r
+        return not len(own) or row_norms(own - q).min() >= near * r
 
     out, pending = [], []
 
@@ -282,7 +283,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
             usable = clear_mask(lines, e, idx, margin=margin)
             if len(own):  # far from the block's singularities
-                gap = np.linalg.norm(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
+                gap = row_norms(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
                 usable &= gap >= near * e.radius[idx]
             usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0],
                                                  e.points[idx[usable]][:, 1])

@@ -25,3 +25,14 @@ def test_row_norm_is_numpy_norm():
     rng = np.random.default_rng(5)
     d = rng.normal(size=(1000, 2)) * 10.0 ** rng.integers(-8, 8, size=(1000, 1))
     assert np.sqrt(np.add.reduce(d * d, axis=1)).tobytes() == np.linalg.norm(d, axis=1).tobytes()
+
+
+def test_fastnorm_row_norms_is_numpy_norm():
+    from medial_cad.core.fastnorm import row_norms
+
+    rng = np.random.default_rng(6)
+    for shape, axis in (((500, 2), 1), ((40, 7, 2), 2), ((0, 2), 1), ((30, 3), 1)):
+        x = rng.normal(size=shape) * 10.0 ** rng.integers(-150, 150, size=shape[:-1] + (1,))
+        assert row_norms(x, axis=axis).tobytes() == np.linalg.norm(x, axis=axis).tobytes()
+    ints = np.arange(12).reshape(6, 2)
+    assert row_norms(ints).tobytes() == np.linalg.norm(ints, axis=1).tobytes()
