@@ -67,6 +67,27 @@ def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     return memo[key]
 
 
+_COUNTS: dict = {}  # n -> np.arange(n, dtype=float), read-only
+
+
+def _linspace(start: float, stop: float, num: int) -> np.ndarray:
+    """``np.linspace(start, stop, num)`` for float ends: numpy's arithmetic
+    (i · ((stop − start) / (num − 1)) + start, the last point ``stop``)
+    without its set-up; numpy itself for a zero or non-finite step."""
+    start, stop = float(start), float(stop)
+    step = (stop - start) / (num - 1) if num > 1 else 0.0
+    if num < 2 or step == 0 or not math.isfinite(step):
+        return np.linspace(start, stop, num)
+    counts = _COUNTS.get(num)
+    if counts is None:
+        counts = _COUNTS[num] = np.arange(num, dtype=float)
+        counts.setflags(write=False)
+    y = counts * step
+    y += start
+    y[-1] = stop
+    return y
+
+
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
@@ -75,8 +96,8 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     crv = b.curves[curve]
     if crv.kind == "line":
         n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
-        return crv.evaluate(np.linspace(t0, t1, n))
-    grid = np.linspace(t0, t1, 513)
+        return crv.evaluate(_linspace(t0, t1, n))
+    grid = _linspace(t0, t1, 513)
     if type(crv) is Arc:  # Arc.derivative and Arc.evaluate, one cosine and sine between them
         a = crv._angle(grid)
         cos, sin = np.cos(a), np.sin(a)
@@ -93,7 +114,7 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     steps = np.sqrt(np.add.reduce(chord * chord, axis=1)) / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
     n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
-    return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))
+    return crv.evaluate(np.interp(_linspace(0.0, weight[-1], n), weight, grid))
 
 
 _GREEN: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
