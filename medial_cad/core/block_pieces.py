@@ -88,6 +88,14 @@ def _linspace(start: float, stop: float, num: int) -> np.ndarray:
     return y
 
 
+def _count(x) -> int:
+    """``int(np.clip(np.ceil(x) + 1, 8, 4000))``: the same integer for a
+    finite x, numpy itself for another."""
+    if not math.isfinite(x):
+        return int(np.clip(np.ceil(x) + 1, 8, 4000))
+    return min(max(math.ceil(x) + 1, 8), 4000)
+
+
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
@@ -95,7 +103,7 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     or a flap's nose stays round)."""
     crv = b.curves[curve]
     if crv.kind == "line":
-        n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
+        n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
         return crv.evaluate(_linspace(t0, t1, n))
     grid = _linspace(t0, t1, 513)
     if type(crv) is Arc:  # Arc.derivative and Arc.evaluate, one cosine and sine between them
@@ -113,7 +121,7 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
     steps = np.sqrt(np.add.reduce(chord * chord, axis=1)) / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
-    n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
+    n = _count(weight[-1])
     return crv.evaluate(np.interp(_linspace(0.0, weight[-1], n), weight, grid))
 
 

@@ -89,3 +89,20 @@ def test_linspace_is_numpy_linspace():
     for a, b, n in cases:
         got, want = _linspace(a, b, n), np.linspace(a, b, n)
         assert got.dtype == want.dtype and got.shape == want.shape and got.tobytes() == want.tobytes()
+
+
+def test_count_is_numpy_clip():
+    import pytest
+
+    from medial_cad.core.block_pieces import _count
+
+    rng = np.random.default_rng(4)
+    xs = [0.0, -0.0, 6.0, 6.5, 7.0, 3998.2, 3999.0, 3999.5, 1e300, -1e300, -5.0]
+    xs += list(rng.uniform(-10, 5000, 500)) + list(np.arange(0, 4005, 0.5))
+    for x in xs:
+        x = np.float64(x)
+        assert _count(x) == int(np.clip(np.ceil(x) + 1, 8, 4000))
+    assert _count(np.float64(np.inf)) == int(np.clip(np.ceil(np.inf) + 1, 8, 4000))
+    assert _count(np.float64(-np.inf)) == int(np.clip(np.ceil(-np.inf) + 1, 8, 4000))
+    with pytest.raises(ValueError):
+        _count(np.float64(np.nan))
