@@ -106,20 +106,27 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
         return crv.evaluate(_linspace(t0, t1, n))
     grid = _linspace(t0, t1, 513)
-    if type(crv) is Arc:  # Arc.derivative and Arc.evaluate, one cosine and sine between them
+    if type(crv) is Arc:
+        # Arc.derivative and Arc.evaluate column by column (the same products
+        # and sums), with one cosine and sine between them
         a = crv._angle(grid)
         cos, sin = np.cos(a), np.sin(a)
-        tangent = crv.radius * crv.sweep * np.column_stack([-sin, cos])
-        points = crv.centre[None, :] + crv.radius * np.column_stack([cos, sin])
+        rs = crv.radius * crv.sweep
+        angle = np.arctan2(rs * cos, rs * -sin)
+        cx, cy = crv.centre
+        dx, dy = np.diff(cx + crv.radius * cos), np.diff(cy + crv.radius * sin)
+        # np.linalg.norm of the chords along one axis: sqrt(dx · dx + dy · dy)
+        length = np.sqrt(dx * dx + dy * dy)
     else:
         tangent, points = crv.derivative(grid), crv.evaluate(grid)
-    angle = np.arctan2(tangent[:, 1], tangent[:, 0])
+        angle = np.arctan2(tangent[:, 1], tangent[:, 0])
+        chord = np.diff(points, axis=0)
+        # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
+        length = np.sqrt(np.add.reduce(chord * chord, axis=1))
     turn = np.abs(np.diff(angle))
     if not (turn < math.pi).all():  # else np.unwrap changes nothing (but the sign of a zero)
         turn = np.abs(np.diff(np.unwrap(angle)))
-    chord = np.diff(points, axis=0)
-    # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
-    steps = np.sqrt(np.add.reduce(chord * chord, axis=1)) / (0.5 * b.spacing) + turn / math.radians(2.5)
+    steps = length / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
     n = _count(weight[-1])
     return crv.evaluate(np.interp(_linspace(0.0, weight[-1], n), weight, grid))
