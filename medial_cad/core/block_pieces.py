@@ -16,9 +16,24 @@ from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Nurbs, Reversed
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+_LAST: list = [None, None]  # (weak reference to the boundary last asked for, its memo)
+
+
 def _memo(b: Boundary) -> dict:
-    """Per-boundary memory of the pieces every trial cut asks for again."""
-    return _MEMO.setdefault(b, {})
+    """Per-boundary memory of the pieces every trial cut asks for again
+    (the last boundary's at hand: a decomposition asks thousands of times)."""
+    ref, memo = _LAST
+    if ref is not None and ref() is b:
+        return memo
+    memo = _MEMO.setdefault(b, {})
+    _LAST[:] = [weakref.ref(b, _forget_last), memo]
+    return memo
+
+
+def _forget_last(_ref) -> None:
+    """A boundary gone: let its memo go too (at worst a later one's is
+    dropped from hand, to be found again)."""
+    _LAST[:] = [None, None]
 
 
 def _arclength(b: Boundary, curve: int, param: float) -> float:

@@ -106,3 +106,20 @@ def test_count_is_numpy_clip():
     assert _count(np.float64(-np.inf)) == int(np.clip(np.ceil(-np.inf) + 1, 8, 4000))
     with pytest.raises(ValueError):
         _count(np.float64(np.nan))
+
+
+def test_memo_is_per_boundary_and_goes_with_it():
+    import gc
+
+    from medial_cad.core import block_pieces
+
+    shape = shapes.paper_set()[0]
+    a, b = shape.boundary(), shape.boundary()
+    ma = block_pieces._memo(a)
+    assert block_pieces._memo(a) is ma and block_pieces._memo(b) is not ma
+    assert block_pieces._memo(a) is ma is block_pieces._MEMO[a]
+    n = len(block_pieces._MEMO)
+    del a, ma
+    gc.collect()
+    assert len(block_pieces._MEMO) == n - 1  # the last-asked reference is weak
+    assert block_pieces._LAST == [None, None]  # and its memo went with it
