@@ -9,6 +9,7 @@ import weakref
 
 import numpy as np
 
+from .block_pieces import _memo
 from .blocks import Split
 from .crossfield import QUARTER
 from .geometry import Arc, Line
@@ -19,20 +20,18 @@ __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
 
 
-_SAMPLES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
 def _curve_samples(boundary):
     """(curve index, param, point) of 129 samples per curve, cached per boundary."""
-    if boundary not in _SAMPLES:
+    memo = _memo(boundary)
+    if "curve_samples" not in memo:
         cs, ts, ps = [], [], []
         for ci, crv in enumerate(boundary.curves):
             t = np.linspace(crv.t0, crv.t1, 129)
             cs.append(np.full(len(t), ci))
             ts.append(t)
             ps.append(crv.evaluate(t))
-        _SAMPLES[boundary] = (np.concatenate(cs), np.concatenate(ts), np.concatenate(ps))
-    return _SAMPLES[boundary]
+        memo["curve_samples"] = (np.concatenate(cs), np.concatenate(ts), np.concatenate(ps))
+    return memo["curve_samples"]
 
 
 def _root(f, lo, hi, f_lo, f_hi, xtol):
@@ -62,18 +61,13 @@ def _root(f, lo, hi, f_lo, f_hi, xtol):
     return x
 
 
-_HITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
-_SAME: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
 def _same_curve(boundary):
     """Whether consecutive samples of :func:`_curve_samples` are on one curve."""
-    if boundary not in _SAME:
+    memo = _memo(boundary)
+    if "same_curve" not in memo:
         curve = _curve_samples(boundary)[0]
-        _SAME[boundary] = curve[:-1] == curve[1:]
-    return _SAME[boundary]
+        memo["same_curve"] = curve[:-1] == curve[1:]
+    return memo["same_curve"]
 
 
 def _side_of(crv, origin, normal):
@@ -102,7 +96,7 @@ def _side_of(crv, origin, normal):
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
-    cache = _HITS.setdefault(boundary, {})
+    cache = _memo(boundary).setdefault("ray_hits", {})
     key = origin.tobytes() + direction.tobytes()
     if key in cache:
         return cache[key]
