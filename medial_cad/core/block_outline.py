@@ -56,7 +56,9 @@ def with_holes(graph, poly, pieces, holes, b) -> tuple:
     import shapely
 
     def make():
-        polygon = shapely.Polygon(poly.exterior.coords, [_ring(h, graph.tol) for h in holes])
+        # without holes the outer cycle's own polygon: Polygon(poly.exterior.coords)
+        # would be a copy of it, the same coordinates (the ring already closed)
+        polygon = shapely.Polygon(poly.exterior.coords, [_ring(h, graph.tol) for h in holes]) if holes else poly
         c = polygon.centroid
         return polygon, (round(c.x / b.diagonal, 9), round(c.y / b.diagonal, 9))
 

@@ -36,3 +36,23 @@ def test_fastnorm_row_norms_is_numpy_norm():
         assert row_norms(x, axis=axis).tobytes() == np.linalg.norm(x, axis=axis).tobytes()
     ints = np.arange(12).reshape(6, 2)
     assert row_norms(ints).tobytes() == np.linalg.norm(ints, axis=1).tobytes()
+
+
+def test_a_block_without_holes_has_its_outline_polygon():
+    """with_holes gives a hole-free block the outline's polygon itself: the
+    same geometry, bit for bit, as the copy Polygon(exterior.coords) made."""
+    import shapely
+
+    from medial_cad.core import shapes
+    from medial_cad.core.decompose import decompose
+    from medial_cad.core.medial import medial_axis
+    from medial_cad.core.singularities import locate_singularities
+
+    for shape in shapes.paper_set():
+        if shape.name not in ("stadium", "plate_with_holes", "annulus"):
+            continue
+        d = decompose(locate_singularities(medial_axis(shape.boundary())), strict=False)
+        for blk in d.blocks:
+            copy = shapely.Polygon(blk.polygon.exterior.coords, [r.coords for r in blk.polygon.interiors])
+            assert shapely.to_wkb(copy) == shapely.to_wkb(blk.polygon)
+            assert copy.centroid.x == blk.polygon.centroid.x and copy.centroid.y == blk.polygon.centroid.y
