@@ -287,7 +287,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 usable &= gap >= near * e.radius[idx]
             usable[usable] = shapely.contains_xy(blk.polygon, e.points[idx[usable]][:, 0],
                                                  e.points[idx[usable]][:, 1])
-            memo[key] = idx[usable]
+            memo[key] = idx[usable].tolist()  # Python ints: cheaper keys and indices, the same values
         for i in memo[key]:
             if with_pairs:
                 c = lasting.get(("pair", pair, ei, i))
