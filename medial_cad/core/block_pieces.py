@@ -11,7 +11,7 @@ import weakref
 import numpy as np
 
 from .boundary import Boundary
-from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Nurbs, Reversed
+from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Line, Nurbs, Reversed
 
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
@@ -185,14 +185,27 @@ def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
             and Nurbs._breaks is _NURBS_BREAKS:
         flip = curve._flip
         grid = flip(_nurbs_breaks(curve.base, float(flip(ta)[0]), float(flip(tb)[0]), pieces))
+    elif type(curve) in (Line, Arc) and type(curve)._breaks is Curve._breaks:
+        grid = _linspace(ta, tb, pieces + 1)  # Curve._breaks
     else:
         return curve.green(ta, tb, pieces)
     # the rest as Curve.green
     a, b = grid[:-1], grid[1:]
     half, mid = 0.5 * (b - a), 0.5 * (a + b)
     t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
-    p, d = curve.evaluate(t), curve.derivative(t)
-    integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), len(_GAUSS_X))
+    if type(curve) is Line:  # Line.evaluate and .derivative column by column: the same products and sums
+        (x0, y0), (dx, dy) = curve.p0, curve.p1 - curve.p0
+        integrand = (x0 + t * dx) * dy - (y0 + t * dy) * dx
+    elif type(curve) is Arc:  # Arc.evaluate and .derivative so, one cosine and sine between them
+        angle = curve._angle(t)
+        cos, sin = np.cos(angle), np.sin(angle)
+        (cx, cy), r = curve.centre, curve.radius
+        rs = r * curve.sweep
+        integrand = (cx + r * cos) * (rs * cos) - (cy + r * sin) * (rs * -sin)
+    else:
+        p, d = curve.evaluate(t), curve.derivative(t)
+        integrand = p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]
+    integrand = integrand.reshape(len(a), len(_GAUSS_X))
     return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
 
 

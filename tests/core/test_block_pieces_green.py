@@ -9,7 +9,8 @@ from medial_cad.core.geometry import Nurbs, Reversed
 
 def test_green_of_matches_curve_green_bit_for_bit():
     rng = np.random.default_rng(7)
-    faces = [s for s in shapes.paper_set() if s.name in ("two_element_aerofoil", "ellipse", "plate_with_holes")]
+    faces = [s for s in shapes.paper_set() if s.name in ("two_element_aerofoil", "ellipse", "plate_with_holes",
+                                                        "stadium", "annulus", "pinched_rectangle")]
     nurbs = 0
     for shape in faces:
         for c in shape.boundary().curves:
@@ -22,6 +23,12 @@ def test_green_of_matches_curve_green_bit_for_bit():
             for ta, tb in ends:
                 assert _green_of(c, float(ta), float(tb)) == c.green(float(ta), float(tb))
     assert nurbs
+    from medial_cad.core.geometry import Arc, Line
+
+    for crv in (Arc(np.array([0.5, -0.25]), 2.0, 3.0, -2 * np.pi), Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 0.7),
+                Line(np.array([0.1, -7.0]), np.array([-3.5, 2.25])), Line(np.array([1e6, 1.0]), np.array([1e6, 1.0]))):
+        for ta, tb in [(0.0, 1.0), (1.0, 0.0), (0.5, 0.5)] + [tuple(rng.uniform(0, 1, 2)) for _ in range(40)]:
+            assert _green_of(crv, float(ta), float(tb)) == crv.green(float(ta), float(tb))
 
 
 def test_face_area_is_boundary_area():
