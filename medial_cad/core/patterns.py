@@ -60,10 +60,29 @@ def corner_pattern(angle) -> np.ndarray:
     a regular octagon is meshed as a disc, an octagonal hole as a round
     one), whatever rounding noise its coordinates carry: equal corners get
     equal patterns."""
+    if type(angle) is np.ndarray and angle.ndim == 1 and angle.dtype == np.float64 and len(angle) <= 64:
+        out = _small_pattern(angle.tolist())
+        if out is not None:
+            return out
     x = np.asarray(angle, dtype=float) / (math.pi / 2)
     low, high = np.floor(x + 0.5 - _HALF_TIE), np.floor(x + 0.5 + _HALF_TIE)
     n = np.where(np.abs(low - 2) <= np.abs(high - 2), low, high)
     return np.clip(n, 1, 4).astype(np.int64)
+
+
+def _small_pattern(angles):
+    """:func:`corner_pattern` of a few finite angles on floats (the same
+    quotients, sums and floors, element by element), or None."""
+    quarter = math.pi / 2
+    out = []
+    for a in angles:
+        if not math.isfinite(a):
+            return None
+        x = a / quarter
+        low, high = math.floor(x + 0.5 - _HALF_TIE), math.floor(x + 0.5 + _HALF_TIE)
+        n = low if abs(low - 2) <= abs(high - 2) else high
+        out.append(min(max(n, 1), 4))
+    return np.array(out, dtype=np.int64)
 
 
 def corner_source(angle, n_c) -> np.ndarray:
