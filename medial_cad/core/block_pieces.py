@@ -4,19 +4,36 @@ tangents, arclength positions and Green integrals) again and again."""
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 
 import numpy as np
 
 from .boundary import Boundary
+from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Line, Nurbs, Reversed
 
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
+_LAST: list = [None, None]  # (weak reference to the boundary last asked for, its memo)
+
+
 def _memo(b: Boundary) -> dict:
-    """Per-boundary memory of the pieces every trial cut asks for again."""
-    return _MEMO.setdefault(b, {})
+    """Per-boundary memory of the pieces every trial cut asks for again
+    (the last boundary's at hand: a decomposition asks thousands of times)."""
+    ref, memo = _LAST
+    if ref is not None and ref() is b:
+        return memo
+    memo = _MEMO.setdefault(b, {})
+    _LAST[:] = [weakref.ref(b, _forget_last), memo]
+    return memo
+
+
+def _forget_last(_ref) -> None:
+    """A boundary gone: let its memo go too (at worst a later one's is
+    dropped from hand, to be found again)."""
+    _LAST[:] = [None, None]
 
 
 def _arclength(b: Boundary, curve: int, param: float) -> float:
@@ -65,6 +82,35 @@ def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     return memo[key]
 
 
+_COUNTS: dict = {}  # n -> np.arange(n, dtype=float), read-only
+
+
+def _linspace(start: float, stop: float, num: int) -> np.ndarray:
+    """``np.linspace(start, stop, num)`` for float ends: numpy's arithmetic
+    (i · ((stop − start) / (num − 1)) + start, the last point ``stop``)
+    without its set-up; numpy itself for a zero or non-finite step."""
+    start, stop = float(start), float(stop)
+    step = (stop - start) / (num - 1) if num > 1 else 0.0
+    if num < 2 or step == 0 or not math.isfinite(step):
+        return np.linspace(start, stop, num)
+    counts = _COUNTS.get(num)
+    if counts is None:
+        counts = _COUNTS[num] = np.arange(num, dtype=float)
+        counts.setflags(write=False)
+    y = counts * step
+    y += start
+    y[-1] = stop
+    return y
+
+
+def _count(x) -> int:
+    """``int(np.clip(np.ceil(x) + 1, 8, 4000))``: the same integer for a
+    finite x, numpy itself for another."""
+    if not math.isfinite(x):
+        return int(np.clip(np.ceil(x) + 1, 8, 4000))
+    return min(max(math.ceil(x) + 1, 8), 4000)
+
+
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
@@ -72,16 +118,33 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     or a flap's nose stays round)."""
     crv = b.curves[curve]
     if crv.kind == "line":
-        n = int(np.clip(np.ceil(float(crv.length_between(t0, t1)[0]) / b.spacing * 2) + 1, 8, 4000))
-        return crv.evaluate(np.linspace(t0, t1, n))
-    grid = np.linspace(t0, t1, 513)
-    tangent = crv.derivative(grid)
-    heading = np.unwrap(np.arctan2(tangent[:, 1], tangent[:, 0]))
-    steps = np.linalg.norm(np.diff(crv.evaluate(grid), axis=0), axis=1) / (0.5 * b.spacing) \
-        + np.abs(np.diff(heading)) / math.radians(2.5)
+        n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
+        return crv.evaluate(_linspace(t0, t1, n))
+    grid = _linspace(t0, t1, 513)
+    if type(crv) is Arc:
+        # Arc.derivative and Arc.evaluate column by column (the same products
+        # and sums), with one cosine and sine between them
+        a = crv._angle(grid)
+        cos, sin = np.cos(a), np.sin(a)
+        rs = crv.radius * crv.sweep
+        angle = np.arctan2(rs * cos, rs * -sin)
+        cx, cy = crv.centre
+        dx, dy = np.diff(cx + crv.radius * cos), np.diff(cy + crv.radius * sin)
+        # np.linalg.norm of the chords along one axis: sqrt(dx · dx + dy · dy)
+        length = np.sqrt(dx * dx + dy * dy)
+    else:
+        tangent, points = crv.derivative(grid), crv.evaluate(grid)
+        angle = np.arctan2(tangent[:, 1], tangent[:, 0])
+        chord = np.diff(points, axis=0)
+        # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
+        length = np.sqrt(np.add.reduce(chord * chord, axis=1))
+    turn = np.abs(np.diff(angle))
+    if not (turn < math.pi).all():  # else np.unwrap changes nothing (but the sign of a zero)
+        turn = np.abs(np.diff(np.unwrap(angle)))
+    steps = length / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
-    n = int(np.clip(np.ceil(weight[-1]) + 1, 8, 4000))
-    return crv.evaluate(np.interp(np.linspace(0.0, weight[-1], n), weight, grid))
+    n = _count(weight[-1])
+    return crv.evaluate(np.interp(_linspace(0.0, weight[-1], n), weight, grid))
 
 
 _GREEN: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -94,5 +157,79 @@ def _green(curve, t0: float, t1: float) -> float:
     memo = _GREEN.setdefault(curve, {})
     key = (float(t0), float(t1))
     if key not in memo:
-        memo[key] = curve.green(t0, t1)
+        memo[key] = _green_of(curve, t0, t1)
     return memo[key]
+
+
+def face_area(b: Boundary) -> float:
+    """``b.area`` (the face's Green integral over its curves, a cached
+    property), made from the remembered curve integrals :func:`_green`
+    (the same sum of the same values) and left in ``b``'s cache."""
+    prop = type(b).__dict__.get("area")
+    if "area" in b.__dict__ or not isinstance(prop, functools.cached_property) or prop.attrname != "area":
+        return b.area
+    value = float(sum(_green(c, c.t0, c.t1) for c in b.curves))
+    b.__dict__["area"] = value
+    return value
+
+
+def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
+    """``curve.green(ta, tb)`` with the same arithmetic, its break points
+    made without a ``np.linspace`` call per knot span on a NURBS
+    (:func:`_nurbs_breaks`); other curves ask :meth:`Curve.green` itself."""
+    if type(curve).green is not Curve.green:
+        return curve.green(ta, tb, pieces)
+    if type(curve) is Nurbs and Nurbs._breaks is _NURBS_BREAKS:
+        grid = _nurbs_breaks(curve, ta, tb, pieces)
+    elif type(curve) is Reversed and type(curve.base) is Nurbs and Reversed._breaks is _REVERSED_BREAKS \
+            and Nurbs._breaks is _NURBS_BREAKS:
+        flip = curve._flip
+        grid = flip(_nurbs_breaks(curve.base, float(flip(ta)[0]), float(flip(tb)[0]), pieces))
+    elif type(curve) in (Line, Arc) and type(curve)._breaks is Curve._breaks:
+        grid = _linspace(ta, tb, pieces + 1)  # Curve._breaks
+    else:
+        return curve.green(ta, tb, pieces)
+    # the rest as Curve.green
+    a, b = grid[:-1], grid[1:]
+    half, mid = 0.5 * (b - a), 0.5 * (a + b)
+    t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
+    if type(curve) is Line:  # Line.evaluate and .derivative column by column: the same products and sums
+        (x0, y0), (dx, dy) = curve.p0, curve.p1 - curve.p0
+        integrand = (x0 + t * dx) * dy - (y0 + t * dy) * dx
+    elif type(curve) is Arc:  # Arc.evaluate and .derivative so, one cosine and sine between them
+        angle = curve._angle(t)
+        cos, sin = np.cos(angle), np.sin(angle)
+        (cx, cy), r = curve.centre, curve.radius
+        rs = r * curve.sweep
+        integrand = (cx + r * cos) * (rs * cos) - (cy + r * sin) * (rs * -sin)
+    else:
+        p, d = curve.evaluate(t), curve.derivative(t)
+        integrand = p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]
+    integrand = integrand.reshape(len(a), len(_GAUSS_X))
+    return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
+
+
+_NURBS_BREAKS = Nurbs._breaks
+_REVERSED_BREAKS = Reversed._breaks
+_KNOTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _nurbs_breaks(crv, ta: float, tb: float, pieces: int) -> np.ndarray:
+    """``Nurbs._breaks``: the knot spans inside [ta, tb], each cut into
+    ``per`` pieces, as np.linspace(a, b, per + 1) for each span gives them
+    (i · ((b − a) / per) + a, the last b), in one array operation."""
+    knots = _KNOTS.get(crv)
+    if knots is None:
+        knots = _KNOTS[crv] = np.unique(np.asarray(crv.knots, float))
+    lo, hi = min(ta, tb), max(ta, tb)
+    edges = np.concatenate([[lo], knots[(knots > lo) & (knots < hi)], [hi]])
+    per = max(2, -(-pieces // max(len(edges) - 1, 1)))
+    a, b = edges[:-1], edges[1:]
+    step = (b - a) / per
+    if not (step != 0).all():  # np.linspace's other branch (a span of zero length)
+        return _NURBS_BREAKS(crv, ta, tb, pieces)
+    rows = np.arange(per + 1, dtype=float)[None, :] * step[:, None]
+    rows += a[:, None]
+    rows[:, -1] = b
+    grid = np.unique(rows.ravel())
+    return grid if ta <= tb else grid[::-1]

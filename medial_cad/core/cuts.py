@@ -9,28 +9,29 @@ import weakref
 
 import numpy as np
 
+from .block_pieces import _memo
 from .blocks import Split
 from .crossfield import QUARTER
+from .geometry import Arc, Line
 from .switches import medial_point
+from .fastnorm import row_norms
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
 
 
-_SAMPLES: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
 def _curve_samples(boundary):
     """(curve index, param, point) of 129 samples per curve, cached per boundary."""
-    if boundary not in _SAMPLES:
+    memo = _memo(boundary)
+    if "curve_samples" not in memo:
         cs, ts, ps = [], [], []
         for ci, crv in enumerate(boundary.curves):
             t = np.linspace(crv.t0, crv.t1, 129)
             cs.append(np.full(len(t), ci))
             ts.append(t)
             ps.append(crv.evaluate(t))
-        _SAMPLES[boundary] = (np.concatenate(cs), np.concatenate(ts), np.concatenate(ps))
-    return _SAMPLES[boundary]
+        memo["curve_samples"] = (np.concatenate(cs), np.concatenate(ts), np.concatenate(ps))
+    return memo["curve_samples"]
 
 
 def _root(f, lo, hi, f_lo, f_hi, xtol):
@@ -60,24 +61,42 @@ def _root(f, lo, hi, f_lo, f_hi, xtol):
     return x
 
 
-_HITS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
-_SAME: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
-
-
 def _same_curve(boundary):
     """Whether consecutive samples of :func:`_curve_samples` are on one curve."""
-    if boundary not in _SAME:
+    memo = _memo(boundary)
+    if "same_curve" not in memo:
         curve = _curve_samples(boundary)[0]
-        _SAME[boundary] = curve[:-1] == curve[1:]
-    return _SAME[boundary]
+        memo["same_curve"] = curve[:-1] == curve[1:]
+    return memo["same_curve"]
+
+
+def _side_of(crv, origin, normal):
+    """u -> ``float((crv.evaluate(u)[0] - origin) @ normal)``: for a line or
+    an arc the point is made as their ``evaluate`` makes it (the same
+    products and sums, on floats; the arc's cosine and sine by numpy on a
+    one-point array, as there), without its array set-up."""
+    if type(crv) is Line:
+        (x0, y0), (dx, dy) = crv.p0.tolist(), (crv.p1 - crv.p0).tolist()
+
+        def side(u):
+            u = float(u)
+            return float((np.array([x0 + u * dx, y0 + u * dy]) - origin) @ normal)
+    elif type(crv) is Arc:
+        (cx, cy), r, a0, sweep = crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep
+
+        def side(u):
+            a = np.array([a0 + sweep * float(u)])
+            return float((np.array([cx + r * float(np.cos(a)[0]), cy + r * float(np.sin(a)[0])]) - origin) @ normal)
+    else:
+        def side(u):
+            return float((crv.evaluate(u)[0] - origin) @ normal)
+    return side
 
 
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
-    cache = _HITS.setdefault(boundary, {})
+    cache = _memo(boundary).setdefault("ray_hits", {})
     key = origin.tobytes() + direction.tobytes()
     if key in cache:
         return cache[key]
@@ -99,7 +118,7 @@ def _boundary_hit(boundary, origin, direction):
         if best is not None and approx[np.searchsorted(k, j)] > best[0] + 1e-2 * boundary.diagonal:
             break  # chords are within the sampling sagitta of the curve: no nearer hit
         crv = boundary.curves[curve[j]]
-        t = _root(lambda u, crv=crv: float((crv.evaluate(u)[0] - origin) @ normal), param[j], param[j + 1],
+        t = _root(_side_of(crv, origin, normal), param[j], param[j + 1],
                   side[j], side[j + 1], 1e-13 * max(1.0, abs(param[j + 1] - param[j])))
         p = crv.evaluate(t)[0]
         dist = float((p - origin) @ direction)
@@ -378,7 +397,7 @@ def clear_mask(lines, e, idx, margin=0.5) -> np.ndarray:
 
     idx = np.asarray(idx, dtype=np.int64)
     ok = (idx > 0) & (idx < len(e.points) - 1)
-    ok[ok] = np.linalg.norm(e.left.points[idx[ok]] - e.right.points[idx[ok]], axis=1) > 1e-3 * e.radius[idx[ok]]
+    ok[ok] = row_norms(e.left.points[idx[ok]] - e.right.points[idx[ok]]) > 1e-3 * e.radius[idx[ok]]
     if lines is None or not ok.any():
         return ok
     j = idx[ok]

@@ -44,6 +44,7 @@ import math
 
 import numpy as np
 
+from .block_pieces import face_area
 from .blocks import DecompositionError, Split, blocks_from_splits
 from .crossfield import CrossAngles
 from .graphs import components
@@ -51,6 +52,7 @@ from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolat
 from .ogrid import half_o_grids, o_grids
 from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair, split_lines
 from .singularities import Singularities
+from .fastnorm import row_norms
 
 __all__ = ["Decomposition", "decompose"]
 
@@ -156,7 +158,7 @@ def _ring_cuts(sing, splits, cuts=4):
             continue
         if cross is None:
             cross = CrossAngles.of(b)
-        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(e.points, axis=0), axis=1))])
+        arc = np.concatenate([[0.0], np.cumsum(row_norms(np.diff(e.points, axis=0)))])
         for j in range(cuts):
             target = arc[-1] * (j + 0.5) / cuts
             i = int(np.clip(np.searchsorted(arc, target) - 1, 0, len(arc) - 2))
@@ -310,7 +312,7 @@ def decompose(singularities: Singularities, strict: bool | None = None) -> Decom
     convexify(singularities, splits, node_quads, resolved)
     blocks = blocks_from_splits(b, splits, singularities, node_quads)
     total = sum(blk.area for blk in blocks)
-    if abs(total - b.area) > 1e-9 * abs(b.area):
+    if abs(total - face_area(b)) > 1e-9 * abs(b.area):
         raise DecompositionError(f"blocks cover {total!r} of the face's area {b.area!r}")
     cancelled = _cancelled(blocks, singularities, resolved, clusters)
     problems = _problems(blocks, singularities, resolved, clusters, cancelled)
