@@ -152,7 +152,6 @@ class Curve:
         """
         points = np.atleast_2d(np.asarray(points, dtype=float))
         t = _clamp(_as_t(t_hint), self.t0, self.t1)
-        n = len(t)
         for _ in range(12):
             c, d1, d2 = self.derivatives(t)
             diff = c - points
@@ -166,8 +165,13 @@ class Curve:
             t = t_new
             if done:
                 break
-        # endpoints can be closer than an interior stationary point (one
-        # evaluation for the result and both ends)
+        # endpoints can be closer than an interior stationary point
+        return self._or_nearer_end(t, points)
+
+    def _or_nearer_end(self, t, points) -> np.ndarray:
+        """``t``, or the curve's end where an end is closer to the point (one
+        evaluation for the parameters and both ends)."""
+        n = len(t)
         at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
         best = np.linalg.norm(at[:n] - points, axis=1)
         for k, end in ((1, self.t0), (2, self.t1)):
@@ -403,7 +407,6 @@ class EllipticArc(Curve):
         is |C'|², or zero either way), the sums as ``add.reduce``."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
         t = _clamp(_as_t(t_hint), self.t0, self.t1)
-        n = len(t)
         add = np.add.reduce
         centre = self.centre[None, :]
         tol = 1e-14 * (self.t1 - self.t0)
@@ -421,14 +424,7 @@ class EllipticArc(Curve):
             t = t_new
             if done:
                 break
-        at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
-        best = np.linalg.norm(at[:n] - points, axis=1)
-        for k, end in ((1, self.t0), (2, self.t1)):
-            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
-            better = dist < best
-            t = np.where(better, end, t)
-            best = np.where(better, dist, best)
-        return t
+        return self._or_nearer_end(t, points)
 
     def curvature(self, t):
         # Curve.curvature with the sine and cosine computed once
