@@ -1,11 +1,11 @@
 """Numba kernels: closest points on a NURBS curve (see :mod:`.jit`).
-Imported by :meth:`.geometry.Nurbs.closest` only when :func:`.jit.kernels`
+Imported by :meth:`.nurbs.Nurbs.closest` only when :func:`.jit.kernels`
 says the kernels are in use.
 
-The curve comes as :func:`.geometry._span_form` gives it: the breakpoints
+The curve comes as :func:`.nurbs._span_form` gives it: the breakpoints
 inside the parameter range, each span's expansion point, and the
 coefficients of its polynomial pieces. Every function mirrors the numpy
-code of :class:`~.geometry.Nurbs` operation for operation (Horner's rule
+code of :class:`~.nurbs.Nurbs` operation for operation (Horner's rule
 term by term, the same quotient for rational curves, the same Newton step,
 clamp and stopping test), so the results are the same bit for bit.
 """
@@ -129,7 +129,7 @@ def closest(points, t_hint, t0, t1, tol, inner, origin, every, rational):
 
 @_jit
 def horner(t, t0, t1, inner, origin, coef):
-    """geometry._horner at ``t`` (k,) clamped to [t0, t1] (geometry._clamp):
+    """nurbs._horner at ``t`` (k,) clamped to [t0, t1] (geometry._clamp):
     (k, columns)."""
     n, cols = len(t), coef.shape[2]
     out = np.empty((n, cols))
