@@ -11,6 +11,7 @@ import numpy as np
 
 from .block_pieces import _memo
 from .blocks import Split
+from .closest_rows import closest_among_many
 from .crossfield import QUARTER
 from .geometry import Arc, Line
 from .switches import medial_point
@@ -349,7 +350,7 @@ def _on_ray(b, v, d, hint, t_lo, t_hi):
 
     def gap(t):  # remembered: the root's last step is asked for again below
         if t not in seen:
-            foot, curve, param, dist = b.closest_among(v + t * d, *hint)
+            foot, curve, param, dist = closest_among_many(b, v + t * d, (hint,))[0]
             seen[t] = (t - dist, (dist, foot, curve, param))
         return seen[t]
 
@@ -442,7 +443,7 @@ def cut_at(b, cross, e, i, f, kind):
     hint_l = (e.left.curve[j:j + 2], e.left.param[j:j + 2])
     hint_r = (e.right.curve[j:j + 2], e.right.param[j:j + 2])
     point, _ = medial_point(b, cross, guess, hint_l, hint_r)
-    (fl, cl, tl, _), (fr, cr, tr, _) = (b.closest_among(point, *h) for h in (hint_l, hint_r))
+    (fl, cl, tl, _), (fr, cr, tr, _) = closest_among_many(b, point, (hint_l, hint_r))
     u, w = fl - point, fr - point
     theta = math.acos(max(-1.0, min(1.0, float(u @ w) / max(np.linalg.norm(u) * np.linalg.norm(w), 1e-300))))
     return Split(np.array([fl, point, fr]), (cl, tl), (cr, tr), kind), theta
