@@ -293,10 +293,11 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 c = lasting.get(("pair", pair, ei, i))
                 if c is None:
                     bal = balance_at(("balance", pair, ei, i), e.points[i])
-                    sp, theta = sample_cut(e, i, "singularity")
+                    theta = float(e.medial_angle[i])  # sample_cut's angle; its Split only where it is the candidate
                     if theta >= 3 * math.pi / 4:  # refined to the straightest nearby pair when tried
                         c = (_rank(0, math.pi - theta, bal), (e, int(i)), None, pair)
                     else:
+                        sp, theta = sample_cut(e, i, "singularity")
                         c = (_rank(1, abs(theta - math.pi / 2), bal), sp, None, pair)
                     lasting["pair", pair, ei, i] = c
                 out.append((c[0], len(out) + len(pending), c))

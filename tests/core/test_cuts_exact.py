@@ -22,3 +22,20 @@ def test_side_of_is_evaluate_dot_normal():
                     u = np.float64(u)
                     assert side(u) == float((crv.evaluate(u)[0] - origin) @ normal)
     assert {"Line", "Arc"} <= kinds
+
+
+def test_step2_theta_is_sample_cut_angle():
+    """step 2 reads θ_m off the edge and makes sample_cut's Split only for
+    a candidate that uses it: the angle must be sample_cut's own."""
+    from medial_cad.core.cuts import sample_cut
+    from medial_cad.core.medial import medial_axis
+
+    seen = 0
+    for shape in shapes.paper_set():
+        for e in medial_axis(shape.boundary()).edges:
+            for i in range(len(e.points)):
+                theta = float(e.medial_angle[i])
+                got = sample_cut(e, i, "singularity")[1]
+                assert type(got) is float and np.float64(got).tobytes() == np.float64(theta).tobytes()
+                seen += 1
+    assert seen > 100
