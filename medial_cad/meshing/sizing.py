@@ -19,9 +19,22 @@ import math
 
 import numpy as np
 
+from ..core.geometry import Arc, Line
 from ._numeric import linspace
 
 __all__ = ["Sizing"]
+
+
+def _constant_curvature(curve):
+    """|κ| of a line or an arc: the number ``np.abs(curve.curvature(t))``
+    gives at every t (0.0; |copysign(1 / r, sweep)|), or None for a curve
+    whose curvature varies."""
+    kind = type(curve)
+    if kind is Line:
+        return 0.0
+    if kind is Arc:
+        return abs(math.copysign(1.0 / curve.radius, curve.sweep))
+    return None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,7 +53,11 @@ class Sizing:
             return hit[1]
         grid = linspace(t0, t1, k + 1)
         ds = curve.length_between(grid[:-1], grid[1:])
-        kappa = np.abs(curve.curvature(0.5 * (grid[:-1] + grid[1:])))
+        constant = _constant_curvature(curve)
+        if constant is not None:  # the same array, without the midpoints and the curve's call
+            kappa = np.full(k, constant)
+        else:
+            kappa = np.abs(curve.curvature(0.5 * (grid[:-1] + grid[1:])))
         self._memo[key] = (curve, (grid, ds, kappa))
         return grid, ds, kappa
 
@@ -52,7 +69,11 @@ class Sizing:
         if hit is not None and hit[0] is curve:
             return hit[1]
         grid, ds, kappa = self._samples(curve, t0, t1)
-        w = self.density(kappa) * ds
+        constant = _constant_curvature(curve)
+        if constant is not None:  # ρ is one number: the same IEEE operations once, not per sample
+            w = np.sqrt(1.0 / self.size ** 2 + constant / (8.0 * self.sagitta * self.size)) * ds
+        else:
+            w = self.density(kappa) * ds
         self._memo[key] = (curve, w)
         return w
 
@@ -64,7 +85,11 @@ class Sizing:
         """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
         _, ds, kappa = self._samples(curve, t0, t1)
         goal = float(np.sum(self._weights(curve, t0, t1)))
-        least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
+        constant = _constant_curvature(curve)
+        if constant is not None:
+            least = float(np.sum(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
+        else:
+            least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
         return goal, max(1, int(math.ceil(least - 1e-9)))
 
     def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:
