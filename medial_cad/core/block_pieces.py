@@ -11,6 +11,7 @@ import weakref
 import numpy as np
 
 from .boundary import Boundary
+from .fastnum import linspace
 from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Line, Nurbs, Reversed
 
 _MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -82,27 +83,6 @@ def _sample(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     return memo[key]
 
 
-_COUNTS: dict = {}  # n -> np.arange(n, dtype=float), read-only
-
-
-def _linspace(start: float, stop: float, num: int) -> np.ndarray:
-    """``np.linspace(start, stop, num)`` for float ends: numpy's arithmetic
-    (i · ((stop − start) / (num − 1)) + start, the last point ``stop``)
-    without its set-up; numpy itself for a zero or non-finite step."""
-    start, stop = float(start), float(stop)
-    step = (stop - start) / (num - 1) if num > 1 else 0.0
-    if num < 2 or step == 0 or not math.isfinite(step):
-        return np.linspace(start, stop, num)
-    counts = _COUNTS.get(num)
-    if counts is None:
-        counts = _COUNTS[num] = np.arange(num, dtype=float)
-        counts.setflags(write=False)
-    y = counts * step
-    y += start
-    y[-1] = stop
-    return y
-
-
 def _count(x) -> int:
     """``int(np.clip(np.ceil(x) + 1, 8, 4000))``: the same integer for a
     finite x, numpy itself for another."""
@@ -119,8 +99,8 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     crv = b.curves[curve]
     if crv.kind == "line":
         n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
-        return crv.evaluate(_linspace(t0, t1, n))
-    grid = _linspace(t0, t1, 513)
+        return crv.evaluate(linspace(t0, t1, n))
+    grid = linspace(t0, t1, 513)
     if type(crv) is Arc:
         # Arc.derivative and Arc.evaluate column by column (the same products
         # and sums), with one cosine and sine between them
@@ -144,7 +124,7 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     steps = length / (0.5 * b.spacing) + turn / math.radians(2.5)
     weight = np.concatenate([[0.0], np.cumsum(steps)])
     n = _count(weight[-1])
-    return crv.evaluate(np.interp(_linspace(0.0, weight[-1], n), weight, grid))
+    return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
 
 
 _GREEN: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -186,7 +166,7 @@ def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
         flip = curve._flip
         grid = flip(_nurbs_breaks(curve.base, float(flip(ta)[0]), float(flip(tb)[0]), pieces))
     elif type(curve) in (Line, Arc) and type(curve)._breaks is Curve._breaks:
-        grid = _linspace(ta, tb, pieces + 1)  # Curve._breaks
+        grid = linspace(ta, tb, pieces + 1)  # Curve._breaks
     else:
         return curve.green(ta, tb, pieces)
     # the rest as Curve.green

@@ -31,7 +31,7 @@ from .block_outline import _ring, outline, with_holes  # noqa: F401 (_ring for t
 from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
-from .fastnorm import row_norms
+from .fastnum import row_norms
 
 __all__ = ["Split", "Piece", "Block", "blocks_from_splits", "DecompositionError"]
 

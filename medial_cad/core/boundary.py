@@ -37,7 +37,8 @@ from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 from . import boundary_queries, jit
 from .curve_table import CurveTable
-from .geometry import Curve, Line, linspace
+from .fastnum import linspace
+from .geometry import Curve, Line
 from .frame import Frame
 from .patterns import corner_pattern
 from .sampling import initial_params, refine_to_features

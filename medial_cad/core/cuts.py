@@ -15,7 +15,7 @@ from .closest_rows import closest_among_many
 from .crossfield import QUARTER
 from .geometry import Arc, Line
 from .switches import medial_point
-from .fastnorm import row_norms
+from .fastnum import row_norms
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]

@@ -52,7 +52,7 @@ from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolat
 from .ogrid import half_o_grids, o_grids
 from .cuts import arms, clear_of, crosses_any, cut_at, foot_directions, medial_pair, split_lines
 from .singularities import Singularities
-from .fastnorm import row_norms
+from .fastnum import row_norms
 
 __all__ = ["Decomposition", "decompose"]
 

@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from .fastnum import linspace
+
 __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]  # noqa: F822 (Nurbs: __getattr__)
 
 
@@ -29,6 +31,7 @@ def __getattr__(name):
         return Nurbs
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
+
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
 
@@ -39,28 +42,6 @@ def _as_t(t) -> np.ndarray:
     if type(t) is np.ndarray and t.ndim and t.dtype == _F64:
         return t  # what asarray and atleast_1d return for it (the same object)
     return np.atleast_1d(np.asarray(t, dtype=float))
-
-
-def linspace(start, stop, num: int) -> np.ndarray:
-    """``np.linspace(start, stop, num)`` for two real scalars, with its
-    arithmetic (``arange * step + start``, the end set to ``stop``; where the
-    step underflows to 0, ``arange / div * delta + start``) without its
-    dispatch cost."""
-    if num < 2:
-        return np.linspace(start, stop, num)
-    start, stop = float(start), float(stop)
-    div = num - 1
-    delta = stop - start
-    step = delta / div
-    y = np.arange(num, dtype=float)
-    if step == 0:
-        y /= div
-        y *= delta
-    else:
-        y *= step
-    y += start
-    y[-1] = stop
-    return y
 
 
 def _cols(x, y) -> np.ndarray:

@@ -43,7 +43,7 @@ from .crossfield import QUARTER
 from .cuts import arms as face_arms
 from .cuts import crosses_any, straightest_cut
 from .step2 import _PERPENDICULAR, _Paths, _perpendicular_hit, _step2_candidates  # noqa: F401 (re-exported)
-from .fastnorm import row_norms
+from .fastnum import row_norms
 
 __all__ = ["block_index", "balanced", "isolate", "convexify", "with_cut"]
 

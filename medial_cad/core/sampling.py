@@ -9,7 +9,8 @@ import math
 import numpy as np
 
 from . import jit
-from .geometry import Curve, linspace
+from .fastnum import linspace
+from .geometry import Curve
 
 __all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
 

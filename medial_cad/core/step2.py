@@ -14,7 +14,7 @@ import numpy as np
 from .blocks import Split
 from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
 from .singularities import Host
-from .fastnorm import row_norms
+from .fastnum import norm_is_sqrt, row_norms
 
 _PERPENDICULAR = math.radians(20)
 
@@ -85,21 +85,11 @@ def _tangent(b, curve, param) -> np.ndarray:
     return memo[key]
 
 
-@functools.lru_cache(maxsize=None)
-def _norm_is_sqrt() -> bool:
-    """Whether np.linalg.norm of a 2-vector is √(x² + y²) bit for bit here.
-    It is a BLAS dot product, which some CPUs' kernels may sum with a fused
-    multiply-add; where a probe finds that, :func:`_length` calls numpy."""
-    rng = np.random.default_rng(7)
-    vectors = rng.standard_normal((400, 2)) * rng.uniform(1e-3, 1e3, (400, 1))
-    return all(math.sqrt(x * x + y * y) == float(np.linalg.norm(v)) for v, (x, y) in zip(vectors, vectors.tolist()))
-
-
 def _length(dx, dy) -> float:
     """np.linalg.norm of the vector (dx, dy), which is √(dx² + dy²), on floats
     (numpy's own where the probe finds otherwise)."""
     dx, dy = float(dx), float(dy)
-    if _norm_is_sqrt():
+    if norm_is_sqrt():
         return math.sqrt(dx * dx + dy * dy)
     return float(np.linalg.norm(np.array([dx, dy])))
 

@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from . import _kernels
-from ._numeric import linspace
+from ..core.fastnum import linspace
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .sides import edges_nodes

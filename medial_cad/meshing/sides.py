@@ -23,7 +23,7 @@ import dataclasses
 import numpy as np
 
 from ..core.graphs import components
-from ._numeric import linspace, row_norm
+from ..core.fastnum import linspace, row_norms
 from .errors import MeshingError
 
 __all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "edges_nodes", "side_polyline"]
@@ -300,7 +300,7 @@ def _make_edge(b, vertices, chain, memo=None) -> Edge:
         return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
     pts = vertices[[start] + [a[3] for a in chain]]  # the same rows, one fancy index
     return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
-                float(np.sum(row_norm(np.diff(pts, axis=0)))))
+                float(np.sum(row_norms(np.diff(pts, axis=0)))))
 
 
 def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
@@ -320,7 +320,7 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
         return boundary.curves[edge.curve].evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
     fraction = linspace(0.0, 1.0, n + 1)
     if not edge.on_boundary:
-        seg = row_norm(np.diff(edge.points, axis=0))
+        seg = row_norms(np.diff(edge.points, axis=0))
         cum = np.concatenate([[0.0], np.cumsum(seg)])
         s = fraction * cum[-1]
         xy = np.column_stack([np.interp(s, cum, edge.points[:, 0]), np.interp(s, cum, edge.points[:, 1])])
@@ -334,7 +334,7 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
     for _ in range(3):  # Newton on s(t) = goal, exact arc length
         inner = t[1:-1]
         s = crv.length_between(np.full(len(inner), edge.t0), inner)
-        speed = row_norm(crv.derivative(inner))
+        speed = row_norms(crv.derivative(inner))
         t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), edge.t0, edge.t1)
     t[0], t[-1] = edge.t0, edge.t1
     return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
@@ -379,7 +379,7 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
         for _ in range(3):  # edge_nodes' Newton steps
             inner = t[:, 1:-1].ravel()
             s = crv.length_between(lo, inner)
-            speed = row_norm(crv.derivative(inner))
+            speed = row_norms(crv.derivative(inner))
             t[:, 1:-1] = np.clip(inner - (s - inner_goal) / np.maximum(speed, 1e-300), lo, hi).reshape(m, n - 1)
         t[:, 0], t[:, -1] = t0, t1
         xy = crv.evaluate(t.ravel()).reshape(m, n + 1, 2)
@@ -420,4 +420,4 @@ def side_polyline(boundary, graph: EdgeGraph, walk, per_edge: int = 32) -> tuple
         xy, _, _ = edge_nodes(boundary, graph.edges[e], per_edge)
         pieces.append(xy if forward else xy[::-1])
     pts = np.concatenate([pieces[0]] + [p[1:] for p in pieces[1:]])
-    return pts, np.concatenate([[0.0], np.cumsum(row_norm(np.diff(pts, axis=0)))])
+    return pts, np.concatenate([[0.0], np.cumsum(row_norms(np.diff(pts, axis=0)))])

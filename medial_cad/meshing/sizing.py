@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 from ..core.geometry import Arc, Line
-from ._numeric import linspace
+from ..core.fastnum import linspace
 
 __all__ = ["Sizing"]
 

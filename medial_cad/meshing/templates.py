@@ -29,7 +29,7 @@ import enum
 
 import numpy as np
 
-from ._numeric import linspace, linspace_at, norm_is_sqrt, row_norm
+from ..core.fastnum import linspace, linspace_at, norm_is_sqrt, row_norms
 from .errors import MeshingError
 
 __all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
@@ -132,7 +132,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
         # for all the template's sides at once
         walk = [ef for side in sides.sides for ef in side]
         rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in walk]) - tpl.centre
-        dist = row_norm(rows.reshape(-1, 2)).reshape(len(walk), -1)
+        dist = row_norms(rows.reshape(-1, 2)).reshape(len(walk), -1)
         nearest = np.argmin(dist, axis=1)
         if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
             dist = dist[np.arange(len(walk)), nearest].tolist()
@@ -177,7 +177,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                 point = crv.evaluate(t)[0]
                 cuts.append(("b", edge.curve, t, point))
             else:
-                seg = row_norm(np.diff(edge.points, axis=0))
+                seg = row_norms(np.diff(edge.points, axis=0))
                 cum = np.concatenate([[0.0], np.cumsum(seg)])
                 point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
                                   np.interp(local * cum[-1], cum, edge.points[:, 1])])
@@ -194,7 +194,7 @@ def side_halves(graph, sides, template) -> list:
     out = []
     for side, end in zip(sides.sides, template.spoke_ends):
         starts = [graph.edges[e].start if fw else graph.edges[e].end for e, fw in side]
-        d = row_norm(graph.vertices[starts] - end)
+        d = row_norms(graph.vertices[starts] - end)
         k = int(np.argmin(d))
         if k == 0 or d[k] > 1e-6 * max(graph.edges[side[0][0]].length, 1e-300):
             raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")

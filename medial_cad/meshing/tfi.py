@@ -19,13 +19,13 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kernels
-from ._numeric import linspace, row_norm
+from ..core.fastnum import linspace, row_norms
 
 __all__ = ["transfinite"]
 
 
 def _arc_fraction(points: np.ndarray) -> np.ndarray:
-    s = np.concatenate([[0.0], np.cumsum(row_norm(np.diff(points, axis=0)))])
+    s = np.concatenate([[0.0], np.cumsum(row_norms(np.diff(points, axis=0)))])
     return s / s[-1] if s[-1] > 0 else linspace(0.0, 1.0, len(points))
 
 

@@ -27,8 +27,8 @@ def test_row_norm_is_numpy_norm():
     assert np.sqrt(np.add.reduce(d * d, axis=1)).tobytes() == np.linalg.norm(d, axis=1).tobytes()
 
 
-def test_fastnorm_row_norms_is_numpy_norm():
-    from medial_cad.core.fastnorm import row_norms
+def test_fastnum_row_norms_is_numpy_norm():
+    from medial_cad.core.fastnum import row_norms
 
     rng = np.random.default_rng(6)
     for shape, axis in (((500, 2), 1), ((40, 7, 2), 2), ((0, 2), 1), ((30, 3), 1)):

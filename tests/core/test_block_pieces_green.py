@@ -87,14 +87,14 @@ def test_sample_piece_matches_reference_bit_for_bit():
 
 
 def test_linspace_is_numpy_linspace():
-    from medial_cad.core.block_pieces import _linspace
+    from medial_cad.core.fastnum import linspace
 
     rng = np.random.default_rng(9)
     cases = [(0.0, 1.0, 513), (1.0, 0.0, 513), (0.3, 0.3, 9), (0.0, 5.5, 1), (0.0, 2.0, 2), (-1e-300, 1e-300, 7)]
     cases += [tuple(rng.normal(size=2) * 10.0 ** rng.integers(-12, 12)) + (int(rng.integers(1, 600)),)
               for _ in range(300)]
     for a, b, n in cases:
-        got, want = _linspace(a, b, n), np.linspace(a, b, n)
+        got, want = linspace(a, b, n), np.linspace(a, b, n)
         assert got.dtype == want.dtype and got.shape == want.shape and got.tobytes() == want.tobytes()
 
 

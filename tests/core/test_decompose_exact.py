@@ -33,7 +33,7 @@ def test_lengths_are_numpys_norms():
 def test_lengths_fall_back_to_numpy_where_the_probe_fails(monkeypatch):
     from medial_cad.core import step2
 
-    monkeypatch.setattr(step2, "_norm_is_sqrt", lambda: False)
+    monkeypatch.setattr(step2, "norm_is_sqrt", lambda: False)
     v = np.array([0.1, 0.7])
     assert step2._length(*v) == float(np.linalg.norm(v))
 

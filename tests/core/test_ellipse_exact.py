@@ -55,7 +55,8 @@ def test_closest_matches_generic_newton():
 
 
 def test_linspace_and_cols_match_numpy():
-    from medial_cad.core.geometry import _cols, linspace
+    from medial_cad.core.fastnum import linspace
+    from medial_cad.core.geometry import _cols
 
     rng = np.random.default_rng(5)
     cases = [(0.0, 1.0), (0, 1), (-0.0, 0.0), (1.0, 1.0), (5e-324, 1e-323), (0.0, 5e-324), (-3.5, 2.25),

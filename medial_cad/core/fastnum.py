@@ -1,6 +1,8 @@
-"""Small numeric helpers for the mesh stage: the same floating-point
-operations, in the same order, as the numpy calls they replace, without
-their per-call overhead (they run on hundreds of tiny arrays per mesh)."""
+"""numpy's own arithmetic for a few calls made on many tiny arrays, without
+their per-call dispatch: the same floating-point operations in the same
+order, so the results are numpy's bit for bit (tests/core/test_fastnum.py).
+Stages 1–6 call these hundreds of times a face.
+"""
 
 from __future__ import annotations
 
@@ -9,13 +11,16 @@ import math
 
 import numpy as np
 
-__all__ = ["linspace", "linspace_at", "row_norm", "norm_is_sqrt"]
+__all__ = ["linspace", "linspace_at", "row_norms", "norm_is_sqrt"]
+
+_SQRT, _ADD = np.sqrt, np.add.reduce
 
 
 def linspace(start, stop, num: int) -> np.ndarray:
-    """``np.linspace(start, stop, num)`` for float scalars, bit for bit: the
-    steps of numpy's own code (``arange(num) * ((stop − start) / (num − 1))
-    + start``, the last point set to ``stop``)."""
+    """``np.linspace(start, stop, num)`` for real scalars: numpy's steps
+    (``arange(num) * ((stop − start) / (num − 1)) + start``, the last point
+    set to ``stop``; where the step underflows to 0, ``arange / (num − 1) ·
+    (stop − start) + start``)."""
     start, stop, num = float(start), float(stop), int(num)
     div = num - 1
     delta = stop - start
@@ -36,8 +41,8 @@ def linspace(start, stop, num: int) -> np.ndarray:
 
 
 def linspace_at(start, stop, num: int, k: int) -> float:
-    """``np.linspace(start, stop, num)[k]`` (0 <= k < num) on floats, bit for
-    bit: the same steps as :func:`linspace` for the one element."""
+    """``np.linspace(start, stop, num)[k]`` (0 <= k < num) on floats: the
+    same steps as :func:`linspace` for the one element."""
     start, stop, num, k = float(start), float(stop), int(num), int(k)
     div = num - 1
     delta = stop - start
@@ -52,17 +57,21 @@ def linspace_at(start, stop, num: int, k: int) -> float:
     return y
 
 
+def row_norms(x, axis: int = 1) -> np.ndarray:
+    """``np.linalg.norm(x, axis=axis)``: for one axis and the default order
+    numpy computes ``sqrt(add.reduce(x * x, axis))`` on real float64 arrays
+    (the same ufuncs on the same values on any machine, unlike the
+    whole-array norm, which is a BLAS dot); other inputs go to numpy."""
+    if type(x) is not np.ndarray or x.dtype != np.float64:
+        return np.linalg.norm(x, axis=axis)
+    return _SQRT(_ADD(x * x, axis=axis))
+
+
 @functools.lru_cache(maxsize=None)
 def norm_is_sqrt() -> bool:
     """Whether ``np.linalg.norm`` of a 2-vector is √(x² + y²) bit for bit here.
     It is a BLAS dot product, which some CPUs' kernels may sum with a fused
-    multiply-add; where a probe finds that, callers use numpy's norm."""
+    multiply-add; where this probe finds that, callers use numpy's norm."""
     rng = np.random.default_rng(7)
     vectors = rng.standard_normal((400, 2)) * rng.uniform(1e-3, 1e3, (400, 1))
     return all(math.sqrt(x * x + y * y) == float(np.linalg.norm(v)) for v, (x, y) in zip(vectors, vectors.tolist()))
-
-
-def row_norm(v: np.ndarray) -> np.ndarray:
-    """``np.linalg.norm(v, axis=1)`` of a (k, 2) float array, bit for bit:
-    numpy reduces the squares along the axis (``x² + y²``, then the root)."""
-    return np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1])

@@ -1,8 +1,8 @@
-"""The mesh stage's small numeric helpers are numpy's calls bit for bit."""
+"""core.fastnum's helpers are numpy's calls bit for bit."""
 
 import numpy as np
 
-from medial_cad.meshing._numeric import linspace, linspace_at, norm_is_sqrt, row_norm
+from medial_cad.core.fastnum import linspace, linspace_at, norm_is_sqrt, row_norms
 
 
 def test_linspace_is_numpys():
@@ -17,10 +17,10 @@ def test_linspace_is_numpys():
         assert np.array_equal(linspace(0, 1, n), np.linspace(0, 1, n))
 
 
-def test_row_norm_is_numpys():
+def test_row_norms_of_pairs_are_numpys():
     rng = np.random.default_rng(6)
     v = rng.normal(size=(5000, 2)) * 10.0 ** rng.integers(-8, 8, size=(5000, 1))
-    assert np.array_equal(row_norm(v), np.linalg.norm(v, axis=1))
+    assert np.array_equal(row_norms(v), np.linalg.norm(v, axis=1))
 
 
 def test_linspace_at_is_numpys_element():
@@ -38,4 +38,4 @@ def test_norm_probe_agrees_with_numpy_where_it_says_so():
     if not norm_is_sqrt():
         return  # callers use np.linalg.norm on this machine
     v = np.random.default_rng(9).normal(size=(2000, 2))
-    assert all(float(np.linalg.norm(x)) == float(r) for x, r in zip(v, row_norm(v)))
+    assert all(float(np.linalg.norm(x)) == float(r) for x, r in zip(v, row_norms(v)))
