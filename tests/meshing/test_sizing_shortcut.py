@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from medial_cad.core import shapes
-from medial_cad.core.geometry import Arc, Line
 from medial_cad.core.fastnum import linspace
+from medial_cad.core.geometry import Arc, Line
 from medial_cad.meshing.sizing import Sizing
 
 
