@@ -35,7 +35,7 @@ import numpy as np
 
 from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
-from . import boundary_queries, jit
+from . import boundary_queries, boundary_samples, jit
 from .curve_table import CurveTable
 from .fastnum import linspace
 from .geometry import Curve, Line
@@ -446,42 +446,7 @@ class Boundary:
     def refined(self, segments, pieces=2) -> "Boundary":
         """A copy with each boundary segment ``i -> next(i)`` in ``segments``
         split into ``pieces`` equal parameter steps (an int, or one per segment)."""
-        segments = np.asarray(segments, dtype=np.int64)
-        pieces = np.broadcast_to(np.asarray(pieces, dtype=np.int64), segments.shape)
-        nxt = self.next_sample[segments]
-        c = self.curve[segments]
-        t_a = self.param[segments]
-        # the segment runs to the next sample on this curve, or to the
-        # curve's end (the next curve's, or a closed curve's own start)
-        t_b = self.param[nxt]
-        ends = np.array([cv.t1 for cv in self.curves], dtype=float)
-        t_b = np.where((self.curve[nxt] != c) | (t_b <= t_a), ends[c], t_b)
-        # np.linspace(t_a, t_b, k + 1)[1:-1] for every segment at once, with
-        # linspace's arithmetic: i * step + t_a, step = (t_b - t_a) / k (and
-        # where the step underflows to 0, i / k * (t_b - t_a) + t_a)
-        inner = np.maximum(pieces - 1, 0)
-        seg = np.repeat(np.arange(len(segments)), inner)
-        first = np.cumsum(inner) - inner
-        i = (np.arange(len(seg)) - first[seg] + 1).astype(float)
-        delta = t_b - t_a
-        div = pieces.astype(float)
-        step = delta / div
-        new = i * step[seg] + t_a[seg]
-        zero = step[seg] == 0
-        if zero.any():
-            new[zero] = i[zero] / div[seg[zero]] * delta[seg[zero]] + t_a[seg[zero]]
-        # per curve: its samples' parameters in order, then the new ones in
-        # segment order (the sequence np.unique always saw)
-        new_curve = c[seg]
-        order = np.argsort(new_curve, kind="stable")
-        new, new_curve = new[order], new_curve[order]
-        n_c = len(self.curves)
-        old_order = np.argsort(self.curve, kind="stable")
-        old, old_curve = self.param[old_order], self.curve[old_order]
-        old_cut = np.searchsorted(old_curve, np.arange(n_c + 1))
-        new_cut = np.searchsorted(new_curve, np.arange(n_c + 1))
-        params = [np.unique(np.concatenate([old[old_cut[k]:old_cut[k + 1]], new[new_cut[k]:new_cut[k + 1]]]))
-                  for k in range(n_c)]
+        params = boundary_samples.refined_params(self, segments, pieces)
         # curves with no new parameter come out the same: reuse their
         # evaluations (checked against their parameters bit for bit)
         return self._assemble(self.curves, self.curve_loop, self.curve_ids, params,
@@ -491,12 +456,6 @@ class Boundary:
         return dataclasses.replace(self, **changes)
 
     # -- internals -----------------------------------------------------------
-    def _params_per_curve(self) -> list:
-        out = [[] for _ in self.curves]
-        for c, t in zip(self.curve.tolist(), self.param.tolist()):
-            out[c].append(t)
-        return out
-
     @classmethod
     def _assemble(cls, curves, curve_loop, curve_ids, params, frame, h, options, reuse=None) -> "Boundary":
         """The Boundary of these curves sampled at ``params`` (one array per
@@ -504,62 +463,14 @@ class Boundary:
         (parameters, corner turn, segment lengths, points, tangents, length
         of the tail to the curve's end), taken where the parameters are the
         same bit for bit."""
-        pts, tans, crv, par, loop, arc = [], [], [], [], [], []
-        per_curve = {}
-        n_pts = 0
-        offsets, lengths = [0], []
-        corner_samples, corner_angles = [], []
-        n_loops = int(curve_loop.max()) + 1
-        for lp in range(n_loops):
-            members = np.nonzero(curve_loop == lp)[0]
-            s0 = 0.0
-            for k, ci in enumerate(members):
-                c = curves[ci]
-                t = np.asarray(params[ci], dtype=float)
-                t = t[(t >= c.t0) & (t < c.t1)]
-                if len(t) == 0 or t[0] != c.t0:
-                    t = np.concatenate([[c.t0], t])
-                hit = reuse.get(int(ci)) if reuse is not None else None
-                if hit is not None and hit[0].shape == t.shape and hit[0].tobytes() == t.tobytes():
-                    _, turn, seg, p_c, tan_c, tail = hit
-                else:
-                    if hit is not None:
-                        turn = hit[1]
-                    else:
-                        # corner test at the curve's start against the previous curve's end
-                        prev = curves[members[k - 1]]
-                        t_in = prev.tangent(prev.t1)[0]
-                        t_out = c.tangent(c.t0)[0]
-                        turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
-                    seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
-                    p_c, tan_c = c.evaluate(t), c.tangent(t)
-                    tail = float(c.length_between(t[-1], c.t1)[0])
-                per_curve[int(ci)] = (t, turn, seg, p_c, tan_c, tail)
-                s = s0 + np.concatenate([[0.0], np.cumsum(seg)])
-                if abs(turn) > options.corner_tolerance:
-                    corner_samples.append(n_pts)
-                    corner_angles.append(math.pi - turn)
-                pts.append(p_c)
-                tans.append(tan_c)
-                crv.append(int(ci))
-                par.append(t)
-                loop.append(lp)
-                arc.append(s)
-                s0 = s[-1] + tail
-                n_pts += len(t)
-            offsets.append(n_pts)
-            lengths.append(s0)
-        points = np.concatenate(pts)
-        counts = [len(t) for t in par]  # (np.full of each curve's and loop's number, at once)
-        crv = np.repeat(np.asarray(crv, dtype=np.int64), counts)
-        loop = np.repeat(np.asarray(loop, dtype=np.int64), counts)
+        (points, tangents, crv, par, loop, arc, offsets, lengths, corner_samples, corner_angles,
+         per_curve) = boundary_samples.sample_curves(curves, curve_loop, params, options.corner_tolerance, reuse)
         corner_samples = np.asarray(corner_samples, dtype=np.int64)
         angles = np.asarray(corner_angles, dtype=float)
         corners = Corners(corner_samples, points[corner_samples].reshape(-1, 2), angles, angles < math.pi,
                           corner_pattern(angles))
         out = cls(curves=tuple(curves), curve_loop=np.asarray(curve_loop), curve_ids=tuple(curve_ids),
-                  points=points, tangents=np.concatenate(tans), curve=crv,
-                  param=np.concatenate(par), loop=loop, arclength=np.concatenate(arc),
+                  points=points, tangents=tangents, curve=crv, param=par, loop=loop, arclength=arc,
                   loop_offsets=np.asarray(offsets, dtype=np.int64), loop_lengths=np.asarray(lengths),
                   corners=corners, frame=frame, spacing=float(h), options=options)
         object.__setattr__(out, "_per_curve", per_curve)  # for refined()
@@ -574,6 +485,7 @@ class Boundary:
             raise InvalidFaceError(f"the face's boundary is not simple ({reason}): "
                                    "wires must not cross or touch themselves or each other, "
                                    "and holes must lie inside the outer loop")
+
 
 def _signed_area(xy: np.ndarray) -> float:
     x, y = xy[:, 0], xy[:, 1]
