@@ -442,7 +442,7 @@ def cut_at(b, cross, e, i, f, kind):
     guess = e.points[j] + f * (e.points[j + 1] - e.points[j])
     hint_l = (e.left.curve[j:j + 2], e.left.param[j:j + 2])
     hint_r = (e.right.curve[j:j + 2], e.right.param[j:j + 2])
-    point, _ = medial_point(b, cross, guess, hint_l, hint_r)
+    point = medial_point(b, guess, hint_l, hint_r)
     (fl, cl, tl, _), (fr, cr, tr, _) = closest_among_many(b, point, (hint_l, hint_r))
     u, w = fl - point, fr - point
     theta = math.acos(max(-1.0, min(1.0, float(u @ w) / max(np.linalg.norm(u) * np.linalg.norm(w), 1e-300))))

@@ -170,20 +170,27 @@ def _separates(after, pair) -> bool:
 def _first_balanced(b, cross, sing, splits, blocks, candidates, node_quads, resolved, target=None):
     """Apply the first candidate that separates its two clusters into
     balanced blocks; the new blocks, or None. With the ``target`` block the
-    candidates cut, each is tried on the splits around it first."""
+    candidates cut, each after the first is tried on the splits around it
+    first: a cheaper graph that rejects most of the losers. The first
+    candidate, usually the winner (17 of the paper set's 18 step 2 cuts,
+    201 of 280 on 200 generated faces), goes to the whole graph at once,
+    which a winner needs anyway: the smaller one would cost two more block
+    builds."""
     local = None
-    if target is not None:
-        keep = _around_remembered(b, splits, target)
-        try:
-            local = (keep, blocks_from_splits(b, [splits[i] for i in keep], sing, node_quads))
-        except DecompositionError:
-            local = None
+    tried = 0
     for _, sp, where, pair in candidates:
         if isinstance(sp, tuple):
             sp = straightest_cut(b, cross, *sp, "singularity")
             if crosses_any(splits, sp.points):
                 continue  # refined along the edge into an earlier split
         trial = with_cut(splits, sp, where)
+        tried += 1
+        if tried == 2 and target is not None:
+            keep = _around_remembered(b, splits, target)
+            try:
+                local = (keep, blocks_from_splits(b, [splits[i] for i in keep], sing, node_quads))
+            except DecompositionError:
+                local = None
         if local is not None:
             keep, before = local
             try:

@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .crossfield import QUARTER, CrossAngles, wrap_quarter
+from .crossfield import QUARTER, CrossAngles
 
 __all__ = ["sliver_switches", "medial_points", "medial_point", "contact_key"]
 
@@ -77,9 +77,20 @@ def medial_points(b, cross: CrossAngles, guesses, hints_l, hints_r):
 
     Returns (points (m, 2), ψ_l − ψ_r unwrapped (m,), left, right), each
     side (s, loop, corner or −1, curve) of (m,) arrays."""
-    c = np.array(guesses, dtype=float).reshape(-1, 2)
     hints_l = tuple(np.atleast_2d(np.asarray(h)) for h in hints_l)
     hints_r = tuple(np.atleast_2d(np.asarray(h)) for h in hints_r)
+    c = _onto_axis(b, guesses, hints_l, hints_r)
+    (_, cl, tl, _), (_, cr, tr, _) = _both_sides(b, c, hints_l, hints_r)
+    corner_l, corner_r = b.corner_at(cl, tl), b.corner_at(cr, tr)
+    psi_l, s_l = cross.at(cl, tl, corner_l)
+    psi_r, s_r = cross.at(cr, tr, corner_r)
+    return (c, psi_l - psi_r, (s_l, b.curve_loop[cl], corner_l, cl), (s_r, b.curve_loop[cr], corner_r, cr))
+
+
+def _onto_axis(b, guesses, hints_l, hints_r) -> np.ndarray:
+    """The Newton iteration of :func:`medial_points` (hints as 2-D arrays):
+    the points (m, 2) on the exact medial axis."""
+    c = np.array(guesses, dtype=float).reshape(-1, 2)
     active = np.arange(len(c))
     small = 1e-13 * b.diagonal
     for _ in range(20):
@@ -97,18 +108,14 @@ def medial_points(b, cross: CrossAngles, guesses, hints_l, hints_r):
         c[active[moving]] += step[moving]
         going = moving & (np.linalg.norm(step, axis=1) >= small)
         active = active[going]
-    (_, cl, tl, _), (_, cr, tr, _) = _both_sides(b, c, hints_l, hints_r)
-    corner_l, corner_r = b.corner_at(cl, tl), b.corner_at(cr, tr)
-    psi_l, s_l = cross.at(cl, tl, corner_l)
-    psi_r, s_r = cross.at(cr, tr, corner_r)
-    return (c, psi_l - psi_r, (s_l, b.curve_loop[cl], corner_l, cl), (s_r, b.curve_loop[cr], corner_r, cr))
+    return c
 
 
-def medial_point(b, cross, guess, hint_l, hint_r):
-    """One point of :func:`medial_points`: (point (2,), ρ = ψ_l − ψ_r wrapped)."""
-    points, diff, _, _ = medial_points(b, cross, [guess], (np.asarray(hint_l[0])[None], np.asarray(hint_l[1])[None]),
-                                       (np.asarray(hint_r[0])[None], np.asarray(hint_r[1])[None]))
-    return points[0], float(wrap_quarter(diff[0]))
+def medial_point(b, guess, hint_l, hint_r) -> np.ndarray:
+    """One point of :func:`medial_points`, without the cross field's angles
+    at its touching points: the point (2,) alone."""
+    return _onto_axis(b, [guess], (np.asarray(hint_l[0])[None], np.asarray(hint_l[1])[None]),
+                      (np.asarray(hint_r[0])[None], np.asarray(hint_r[1])[None]))[0]
 
 
 # -- D along one sliver --------------------------------------------------------
