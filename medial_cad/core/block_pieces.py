@@ -91,6 +91,12 @@ def _count(x) -> int:
     return min(max(math.ceil(x) + 1, 8), 4000)
 
 
+def _diff(a: np.ndarray) -> np.ndarray:
+    """``np.diff(a)`` of a 1-D array: ``a[1:] - a[:-1]``, which is what it
+    computes, without its argument handling."""
+    return a[1:] - a[:-1]
+
+
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
@@ -109,7 +115,8 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         rs = crv.radius * crv.sweep
         angle = np.arctan2(rs * cos, rs * -sin)
         cx, cy = crv.centre
-        dx, dy = np.diff(cx + crv.radius * cos), np.diff(cy + crv.radius * sin)
+        x, y = cx + crv.radius * cos, cy + crv.radius * sin
+        dx, dy = _diff(x), _diff(y)
         # np.linalg.norm of the chords along one axis: sqrt(dx · dx + dy · dy)
         length = np.sqrt(dx * dx + dy * dy)
     else:
@@ -118,11 +125,13 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         chord = np.diff(points, axis=0)
         # np.linalg.norm(chord, axis=1) is this (its special case for one axis)
         length = np.sqrt(np.add.reduce(chord * chord, axis=1))
-    turn = np.abs(np.diff(angle))
+    turn = np.abs(_diff(angle))
     if not (turn < math.pi).all():  # else np.unwrap changes nothing (but the sign of a zero)
         turn = np.abs(np.diff(np.unwrap(angle)))
     steps = length / (0.5 * b.spacing) + turn / math.radians(2.5)
-    weight = np.concatenate([[0.0], np.cumsum(steps)])
+    weight = np.empty(len(steps) + 1)  # np.concatenate([[0.0], np.cumsum(steps)])
+    weight[0] = 0.0
+    np.cumsum(steps, out=weight[1:])
     n = _count(weight[-1])
     return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
 

@@ -225,8 +225,13 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     def spokes(where, q, touching):
         """(touching point, unit direction to q, curve, param), remembered."""
         if where not in lasting:
-            lasting[where] = [(p, (q - p) / np.linalg.norm(q - p), curve, param) for p, curve, param in touching
-                              if np.linalg.norm(q - p) > 1e-9 * b.diagonal]
+            kept = []
+            for p, curve, param in touching:
+                d = q - p
+                n = _length(d[0], d[1])  # np.linalg.norm(q - p), on floats
+                if n > 1e-9 * b.diagonal:
+                    kept.append((p, d / n, curve, param))
+            lasting[where] = kept
         return lasting[where]
 
     def balance_at(where, q):
