@@ -94,6 +94,31 @@ def _length(dx, dy) -> float:
     return float(np.linalg.norm(np.array([dx, dy])))
 
 
+@functools.lru_cache(maxsize=None)
+def _geos_length_is_sqrt() -> bool:
+    """Whether GEOS gives a two-point line's length as √(dx² + dy²) bit for
+    bit here (its sum over segments, one segment: the same operations)."""
+    import shapely
+
+    rng = np.random.default_rng(11)
+    a = rng.standard_normal((400, 2)) * rng.uniform(1e-3, 1e3, (400, 1))
+    c = a + rng.standard_normal((400, 2)) * rng.uniform(1e-6, 1e3, (400, 1))
+    geos = shapely.length(shapely.linestrings(np.stack([a, c], axis=1)))
+    return all(math.sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0)) == g
+               for (x0, y0), (x1, y1), g in zip(a.tolist(), c.tolist(), geos.tolist()))
+
+
+def _line_length(p, q) -> float:
+    """``shapely.LineString([p, q]).length`` (as the ray's cut was measured),
+    on floats where the probe finds GEOS computes it so."""
+    if _geos_length_is_sqrt():
+        (x0, y0), (x1, y1) = p.tolist(), q.tolist()
+        return math.sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0))
+    import shapely
+
+    return float(shapely.linestrings([p, q]).length)
+
+
 def _edge_arc(e) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(row_norms(np.diff(e.points, axis=0)))])
 
@@ -247,25 +272,30 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
 
     def ray(q, r, bal, p, d, curve, param):
+        """The rank of the ray's cut and a function that finishes it (see
+        :func:`in_order`: its check against the splits waits until tried)."""
         hit = _perpendicular_hit(b, p, d, splits, past=_length(q[0] - p[0], q[1] - p[1]) + near * r, limit=limit,
                                  memo=rays_cast)
         if hit is None:
             return None
         point, end, where, dev = hit
-        host = where[1] if where[0] == "split" else -1
         key = ("line", p.tobytes(), d.tobytes())
-        if key not in memo:  # the cut's length and its distances to the splits
-            line = shapely.linestrings([p, point])  # LineString([p, point]) without its checks
-            memo[key] = (line.length, shapely.distance(line, split_geoms) if len(split_geoms) else None)
-        length, gaps = memo[key]
+        if key not in memo:  # the cut's length, and its distances to the splits once needed
+            memo[key] = [_line_length(p, point), None]
+        rank = _rank(0, dev, bal, memo[key][0] / (2 * r) - 1)
+        return rank, functools.partial(finish, rank, r, p, point, end, where, curve, param, memo[key])
+
+    def finish(rank, r, p, point, end, where, curve, param, line):
         if len(split_geoms):
-            gap = gaps.copy()
-            if host >= 0:
-                gap[host] = np.inf
+            if line[1] is None:
+                line[1] = shapely.distance(shapely.linestrings([p, point]), split_geoms)
+            gap = line[1].copy()
+            if where[0] == "split":
+                gap[where[1]] = np.inf
             if (gap < 2 * margin * r).any():
                 return None  # would leave a sliver beside an earlier split
         sp = Split(np.array([p, point]), (int(curve), float(param)), end, "singularity")
-        return _rank(0, dev, bal, length / (2 * r) - 1), sp, where, pair
+        return rank, sp, where, pair
 
     n_rays = 0
     lines, split_geoms = split_shapes(splits)
