@@ -24,6 +24,9 @@ def in_order(ready, pending):
     finish): ``rank`` no less than ``bound``, ``finish()`` the candidate
     (whose first item is ``rank``) or None to leave it out. ``order``
     (unique) breaks ties among equal ranks, as a stable sort's input order."""
+    if not pending:  # a plain sort (orders are unique: no candidates compared)
+        yield from [c for _, _, c in sorted(ready, key=lambda x: (x[0], x[1]))]
+        return
     heap = [(rank, order, i) for i, (rank, order, _) in enumerate(ready)]
     items = [c for _, _, c in ready]
     unfinished = set()  # indices of items that are still finish functions

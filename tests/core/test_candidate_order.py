@@ -67,3 +67,12 @@ def test_line_length_is_geos_length():
         q = p + rng.standard_normal(2) * rng.uniform(1e-9, 1e4)
         assert _line_length(p, q) == shapely.LineString([p, q]).length
     assert isinstance(_geos_length_is_sqrt(), bool)
+
+
+@pytest.mark.parametrize("seed", range(50))
+def test_in_order_without_pending_is_the_heap_order(seed):
+    ready, _, _, _ = _case(seed)
+    expected = [c for _, _, c in sorted(ready, key=lambda x: (x[0], x[1]))]
+    assert list(in_order(ready, [])) == expected
+    # and with a pending one that makes nothing, the heap path gives the same
+    assert list(in_order(ready, [((9, 0.0), 10**6, lambda: None)])) == expected
