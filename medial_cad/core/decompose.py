@@ -173,7 +173,7 @@ def _hole_cuts(sing, splits):
     axis = sing.medial_axis
     b = axis.boundary
     for _ in range(b.n_loops):
-        blocks = blocks_from_splits(b, splits)
+        blocks = blocks_from_splits(b, splits, sing)  # with the singularities: the blocks step 2 starts from
         holed = [blk for blk in blocks if not blk.is_disc]
         if not holed:
             return
