@@ -19,12 +19,15 @@ with n = 1 (paper §4: an m-sided block has m such corners).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
 from ..core.graphs import components
 from ..core.fastnum import linspace, row_norms
 from .errors import MeshingError
+
+_SUM = np.add.reduce  # np.sum of a 1-D array, without its dispatch
 
 __all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "edges_nodes", "side_polyline"]
 
@@ -104,41 +107,68 @@ class EdgeGraph:
         return [i for i, e in enumerate(self.edges) if e.curve == curve]
 
 
-def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None, split_inner=None):
-    """(kind, key data, start xy, end xy) for every atom of a block's outer
-    cycle, cut at the ``cuts`` lying inside them (``by_curve``: curve -> the
-    parameters of its boundary cuts, ``split_xy`` (k, 2): the split cuts'
-    points, both taken from ``cuts`` when not given; ``memo``: curve points
-    already evaluated, by (curve, parameter); ``split_inner``: id(piece) ->
-    :func:`_split_cuts` of each split piece, computed for all at once)."""
-    if by_curve is None:
-        by_curve, split_xy = _cut_index(cuts)
-    memo = {} if memo is None else memo
-
-    def at(c, t):
-        key = (c, t)
-        if key not in memo:
-            memo[key] = boundary.curves[c].evaluate(t)[0]
-        return memo[key]
-
+def _atoms(block, by_curve, split_inner):
+    """(kind, key data, start, end) for every atom of a block's outer cycle,
+    cut at the cuts lying inside them (``by_curve``: curve -> the parameters
+    of its boundary cuts; ``split_inner``: id(piece) -> :func:`_split_cuts`
+    of each split piece, or None without split cuts). A boundary atom's ends
+    are ``(curve, parameter)`` keys for :func:`_curve_points`, a split atom's
+    its (2,) points."""
     out = []
     for piece in block.pieces:
         if piece.on_boundary:
             for c, t0, t1 in piece.intervals:
-                inner = sorted(t for t in by_curve.get(int(c), ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
+                c = int(c)
+                inner = sorted(t for t in by_curve.get(c, ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
                 ts = [float(t0)] + inner + [float(t1)]
                 for ta, tb in zip(ts[:-1], ts[1:]):
-                    out.append(("b", (int(c), ta, tb), at(int(c), ta), at(int(c), tb)))
+                    out.append(("b", (c, ta, tb), (c, ta), (c, tb)))
         else:
             p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
-            if split_inner is not None:
-                inner = split_inner[id(piece)]
-            else:
-                inner = _split_cuts(p0[None], p1[None], split_xy, tol)[0]
+            inner = split_inner[id(piece)] if split_inner is not None else ()
             pts = [p0] + [xy for _, xy in sorted(inner, key=lambda x: x[0])] + [p1]
             for pa, pb in zip(pts[:-1], pts[1:]):
                 out.append(("s", int(piece.split), pa, pb))
     return out
+
+
+@functools.lru_cache(maxsize=None)
+def trig_is_elementwise() -> bool:
+    """Whether numpy's cos and sin give each element of an array the number
+    they give it alone (a SIMD loop could treat lanes and a tail apart); an
+    arc's points are evaluated in one call only where this probe finds so."""
+    x = np.random.default_rng(11).uniform(-40.0, 40.0, 517)
+    cos, sin = np.cos(x), np.sin(x)
+    return all(np.cos(x[i:i + 1])[0] == cos[i] and np.sin(x[i:i + 1])[0] == sin[i] for i in range(len(x)))
+
+
+def _batched(curve) -> bool:
+    """Whether ``curve.evaluate`` of an array gives every element the point
+    its own call gives (a line's arithmetic is element-wise; an arc's is,
+    given :func:`trig_is_elementwise`)."""
+    from ..core.geometry import Arc, Line
+
+    kind = type(curve)
+    return kind is Line or (kind is Arc and trig_is_elementwise())
+
+
+def _curve_points(boundary, keys, memo) -> None:
+    """``memo[(c, t)] = boundary.curves[c].evaluate(t)[0]`` for every key
+    ``(c, t)`` not in ``memo`` yet, bit for bit: the parameters on one line
+    or arc evaluated in one call, the other curves' one by one."""
+    groups = {}
+    for key in keys:
+        if key not in memo:
+            c, t = key
+            if _batched(boundary.curves[c]):
+                groups.setdefault(c, {})[t] = None
+            else:
+                memo[key] = boundary.curves[c].evaluate(t)[0]
+    for c, ts in groups.items():
+        ts = list(ts)
+        xy = boundary.curves[c].evaluate(np.array(ts, dtype=float))
+        for t, row in zip(ts, xy):
+            memo[(c, t)] = row
 
 
 def _split_cuts(p0, p1, split_xy, tol) -> list:
@@ -185,8 +215,6 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         if not blk.is_disc:
             raise MeshingError(f"block {i} has a hole: only topological discs can be meshed")
     # 1. atoms and their end points
-    atoms = []  # per block, list of [kind, data, p0, p1]
-    ends = []
     by_curve, split_xy = _cut_index(cuts)
     split_inner = None
     if len(split_xy):  # the split cuts inside every split piece, in one call
@@ -194,12 +222,19 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         p0 = np.array([np.asarray(piece.points[0], float) for piece in pieces]).reshape(-1, 2)
         p1 = np.array([np.asarray(piece.points[-1], float) for piece in pieces]).reshape(-1, 2)
         split_inner = {id(piece): inner for piece, inner in zip(pieces, _split_cuts(p0, p1, split_xy, tol))}
-    for blk in blocks:
-        row = []
-        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy, memo, split_inner):
-            row.append([kind, data, len(ends), len(ends) + 1])
-            ends.extend([p0, p1])
-        atoms.append(row)
+    rows = [_atoms(blk, by_curve, split_inner) for blk in blocks]
+    _curve_points(b, [key for row in rows for a in row if a[0] == "b" for key in a[2:]], memo)
+    atoms = []  # per block, list of [kind, data, start end, end end]
+    ends = []
+    for row in rows:
+        out = []
+        for kind, data, p0, p1 in row:
+            out.append([kind, data, len(ends), len(ends) + 1])
+            if kind == "b":
+                p0, p1 = memo[p0], memo[p1]
+            ends.append(p0)
+            ends.append(p1)
+        atoms.append(out)
     ends = np.asarray(ends, float).reshape(-1, 2)
     from scipy.spatial import cKDTree
 
@@ -226,29 +261,38 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
                 on_curve += (u, v)
     is_vertex[on_curve] = True
     is_vertex |= np.array([len(t) != 2 for t in touching])
-    tree = cKDTree(vertices)  # one tree for every look-up below
+    # every look-up below in one query of one tree (each point's nearest
+    # vertex is its own search: the same answer as a query of its own)
+    corner_counts = [len(blk.corner_points) for blk in blocks]
+    queries = [np.asarray(blk.corner_points, float).reshape(-1, 2) for blk in blocks]
+    queries.append(np.asarray(b.corners.position, float).reshape(-1, 2) if len(b.corners) else np.zeros((0, 2)))
+    queries.append(np.array([c[3] for c in cuts], float).reshape(-1, 2))
+    dist, nearest = cKDTree(vertices).query(np.concatenate(queries))
+    n_corners = sum(corner_counts)
+    n_face = len(queries[-2])
+    dist_list, nearest_list = dist[:n_corners].tolist(), nearest[:n_corners].tolist()
     quads_at = []  # per block: vertex -> n
-    for blk in blocks:
+    at0 = 0
+    for blk, count in zip(blocks, corner_counts):
         at = {}
-        if len(blk.corner_points):
-            d, idx = tree.query(blk.corner_points)
-            for dist, vi, n in zip(d, idx, blk.corner_quads):
-                if dist <= 1e3 * tol:
-                    at[int(vi)] = int(n)
-                    if n != 2:
-                        is_vertex[vi] = True
+        for d, vi, n in zip(dist_list[at0:at0 + count], nearest_list[at0:at0 + count], blk.corner_quads.tolist()):
+            if d <= 1e3 * tol:
+                at[vi] = n
+                if n != 2:
+                    is_vertex[vi] = True
+        at0 += count
         quads_at.append(at)
-    if len(b.corners):
-        d, idx = tree.query(b.corners.position)
+    if n_face:
+        d, idx = dist[n_corners:n_corners + n_face], nearest[n_corners:n_corners + n_face]
         is_vertex[idx[d <= 1e3 * tol]] = True
     cut_vertices = np.zeros(0, dtype=np.int64)
     if len(cuts):
-        d, cut_vertices = tree.query(np.array([c[3] for c in cuts], float))
+        d, cut_vertices = dist[n_corners + n_face:], nearest[n_corners + n_face:]
         if np.any(d > 1e3 * tol):
             raise MeshingError("a template's spoke end is not on its block's outline")
         is_vertex[cut_vertices] = True
     # 3. edges: chains of atoms between vertices
-    edges, edge_of = [], {}
+    chains_of_edges, edge_of = [], {}
     block_chains = []
     is_vertex = is_vertex.tolist()
     for bi, row in enumerate(atoms):
@@ -268,12 +312,14 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         for chain in chains:
             key = frozenset((a[0], a[1]) if a[0] == "b" else (a[0], a[1], min(a[2], a[3]), max(a[2], a[3]))
                             for a in chain)
-            if key not in edge_of:
-                edge_of[key] = len(edges)
-                edges.append(_make_edge(b, vertices, chain, memo))
-            e = edge_of[key]
-            walked.append((e, edges[e].start == chain[0][2] and edges[e].end == chain[-1][3]))
+            e = edge_of.get(key)
+            if e is None:
+                e = edge_of[key] = len(chains_of_edges)
+                chains_of_edges.append(chain)
+            first_chain = chains_of_edges[e]
+            walked.append((e, first_chain[0][2] == chain[0][2] and first_chain[-1][3] == chain[-1][3]))
         block_chains.append(walked)
+    edges = _make_edges(b, vertices, chains_of_edges, memo)
     # 4. logical sides
     sides_out = []
     for bi, walked in enumerate(block_chains):
@@ -289,18 +335,59 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
 
 
-def _make_edge(b, vertices, chain, memo=None) -> Edge:
-    start, end = chain[0][2], chain[-1][3]
-    if chain[0][0] == "b":
-        c, t0, t1 = chain[0][1]
-        key = ("length", c, t0, t1)
-        memo = {} if memo is None else memo
-        if key not in memo:
-            memo[key] = float(b.curves[c].length_between(t0, t1)[0])
-        return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
-    pts = vertices[[start] + [a[3] for a in chain]]  # the same rows, one fancy index
-    return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
-                float(np.sum(row_norms(np.diff(pts, axis=0)))))
+def _make_edges(b, vertices, chains, memo) -> list:
+    """One :class:`Edge` per chain of atoms, bit for bit what one call per
+    edge gives (a boundary edge's exact arc length ``length_between(t0,
+    t1)``, a split edge's polyline and the sum of its segment lengths): the
+    lengths of the boundary edges on one line or arc in one call (their
+    arithmetic is element-wise), every split edge's segments in one array."""
+    from ..core.geometry import Arc, Line
+
+    groups = {}  # curve -> [(t0, t1)] of the lengths still to measure
+    splits = []  # indices of split chains
+    for k, chain in enumerate(chains):
+        if chain[0][0] == "b":
+            c, t0, t1 = chain[0][1]
+            key = ("length", c, t0, t1)
+            if key in memo:
+                continue
+            crv = b.curves[c]
+            if type(crv) in (Line, Arc):
+                groups.setdefault(c, []).append((t0, t1))
+            else:
+                memo[key] = float(crv.length_between(t0, t1)[0])
+        else:
+            splits.append(k)
+    for c, spans in groups.items():
+        lengths = b.curves[c].length_between(np.array([s[0] for s in spans], dtype=float),
+                                             np.array([s[1] for s in spans], dtype=float)).tolist()
+        for (t0, t1), length in zip(spans, lengths):
+            memo[("length", c, t0, t1)] = length
+    split_points, split_lengths = {}, {}
+    if splits:
+        index, bounds = [], []
+        for k in splits:
+            chain = chains[k]
+            bounds.append(len(index))
+            index.append(chain[0][2])
+            index.extend(a[3] for a in chain)
+        bounds.append(len(index))
+        pts = vertices[index]
+        norms = row_norms(pts[1:] - pts[:-1])  # np.diff's rows, across chain joins too (not read)
+        for k, lo, hi in zip(splits, bounds[:-1], bounds[1:]):
+            split_points[k] = pts[lo:hi].copy()
+            split_lengths[k] = float(_SUM(norms[lo:hi - 1]))
+    ends = vertices[[i for chain in chains for i in (chain[0][2], chain[-1][3])]].reshape(-1, 2, 2)
+    edges = []
+    for k, chain in enumerate(chains):
+        start, end = chain[0][2], chain[-1][3]
+        if chain[0][0] == "b":
+            c, t0, t1 = chain[0][1]
+            edges.append(Edge(start, end, c, t0, t1, ends[k], -1, memo[("length", c, t0, t1)]))
+        else:
+            edges.append(Edge(start, end, -1, float("nan"), float("nan"), split_points[k], int(chain[0][1]),
+                              split_lengths[k]))
+    return edges
 
 
 def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:

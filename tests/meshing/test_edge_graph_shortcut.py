@@ -1,0 +1,102 @@
+"""The batched edge graph (:func:`medial_cad.meshing.sides.edge_graph`: the
+points on one line or arc evaluated in one call, the lengths of their edges
+in one call, one tree query for every corner and cut) gives the graph of the
+per-atom code it replaced (``reference_sides``), bit for bit, with and
+without the template spoke ends as cuts."""
+
+import numpy as np
+import pytest
+
+import medial_cad
+from medial_cad.core.geometry import Arc, Line
+from medial_cad.meshing import sides
+from medial_cad.meshing.templates import choose_templates, place_spoke_ends
+
+from . import reference_sides
+from .conftest import FACES, decomposed
+
+
+def _same_array(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+def _same_float(a, b):
+    return np.float64(a).tobytes() == np.float64(b).tobytes()
+
+
+def assert_same_graph(got, want):
+    assert _same_array(got.vertices, want.vertices)
+    assert _same_array(got.cut_vertices, want.cut_vertices)
+    assert len(got.edges) == len(want.edges)
+    for e, f in zip(got.edges, want.edges):
+        assert (e.start, e.end, e.curve, e.split) == (f.start, f.end, f.curve, f.split)
+        assert type(e.t0) is type(f.t0) and type(e.t1) is type(f.t1) and type(e.length) is type(f.length)
+        assert _same_float(e.t0, f.t0) and _same_float(e.t1, f.t1) and _same_float(e.length, f.length)
+        assert _same_array(e.points, f.points)
+    assert len(got.blocks) == len(want.blocks)
+    for s, t in zip(got.blocks, want.blocks):
+        assert s.block == t.block and s.sides == t.sides and _same_array(s.corners, t.corners)
+
+
+def _check(dec):
+    memo, ref_memo = {}, {}
+    graph = sides.edge_graph(dec, memo=memo)
+    assert_same_graph(graph, reference_sides.edge_graph(dec, memo=ref_memo))
+    boundary = dec.singularities.medial_axis.boundary
+    _, cuts = place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    # a fresh memo and the first graph's one give the same second graph
+    assert_same_graph(sides.edge_graph(dec, cuts, memo), reference_sides.edge_graph(dec, cuts, ref_memo))
+    assert_same_graph(sides.edge_graph(dec, cuts), reference_sides.edge_graph(dec, cuts))
+    return len(cuts)
+
+
+@pytest.mark.parametrize("name", sorted(FACES))
+def test_edge_graph_is_the_reference_on_paper_faces(name):
+    _, dec = decomposed(name)
+    if dec.problems:
+        pytest.skip("decomposition not meshable")
+    _check(dec)
+
+
+def test_edge_graph_is_the_reference_on_generated_faces():
+    from tests.robustness import strategies as S
+
+    checked = with_cuts = 0
+    for i in range(40):
+        family = sorted(S.FAMILIES)[i % len(S.FAMILIES)]
+        shape = S.generate(family, S.RandomSource(1000 + i))
+        try:
+            dec = medial_cad.partition(shape).decompose(strict=False)
+        except medial_cad.MedialCadError:
+            continue
+        if dec.problems:
+            continue
+        try:
+            with_cuts += _check(dec) > 0
+        except medial_cad.MedialCadError:
+            continue
+        checked += 1
+    assert checked >= 10 and with_cuts >= 5
+
+
+def test_curve_points_are_one_call_each():
+    rng = np.random.default_rng(3)
+
+    class _Boundary:
+        curves = ([Line(rng.normal(size=2) * 10, rng.normal(size=2) * 10) for _ in range(5)]
+                  + [Arc(rng.normal(size=2), rng.uniform(0.01, 50), rng.uniform(-7, 7), s)
+                     for s in rng.uniform(-6.28, 6.28, size=5)])
+
+    keys = [(int(c), float(t)) for c, t in zip(rng.integers(0, 10, 600), rng.uniform(0, 1, 600))]
+    keys += [(c, 0.0) for c in range(10)] + [(c, 1.0) for c in range(10)]
+    memo = {}
+    sides._curve_points(_Boundary, keys, memo)
+    for c, t in keys:
+        assert _same_array(memo[(c, t)], _Boundary.curves[c].evaluate(t)[0])
+
+
+def test_trig_probe_matches_numpy_here():
+    x = np.random.default_rng(8).uniform(-9, 9, 300)
+    if sides.trig_is_elementwise():
+        assert all(_same_float(np.cos(x)[i], np.cos(x[i:i + 1])[0]) for i in range(len(x)))
