@@ -105,6 +105,20 @@ class QuadMesh:
         write_mesh(self, path, file_format)
 
 
+def _ints(values) -> list:
+    """``[int(c) for c in values]`` (an integer array's ``tolist`` gives those ints)."""
+    if type(values) is np.ndarray and values.dtype.kind in "iu":
+        return values.tolist()
+    return [int(c) for c in values]
+
+
+def _floats(values) -> list:
+    """``[float(t) for t in values]`` (a float64 array's ``tolist`` gives those floats)."""
+    if type(values) is np.ndarray and values.dtype == np.float64:
+        return values.tolist()
+    return [float(t) for t in values]
+
+
 class _Nodes:
     """The mesh nodes so far: positions in a growing (capacity, 2) buffer,
     boundary curve and parameter in lists."""
@@ -134,8 +148,8 @@ class _Nodes:
         rows = np.asarray(xy, float).reshape(-1, 2)
         start = self._grow(len(rows))
         self.buf[start:self.n] = rows
-        self.curve.extend([-1] * len(rows) if curve is None else [int(c) for c in curve])
-        self.param.extend([np.nan] * len(rows) if param is None else [float(t) for t in param])
+        self.curve.extend([-1] * len(rows) if curve is None else _ints(curve))
+        self.param.extend([np.nan] * len(rows) if param is None else _floats(param))
         return np.arange(start, self.n)
 
     def reserve(self, k: int) -> np.ndarray:

@@ -23,8 +23,9 @@ import functools
 
 import numpy as np
 
-from ..core.graphs import components
 from ..core.fastnum import linspace, row_norms
+from ..core.geometry import Arc, Line
+from ..core.graphs import components
 from .errors import MeshingError
 
 _SUM = np.add.reduce  # np.sum of a 1-D array, without its dispatch
@@ -146,8 +147,6 @@ def _batched(curve) -> bool:
     """Whether ``curve.evaluate`` of an array gives every element the point
     its own call gives (a line's arithmetic is element-wise; an arc's is,
     given :func:`trig_is_elementwise`)."""
-    from ..core.geometry import Arc, Line
-
     kind = type(curve)
     return kind is Line or (kind is Arc and trig_is_elementwise())
 
@@ -156,11 +155,13 @@ def _curve_points(boundary, keys, memo) -> None:
     """``memo[(c, t)] = boundary.curves[c].evaluate(t)[0]`` for every key
     ``(c, t)`` not in ``memo`` yet, bit for bit: the parameters on one line
     or arc evaluated in one call, the other curves' one by one."""
-    groups = {}
+    groups, batched = {}, {}
     for key in keys:
         if key not in memo:
             c, t = key
-            if _batched(boundary.curves[c]):
+            if c not in batched:
+                batched[c] = _batched(boundary.curves[c])
+            if batched[c]:
                 groups.setdefault(c, {})[t] = None
             else:
                 memo[key] = boundary.curves[c].evaluate(t)[0]
@@ -341,8 +342,6 @@ def _make_edges(b, vertices, chains, memo) -> list:
     t1)``, a split edge's polyline and the sum of its segment lengths): the
     lengths of the boundary edges on one line or arc in one call (their
     arithmetic is element-wise), every split edge's segments in one array."""
-    from ..core.geometry import Arc, Line
-
     groups = {}  # curve -> [(t0, t1)] of the lengths still to measure
     splits = []  # indices of split chains
     for k, chain in enumerate(chains):
@@ -407,33 +406,59 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
         return boundary.curves[edge.curve].evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
     fraction = linspace(0.0, 1.0, n + 1)
     if not edge.on_boundary:
-        seg = row_norms(np.diff(edge.points, axis=0))
-        cum = np.concatenate([[0.0], np.cumsum(seg)])
-        s = fraction * cum[-1]
-        xy = np.column_stack([np.interp(s, cum, edge.points[:, 0]), np.interp(s, cum, edge.points[:, 1])])
-        xy[0], xy[-1] = edge.points[0], edge.points[-1]
-        return xy, np.full(n + 1, -1, dtype=np.int64), np.full(n + 1, np.nan)
+        return _polyline_nodes(edge.points, fraction), np.full(n + 1, -1, dtype=np.int64), np.full(n + 1, np.nan)
     crv = boundary.curves[edge.curve]
-    grid = linspace(edge.t0, edge.t1, 129)
+    t = _arc_length_params(crv, edge.t0, edge.t1, fraction)[0]
+    return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
+
+
+def _polyline_nodes(points, fraction) -> np.ndarray:
+    """The points at arc-length ``fraction`` (from 0 to 1) along a polyline,
+    its own ends exactly at the ends."""
+    seg = row_norms(points[1:] - points[:-1])  # np.diff's rows
+    cum = np.empty(len(points))  # np.concatenate([[0.0], np.cumsum(seg)])
+    cum[0] = 0.0
+    np.cumsum(seg, out=cum[1:])
+    s = fraction * cum[-1]
+    xy = np.empty((len(s), 2))  # np.column_stack of the two interpolations
+    xy[:, 0] = np.interp(s, cum, points[:, 0])
+    xy[:, 1] = np.interp(s, cum, points[:, 1])
+    xy[0], xy[-1] = points[0], points[-1]
+    return xy
+
+
+def _speeds(crv, t) -> np.ndarray:
+    """``row_norms(crv.derivative(t))`` of a 1-D ``t``: for a line, whose
+    derivative rows are all ``p1 − p0``, the one norm they all have."""
+    if type(crv) is Line:
+        return np.full(len(t), row_norms((crv.p1 - crv.p0)[None, :])[0])
+    return row_norms(crv.derivative(t))
+
+
+def _arc_length_params(crv, t0, t1, fraction) -> tuple:
+    """``(t, grid, cum)``: the parameters at arc-length ``fraction`` of
+    ``[t0, t1]`` on ``crv`` (interpolated in a 129-sample arc-length table,
+    then three Newton steps on the exact arc length) and that table (the
+    parameter grid, the arc length from t0 at each)."""
+    grid = linspace(t0, t1, 129)
     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
     goal = fraction * cum[-1]
     t = np.interp(goal, cum, grid)
     for _ in range(3):  # Newton on s(t) = goal, exact arc length
         inner = t[1:-1]
-        s = crv.length_between(np.full(len(inner), edge.t0), inner)
-        speed = row_norms(crv.derivative(inner))
-        t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), edge.t0, edge.t1)
-    t[0], t[-1] = edge.t0, edge.t1
-    return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
+        s = crv.length_between(np.full(len(inner), t0), inner)
+        speed = _speeds(crv, inner)
+        t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), t0, t1)
+    t[0], t[-1] = t0, t1
+    return t, grid, cum
 
 
 def _elementwise_curves() -> tuple:
     # curves whose length_between, derivative and evaluate work element by
     # element (no sums along the array), so one call on many edges' samples
-    # gives each edge's own numbers
-    from ..core.geometry import Arc, Line
-
-    return Line, Arc
+    # gives each edge's own numbers: an arc's cos and sin only where the
+    # probe finds numpy's loops element-wise
+    return (Line, Arc) if trig_is_elementwise() else (Line,)
 
 
 def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
@@ -442,17 +467,23 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
     sampled together: the same element-wise operations on the rows of one
     array instead of one small array per edge. ``arcs`` (a dict), if given,
     receives index -> (parameter grid (129,), arc length from the edge's
-    start (129,)) of those edges: edge_nodes' first guess, for reuse."""
+    start (129,)) of the boundary edges: edge_nodes' first guess, for reuse."""
     n = int(n)
     out = [None] * len(edges)
     groups = {}
     batched = _elementwise_curves()
+    fraction = linspace(0.0, 1.0, n + 1)
     for k, e in enumerate(edges):
         if n >= 2 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
             groups.setdefault(e.curve, []).append(k)
+        elif e.on_boundary and n >= 1:  # edge_nodes' arc-length path, its table kept
+            crv = boundary.curves[e.curve]
+            t, grid, cum = _arc_length_params(crv, e.t0, e.t1, fraction)
+            out[k] = crv.evaluate(t)
+            if arcs is not None:
+                arcs[k] = (grid, cum)
         else:
             out[k] = edge_nodes(boundary, e, n)[0]
-    fraction = linspace(0.0, 1.0, n + 1)
     for c, ks in groups.items():
         crv, m = boundary.curves[c], len(ks)
         t0 = np.array([edges[k].t0 for k in ks], float)
@@ -466,7 +497,7 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
         for _ in range(3):  # edge_nodes' Newton steps
             inner = t[:, 1:-1].ravel()
             s = crv.length_between(lo, inner)
-            speed = row_norms(crv.derivative(inner))
+            speed = _speeds(crv, inner)
             t[:, 1:-1] = np.clip(inner - (s - inner_goal) / np.maximum(speed, 1e-300), lo, hi).reshape(m, n - 1)
         t[:, 0], t[:, -1] = t0, t1
         xy = crv.evaluate(t.ravel()).reshape(m, n + 1, 2)

@@ -95,7 +95,10 @@ class Sizing:
     def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:
         """(n + 1,) parameters in ``[t0, t1]`` equidistributing ρ."""
         grid = self._samples(curve, t0, t1)[0]
-        cum = np.concatenate([[0.0], np.cumsum(self._weights(curve, t0, t1))])
+        w = self._weights(curve, t0, t1)
+        cum = np.empty(len(w) + 1)  # np.concatenate([[0.0], np.cumsum(w)])
+        cum[0] = 0.0
+        np.cumsum(w, out=cum[1:])
         t = np.interp(linspace(0.0, cum[-1], n + 1), cum, grid)
         t[0], t[-1] = t0, t1
         return t

@@ -29,6 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kernels
+from ..core.fastnum import row_norms
 
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
@@ -142,13 +143,27 @@ def untangle(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, rounds:
     return points
 
 
+def median(x) -> float:
+    """``float(np.median(x))`` of a non-empty 1-D float64 array, without its
+    dispatch: the middle order statistic, or the two middle ones' mean as
+    np.mean takes it (their sum, divided by 2); nan when any element is."""
+    n = len(x)
+    h = n // 2
+    part = np.partition(x, [h - 1, h, n - 1] if n % 2 == 0 else [h, n - 1])  # np.median's kth
+    if part[-1] != part[-1]:  # a nan sorts last
+        return float("nan")
+    if n % 2:
+        return float(part[h])
+    return float((part[h - 1] + part[h]) / 2)
+
+
 def _normalised(points, quads):
     """(origin, scale): the points' centre and their quads' median edge, so
     that (points − origin) / scale is of order one whatever the face's units
     (the squares of 1e90 or 1e-90 would overflow or vanish)."""
     origin = 0.5 * (points.min(axis=0) + points.max(axis=0))
-    edges = np.linalg.norm(points[quads[:, 1]] - points[quads[:, 0]], axis=1)
-    scale = float(np.median(edges)) if len(edges) else 1.0
+    edges = row_norms(points[quads[:, 1]] - points[quads[:, 0]])  # np.linalg.norm(·, axis=1)
+    scale = median(edges) if len(edges) else 1.0
     return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
 
 
@@ -316,7 +331,7 @@ class _Energy:
         a = p[self.nx] - p[self.v]
         b = p[self.pv] - p[self.v]
         area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
-        self.delta2 = 4.0 * (1e-3 * float(np.median(area)) if len(area) else 0.0) ** 2
+        self.delta2 = 4.0 * (1e-3 * median(area) if len(area) else 0.0) ** 2
         self.target, self.weight = float(target), float(weight)
 
     def points(self, flat):
@@ -430,18 +445,39 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
     return x
 
 
+def _free_rows(n: int, quads: np.ndarray, rows: np.ndarray) -> tuple:
+    """``(indptr, indices, degree)`` of the rows ``rows`` (ascending) of
+    :func:`_adjacency`: what ``adj[rows].indptr``, ``adj[rows].indices`` and
+    the rows' ``max(adj.sum(axis=1), 1)`` are, without building the sparse
+    matrix. ``tocsr`` leaves the COO matrix canonical (each row's neighbours
+    once, ascending), which is the order of the sorted unique keys
+    ``row · n + column``; the sums of ones are neighbour counts."""
+    q = np.asarray(quads, dtype=np.int64)
+    a, b = q.ravel(), np.roll(q, -1, axis=1).ravel()
+    keys = np.sort(np.concatenate([a * n + b, b * n + a]))
+    first = np.ones(len(keys), dtype=bool)  # np.unique's values: each key's first copy in sorted order
+    np.not_equal(keys[1:], keys[:-1], out=first[1:])
+    row, col = np.divmod(keys[first], n)
+    counts = np.bincount(row, minlength=n)
+    keep = np.zeros(n, dtype=bool)
+    keep[rows] = True
+    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum(counts[rows], out=indptr[1:])
+    return indptr, col[keep[row]], np.maximum(counts[rows], 1).astype(float)
+
+
 def _laplace(points, quads, free, sweeps, rate=0.5):
     """Plain (unguarded) Jacobi Laplacian sweeps of the ``free`` nodes."""
-    adj = _adjacency(len(points), quads)
-    degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
     rows = np.nonzero(free)[0]
-    adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
     _kernels.load(len(points))
     if _kernels.laplace_sweeps is not None:  # the same sums in the same order, compiled
-        _kernels.laplace_sweeps(out, rows, adj.indptr.astype(np.int64), adj.indices.astype(np.int64),
-                                degree[:, 0].astype(float), int(sweeps), float(rate))
+        indptr, indices, degree = _free_rows(len(points), quads, rows)
+        _kernels.laplace_sweeps(out, rows, indptr, indices, degree, int(sweeps), float(rate))
         return out
+    adj = _adjacency(len(points), quads)
+    degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
+    adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     for _ in range(sweeps):
         out[rows] += rate * ((adj @ out) / degree - out[rows])
     return out

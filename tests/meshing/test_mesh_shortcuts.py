@@ -1,0 +1,150 @@
+"""The meshing stage's shortcuts give the numbers of the code they replace,
+bit for bit: the Laplacian's adjacency rows without scipy's sparse matrix,
+the median, a line's speeds, the polyline and arc-length node placement,
+edge_samples' arc-length tables and the node lists' conversions."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from medial_cad.core import shapes
+from medial_cad.core.fastnum import linspace, row_norms
+from medial_cad.core.geometry import Arc, Line
+from medial_cad.meshing import quad_mesh, sides, smoothing
+
+from .conftest import meshed
+
+
+def _bits(a):
+    a = np.asarray(a)
+    return a.dtype, a.shape, a.tobytes()
+
+
+def _quads_sets():
+    rng = np.random.default_rng(1)
+    out = []
+    for _ in range(150):
+        n = int(rng.integers(4, 300))
+        out.append((n, rng.integers(0, n, size=(int(rng.integers(1, 200)), 4)), rng.random(n) < 0.6))
+    for name in ("pinched_rectangle", "plate_with_holes"):
+        mesh = meshed(name)[2]
+        out.append((len(mesh.points), mesh.quads, mesh.node_curve < 0))
+    return out
+
+
+def test_free_rows_are_the_sparse_adjacency_rows():
+    for n, quads, free in _quads_sets():
+        rows = np.nonzero(free)[0]
+        adj = smoothing._adjacency(n, quads)
+        degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None][rows]
+        sub = adj[rows]
+        indptr, indices, deg = smoothing._free_rows(n, quads, rows)
+        assert _bits(indptr) == _bits(sub.indptr.astype(np.int64))
+        assert _bits(indices) == _bits(sub.indices.astype(np.int64))
+        assert _bits(deg) == _bits(degree[:, 0].astype(float))
+
+
+def test_median_is_numpys():
+    rng = np.random.default_rng(2)
+    for _ in range(3000):
+        n = int(rng.integers(1, 60))
+        if rng.random() < 0.3:
+            x = rng.choice([0.0, 1.0, 2.5, 1e-300, 3.0], n)
+        else:
+            x = rng.random(n) * 10 ** rng.uniform(-300, 300)
+        got = smoothing.median(x)
+        if rng.random() < 0.05:
+            x[rng.integers(0, n)] = np.nan
+            got = smoothing.median(x)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                want = float(np.median(x))
+        else:
+            want = float(np.median(x))
+        assert type(got) is float and _bits(got) == _bits(want)
+
+
+def _curves():
+    rng = np.random.default_rng(4)
+    out = [Line(rng.normal(size=2) * 10 ** rng.uniform(-3, 3), rng.normal(size=2) * 10) for _ in range(20)]
+    out += [Arc(rng.normal(size=2), rng.uniform(0.01, 50), rng.uniform(-7, 7), s) for s in rng.uniform(-6.28, 6.28, 8)]
+    for shape in shapes.paper_set():
+        out += list(shape.boundary().curves)
+    return out
+
+
+def _reference_arc_length(crv, t0, t1, n):
+    # edge_nodes' arc-length path as it was
+    fraction = linspace(0.0, 1.0, n + 1)
+    grid = linspace(t0, t1, 129)
+    cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
+    goal = fraction * cum[-1]
+    t = np.interp(goal, cum, grid)
+    for _ in range(3):
+        inner = t[1:-1]
+        s = crv.length_between(np.full(len(inner), t0), inner)
+        speed = row_norms(crv.derivative(inner))
+        t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), t0, t1)
+    t[0], t[-1] = t0, t1
+    return t, grid, cum
+
+
+def test_speeds_and_arc_length_params_are_the_reference():
+    rng = np.random.default_rng(6)
+    for crv in _curves():
+        lo, hi = float(getattr(crv, "t0", 0.0)), float(getattr(crv, "t1", 1.0))
+        t = rng.uniform(lo, hi, 50)
+        assert _bits(sides._speeds(crv, t)) == _bits(row_norms(crv.derivative(t)))
+        assert _bits(sides._speeds(crv, t[:0])) == _bits(row_norms(crv.derivative(t[:0])))
+        for n in (1, 2, 7, 64):
+            a, b = (float(v) for v in np.sort(rng.uniform(lo, hi, 2)))
+            got = sides._arc_length_params(crv, a, b, linspace(0.0, 1.0, n + 1))
+            want = _reference_arc_length(crv, a, b, n)
+            assert all(_bits(x) == _bits(y) for x, y in zip(got, want))
+
+
+def test_polyline_nodes_are_the_reference():
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        pts = rng.normal(size=(int(rng.integers(2, 12)), 2)) * 10 ** rng.uniform(-5, 5)
+        if rng.random() < 0.1:
+            pts[1] = pts[0]  # a zero-length segment
+        n = int(rng.integers(1, 70))
+        fraction = linspace(0.0, 1.0, n + 1)
+        seg = row_norms(np.diff(pts, axis=0))
+        cum = np.concatenate([[0.0], np.cumsum(seg)])
+        s = fraction * cum[-1]
+        want = np.column_stack([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])])
+        want[0], want[-1] = pts[0], pts[-1]
+        assert _bits(sides._polyline_nodes(pts, fraction)) == _bits(want)
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle"])
+def test_edge_samples_tables_are_the_recomputed_ones(name):
+    dec = meshed(name)[1]
+    boundary = dec.singularities.medial_axis.boundary
+    graph = sides.edge_graph(dec)
+    arcs = {}
+    got = sides.edge_samples(boundary, graph.edges, 64, arcs)
+    for k, e in enumerate(graph.edges):
+        assert _bits(got[k]) == _bits(sides.edge_nodes(boundary, e, 64)[0])
+        if e.on_boundary:
+            crv = boundary.curves[e.curve]
+            grid = linspace(e.t0, e.t1, 129)
+            cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
+            assert _bits(arcs[k][0]) == _bits(grid) and _bits(arcs[k][1]) == _bits(cum)
+        else:
+            assert k not in arcs
+
+
+def test_node_list_conversions():
+    rng = np.random.default_rng(3)
+    ints = rng.integers(-5, 50, 30)
+    floats = np.concatenate([rng.normal(size=30), [np.nan, -0.0, np.inf]])
+    assert quad_mesh._ints(ints) == [int(c) for c in ints]
+    assert all(type(c) is int for c in quad_mesh._ints(ints))
+    assert quad_mesh._ints([1, np.int64(2)]) == [1, 2]
+    got, want = quad_mesh._floats(floats), [float(t) for t in floats]
+    assert all(type(t) is float for t in got) and _bits(got) == _bits(want)
+    assert quad_mesh._floats(np.arange(3)) == [0.0, 1.0, 2.0]
