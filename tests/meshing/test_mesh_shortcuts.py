@@ -148,3 +148,25 @@ def test_node_list_conversions():
     got, want = quad_mesh._floats(floats), [float(t) for t in floats]
     assert all(type(t) is float for t in got) and _bits(got) == _bits(want)
     assert quad_mesh._floats(np.arange(3)) == [0.0, 1.0, 2.0]
+
+
+@pytest.mark.parametrize("name", ["pinched_rectangle", "plate_with_holes"])
+def test_relax_and_polish_kernels_are_numpys(name):
+    # the Laplacian's adjacency rows (kernel path) and the polish kernels
+    # (numba's numpy error model) against the numpy code
+    pytest.importorskip("numba")
+    from medial_cad.core import jit
+
+    def run(flag, fn, *args):
+        jit.enabled(flag, min_size=0)
+        try:
+            return fn(*args)
+        finally:
+            jit.enabled(True, min_size=jit.MIN_SIZE)
+
+    mesh = meshed(name, smoothing=0)[2]
+    points, quads, movable = mesh.points, mesh.quads, mesh.node_curve < 0
+    relaxed = run(True, smoothing.relax, points, quads, movable, 40, 60)
+    assert _bits(relaxed) == _bits(run(False, smoothing.relax, points, quads, movable, 40, 60))
+    polished = run(True, smoothing.polish, relaxed, quads, movable)
+    assert _bits(polished) == _bits(run(False, smoothing.polish, relaxed, quads, movable))
