@@ -239,8 +239,10 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     ends = np.asarray(ends, float).reshape(-1, 2)
     from scipy.spatial import cKDTree
 
-    labels = components(len(ends), np.array(sorted(cKDTree(ends).query_pairs(tol)), dtype=np.int64))
-    _, first, vertex_of = np.unique(labels, return_index=True, return_inverse=True)
+    # the pairs in the tree's order: components labels by each component's
+    # lowest item, whatever the order of the pairs
+    labels = components(len(ends), cKDTree(ends).query_pairs(tol, output_type="ndarray"))
+    first, vertex_of = _first_of_each(labels)
     vertices = ends[first]
     vertex_of = vertex_of.tolist()
     for row in atoms:
@@ -334,6 +336,25 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
             sides.append(tuple(walked[(k + s) % len(walked)] for s in range(span)))
         sides_out.append(BlockSides(bi, np.array([starts[k] for k in corner_pos], dtype=np.int64), tuple(sides)))
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
+
+
+def _first_of_each(labels) -> tuple:
+    """``np.unique(labels, return_index=True, return_inverse=True)[1:]``: for
+    labels numbered in order of first appearance (0, then each new one the
+    next number), as :func:`~medial_cad.core.graphs.components` numbers
+    them, each label's first index and the labels themselves; other labels
+    go to np.unique."""
+    labels = np.asarray(labels)
+    if len(labels) and labels.dtype.kind in "iu":
+        top = np.maximum.accumulate(labels)
+        new = np.empty(len(labels), dtype=bool)
+        new[0] = True
+        np.greater(top[1:], top[:-1], out=new[1:])
+        first = np.flatnonzero(new)
+        if labels[0] == 0 and np.array_equal(labels[first], np.arange(len(first))):
+            return first, labels.astype(np.intp, copy=False)
+    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    return first, inverse
 
 
 def _make_edges(b, vertices, chains, memo) -> list:

@@ -100,3 +100,23 @@ def test_trig_probe_matches_numpy_here():
     x = np.random.default_rng(8).uniform(-9, 9, 300)
     if sides.trig_is_elementwise():
         assert all(_same_float(np.cos(x)[i], np.cos(x[i:i + 1])[0]) for i in range(len(x)))
+
+
+def test_pair_array_and_first_of_each_are_the_set_and_np_unique():
+    from scipy.spatial import cKDTree
+
+    from medial_cad.core.graphs import components
+
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        pts = rng.normal(size=(int(rng.integers(1, 200)), 2))
+        pts = np.concatenate([pts, pts[rng.integers(0, len(pts), len(pts) // 2)] + rng.normal(size=(len(pts) // 2, 2)) * 1e-12])
+        tree = cKDTree(pts)
+        as_array = tree.query_pairs(1e-10, output_type="ndarray")
+        assert set(map(tuple, as_array.tolist())) == tree.query_pairs(1e-10)
+        labels = components(len(pts), as_array)
+        assert _same_array(labels, components(len(pts), np.array(sorted(tree.query_pairs(1e-10)), dtype=np.int64)))
+        for lab in (labels, rng.integers(0, 10, len(pts)), rng.permutation(len(pts))):
+            first, inverse = sides._first_of_each(lab)
+            _, want_first, want_inverse = np.unique(lab, return_index=True, return_inverse=True)
+            assert _same_array(first, want_first) and _same_array(inverse, want_inverse)
