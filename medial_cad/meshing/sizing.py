@@ -24,6 +24,8 @@ from ..core.fastnum import linspace
 
 __all__ = ["Sizing"]
 
+_SUM = np.add.reduce  # np.sum of a 1-D array (the same pairwise sum), without its dispatch
+
 
 def _constant_curvature(curve):
     """|κ| of a line or an arc: the number ``np.abs(curve.curvature(t))``
@@ -84,12 +86,12 @@ class Sizing:
     def goal_and_least(self, curve, t0: float, t1: float) -> tuple:
         """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
         _, ds, kappa = self._samples(curve, t0, t1)
-        goal = float(np.sum(self._weights(curve, t0, t1)))
+        goal = float(_SUM(self._weights(curve, t0, t1)))
         constant = _constant_curvature(curve)
         if constant is not None:
-            least = float(np.sum(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
+            least = float(_SUM(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
         else:
-            least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
+            least = float(_SUM(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
         return goal, max(1, int(math.ceil(least - 1e-9)))
 
     def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:

@@ -26,6 +26,8 @@ per-node repair of folded quads) remain for folds the relaxation leaves.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from . import _kernels
@@ -167,12 +169,23 @@ def _normalised(points, quads):
     return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
 
 
+def _stable_order(nodes) -> np.ndarray:
+    """``np.argsort(nodes, kind="stable")`` of non-negative integers: the
+    sorted keys ``node · k + position`` (all distinct, so any sort puts them
+    in that one order) give back the positions, and numpy's sort of plain
+    integers is much faster than its stable argsort."""
+    k = len(nodes)
+    if not k or nodes.dtype.kind not in "iu" or int(nodes.min()) < 0 or int(nodes.max()) >= (2 ** 62) // k:
+        return np.argsort(nodes, kind="stable")
+    return np.sort(nodes.astype(np.int64) * k + np.arange(k)) % k
+
+
 def _incidence(n: int, quads: np.ndarray):
     """Per node, padded to the largest valence: the other three nodes of each
     incident quad as (prev, opposite, next) in the quad's CCW order, and a mask."""
     q = np.asarray(quads)
     nodes = q.ravel()
-    order = np.argsort(nodes, kind="stable")
+    order = _stable_order(nodes)
     counts = np.bincount(nodes, minlength=n)
     width = int(counts.max()) if len(counts) else 0
     start = np.concatenate([[0], np.cumsum(counts)[:-1]])
@@ -228,6 +241,14 @@ def _colours(nbr, mask, nodes):
     return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
 
 
+@functools.lru_cache(maxsize=None)
+def _directions() -> np.ndarray:
+    """The polish's candidate moves: none, then the 8 unit directions (the
+    same numbers every call, computed once; read, never written)."""
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    return np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
+
+
 def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: float = 0.97,
            margin: float = 0.05, rounds: int = 8, sweeps: int = 12) -> np.ndarray:
     """A copy of ``points`` with the worst quad corners raised: in each round
@@ -248,10 +269,9 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
-    edge = np.linalg.norm(points[nbr[..., 2]] - points[:, None, :], axis=-1)
+    edge = row_norms(points[nbr[..., 2]] - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
     first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
-    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
-    dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
+    dirs = _directions()
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0
     # (for the kernel) the worst corner each node shapes where it stands, kept

@@ -170,3 +170,18 @@ def test_relax_and_polish_kernels_are_numpys(name):
     assert _bits(relaxed) == _bits(run(False, smoothing.relax, points, quads, movable, 40, 60))
     polished = run(True, smoothing.polish, relaxed, quads, movable)
     assert _bits(polished) == _bits(run(False, smoothing.polish, relaxed, quads, movable))
+
+
+def test_stable_order_is_the_stable_argsort():
+    rng = np.random.default_rng(12)
+    for _ in range(300):
+        nodes = rng.integers(0, int(rng.integers(1, 400)), int(rng.integers(0, 2000)))
+        for x in (nodes, nodes.astype(np.int32), nodes.astype(np.uint16)):
+            assert _bits(smoothing._stable_order(x)) == _bits(np.argsort(x, kind="stable"))
+    assert _bits(smoothing._stable_order(np.array([3, -1, 3]))) == _bits(np.argsort([3, -1, 3], kind="stable"))
+
+
+def test_polish_directions_are_the_per_call_ones():
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    want = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
+    assert _bits(smoothing._directions()) == _bits(want)
