@@ -433,13 +433,21 @@ def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
     return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
 
 
-def _polyline_nodes(points, fraction) -> np.ndarray:
-    """The points at arc-length ``fraction`` (from 0 to 1) along a polyline,
-    its own ends exactly at the ends."""
+def polyline_arc_length(points) -> np.ndarray:
+    """(k,) arc length from a polyline's first point at each of its k points:
+    ``np.concatenate([[0.0], np.cumsum(row_norms(np.diff(points, axis=0)))])``."""
     seg = row_norms(points[1:] - points[:-1])  # np.diff's rows
-    cum = np.empty(len(points))  # np.concatenate([[0.0], np.cumsum(seg)])
+    cum = np.empty(len(points))
     cum[0] = 0.0
     np.cumsum(seg, out=cum[1:])
+    return cum
+
+
+def _polyline_nodes(points, fraction, cum=None) -> np.ndarray:
+    """The points at arc-length ``fraction`` (from 0 to 1) along a polyline,
+    its own ends exactly at the ends (``cum``: its
+    :func:`polyline_arc_length`, computed when not given)."""
+    cum = polyline_arc_length(points) if cum is None else cum
     s = fraction * cum[-1]
     xy = np.empty((len(s), 2))  # np.column_stack of the two interpolations
     xy[:, 0] = np.interp(s, cum, points[:, 0])
@@ -488,7 +496,8 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
     sampled together: the same element-wise operations on the rows of one
     array instead of one small array per edge. ``arcs`` (a dict), if given,
     receives index -> (parameter grid (129,), arc length from the edge's
-    start (129,)) of the boundary edges: edge_nodes' first guess, for reuse."""
+    start (129,)) of the boundary edges: edge_nodes' first guess, for reuse;
+    and of a split edge (its points, :func:`polyline_arc_length` of them)."""
     n = int(n)
     out = [None] * len(edges)
     groups = {}
@@ -503,6 +512,11 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
             out[k] = crv.evaluate(t)
             if arcs is not None:
                 arcs[k] = (grid, cum)
+        elif n >= 1:  # edge_nodes' polyline path, its table kept
+            cum = polyline_arc_length(e.points)
+            out[k] = _polyline_nodes(e.points, fraction, cum)
+            if arcs is not None:
+                arcs[k] = (e.points, cum)
         else:
             out[k] = edge_nodes(boundary, e, n)[0]
     for c, ks in groups.items():

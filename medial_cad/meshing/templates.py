@@ -114,7 +114,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
     the new vertices for :func:`~.sides.edge_graph` (``cuts``).
     """
-    from .sides import edge_samples
+    from .sides import edge_samples, polyline_arc_length
 
     out, cuts = [], []
     # every side edge of a midpoint template sampled once (an edge two blocks
@@ -177,13 +177,16 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                 point = crv.evaluate(t)[0]
                 cuts.append(("b", edge.curve, t, point))
             else:
-                seg = row_norms(np.diff(edge.points, axis=0))
-                cum = np.concatenate([[0.0], np.cumsum(seg)])
+                if e in arc_table:  # edge_samples' own arc-length table of the polyline
+                    cum = arc_table[e][1]
+                else:
+                    cum = polyline_arc_length(edge.points)
                 point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
                                   np.interp(local * cum[-1], cum, edge.points[:, 1])])
                 cuts.append(("s", edge.split, float("nan"), point))
             ends.append(point)
-        out.append(dataclasses.replace(tpl, spoke_ends=np.asarray(ends, float)))
+        out.append(Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
+                            np.asarray(ends, float)))  # dataclasses.replace(tpl, spoke_ends=…)
     return tuple(out), cuts
 
 

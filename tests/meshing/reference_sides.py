@@ -211,3 +211,93 @@ def _make_edge(b, vertices, chain, memo=None) -> Edge:
     return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
                 float(np.sum(row_norms(np.diff(pts, axis=0)))))
 
+
+
+# templates.place_spoke_ends as it was (dataclasses.replace, its polyline
+# tables recomputed), for tests/meshing/test_edge_graph_shortcut.py
+import bisect  # noqa: E402
+import dataclasses  # noqa: E402
+
+from medial_cad.core.fastnum import linspace, linspace_at, norm_is_sqrt  # noqa: E402
+from medial_cad.meshing.templates import TemplateKind  # noqa: E402
+
+
+def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:
+    """M_i for every midpoint template: the point of side i closest to the
+    centre, at least ``keep_off`` of the side's length from its corners, and
+    moved onto an existing vertex of the side within ``snap`` of its length.
+
+    Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
+    the new vertices for :func:`~.sides.edge_graph` (``cuts``).
+    """
+    from medial_cad.meshing.sides import edge_samples
+
+    out, cuts = [], []
+    # every side edge of a midpoint template sampled once (an edge two blocks
+    # share too), all in one call
+    needed = list(dict.fromkeys(e for sides, tpl in zip(graph.blocks, templates)
+                                if tpl.kind is TemplateKind.MIDPOINT for side in sides.sides for e, _ in side))
+    arcs = {}
+    sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64, arcs)))
+    arc_table = {needed[k]: v for k, v in arcs.items()}
+    for sides, tpl in zip(graph.blocks, templates):
+        if tpl.kind is not TemplateKind.MIDPOINT:
+            out.append(tpl)
+            continue
+        # each side edge's sample nearest the centre (the first of equals),
+        # for all the template's sides at once
+        walk = [ef for side in sides.sides for ef in side]
+        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in walk]) - tpl.centre
+        dist = row_norms(rows.reshape(-1, 2)).reshape(len(walk), -1)
+        nearest = np.argmin(dist, axis=1)
+        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
+            dist = dist[np.arange(len(walk)), nearest].tolist()
+        else:
+            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
+        nearest = nearest.tolist()
+        ends = []
+        first = 0  # the side's first edge in walk
+        for side in sides.sides:
+            lengths = [graph.edges[e].length for e, _ in side]
+            starts = [0.0]  # np.cumsum's running sums, in the same order
+            for length in lengths:
+                starts.append(starts[-1] + length)
+            total = starts[-1]
+            best = None  # (distance, arc position)
+            for i in range(len(side)):
+                if best is None or dist[first + i] < best[0]:
+                    # s0 + linspace(0, length, samples)[k], the one element
+                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], nearest[first + i]))
+            first += len(side)
+            lo, hi = keep_off * total, (1 - keep_off) * total
+            at = float(min(max(best[1], lo), hi))  # np.clip's value (NaN kept)
+            near = [abs(s0 - at) for s0 in starts[1:-1]]
+            if near and min(near) <= snap * total:  # an existing vertex of the side
+                j = near.index(min(near)) + 1  # np.argmin: the first of equals
+                e, forward = side[j]
+                ends.append(graph.vertices[graph.edges[e].start if forward else graph.edges[e].end])
+                continue
+            j = min(max(bisect.bisect_right(starts, at) - 1, 0), len(side) - 1)  # np.searchsorted(…, "right")
+            e, forward = side[j]
+            edge = graph.edges[e]
+            local = np.float64(at - starts[j]) / lengths[j]
+            local = local if forward else 1.0 - local
+            if edge.on_boundary:
+                crv = boundary.curves[edge.curve]
+                if e in arc_table:  # edge_samples' own parameter grid and arc lengths
+                    grid, cum = arc_table[e]
+                else:
+                    grid = linspace(edge.t0, edge.t1, 129)
+                    cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
+                t = float(np.interp(local * cum[-1], cum, grid))
+                point = crv.evaluate(t)[0]
+                cuts.append(("b", edge.curve, t, point))
+            else:
+                seg = row_norms(np.diff(edge.points, axis=0))
+                cum = np.concatenate([[0.0], np.cumsum(seg)])
+                point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
+                                  np.interp(local * cum[-1], cum, edge.points[:, 1])])
+                cuts.append(("s", edge.split, float("nan"), point))
+            ends.append(point)
+        out.append(dataclasses.replace(tpl, spoke_ends=np.asarray(ends, float)))
+    return tuple(out), cuts

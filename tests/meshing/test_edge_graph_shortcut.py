@@ -44,7 +44,16 @@ def _check(dec):
     graph = sides.edge_graph(dec, memo=memo)
     assert_same_graph(graph, reference_sides.edge_graph(dec, memo=ref_memo))
     boundary = dec.singularities.medial_axis.boundary
-    _, cuts = place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    want_templates, want_cuts = reference_sides.place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    assert all(
+        (a.block, a.kind, a.m, a.singularities) == (b.block, b.kind, b.m, b.singularities)
+        and _same_array(a.centre, b.centre) and (a.spoke_ends is None) == (b.spoke_ends is None)
+        and (a.spoke_ends is None or _same_array(a.spoke_ends, b.spoke_ends))
+        for a, b in zip(templates, want_templates, strict=True))
+    assert len(cuts) == len(want_cuts)
+    for a, b in zip(cuts, want_cuts):
+        assert a[:2] == b[:2] and _same_float(a[2], b[2]) and _same_array(a[3], b[3])
     # a fresh memo and the first graph's one give the same second graph
     assert_same_graph(sides.edge_graph(dec, cuts, memo), reference_sides.edge_graph(dec, cuts, ref_memo))
     assert_same_graph(sides.edge_graph(dec, cuts), reference_sides.edge_graph(dec, cuts))

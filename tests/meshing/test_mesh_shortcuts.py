@@ -135,7 +135,20 @@ def test_edge_samples_tables_are_the_recomputed_ones(name):
             cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
             assert _bits(arcs[k][0]) == _bits(grid) and _bits(arcs[k][1]) == _bits(cum)
         else:
-            assert k not in arcs
+            cum = np.concatenate([[0.0], np.cumsum(row_norms(np.diff(e.points, axis=0)))])
+            assert arcs[k][0] is e.points and _bits(arcs[k][1]) == _bits(cum)
+            assert _bits(sides.polyline_arc_length(e.points)) == _bits(cum)
+
+
+def test_template_fields_are_the_ones_place_spoke_ends_copies():
+    # place_spoke_ends builds the placed template field by field, not by
+    # dataclasses.replace: a new field must be added there too
+    import dataclasses
+
+    from medial_cad.meshing.templates import Template
+
+    assert [f.name for f in dataclasses.fields(Template)] == ["block", "kind", "m", "centre", "singularities",
+                                                               "spoke_ends"]
 
 
 def test_node_list_conversions():
