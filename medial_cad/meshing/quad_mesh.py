@@ -160,7 +160,7 @@ class _Nodes:
         return np.arange(start, self.n)
 
     def xy(self, ids) -> np.ndarray:
-        return self.buf[ids]
+        return np.take(self.buf, ids, axis=0)  # self.buf[ids], faster for integer ids
 
     @property
     def points(self) -> np.ndarray:
@@ -270,7 +270,8 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     _kernels.load(nodes.n)
     for (bottom, right, top, left), inner in pending:
         grid_xy = transfinite(nodes.xy(bottom), nodes.xy(right), nodes.xy(top), nodes.xy(left))
-        nodes.buf[inner] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
+        if len(inner):  # reserve's ids are one run: nodes.buf[inner] = …
+            nodes.buf[inner[0]:inner[-1] + 1] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
     points = nodes.points
     quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
                             for g in grids])

@@ -392,12 +392,12 @@ def _make_edges(b, vertices, chains, memo) -> list:
             index.append(chain[0][2])
             index.extend(a[3] for a in chain)
         bounds.append(len(index))
-        pts = vertices[index]
+        pts = np.take(vertices, index, axis=0)  # vertices[index], faster
         norms = row_norms(pts[1:] - pts[:-1])  # np.diff's rows, across chain joins too (not read)
         for k, lo, hi in zip(splits, bounds[:-1], bounds[1:]):
             split_points[k] = pts[lo:hi].copy()
             split_lengths[k] = float(_SUM(norms[lo:hi - 1]))
-    ends = vertices[[i for chain in chains for i in (chain[0][2], chain[-1][3])]].reshape(-1, 2, 2)
+    ends = np.take(vertices, [i for chain in chains for i in (chain[0][2], chain[-1][3])], axis=0).reshape(-1, 2, 2)
     edges = []
     for k, chain in enumerate(chains):
         start, end = chain[0][2], chain[-1][3]

@@ -39,6 +39,21 @@ __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 _NEXT, _PREV = np.array([1, 2, 3, 0]), np.array([3, 0, 1, 2])
 
 
+def _rows(a: np.ndarray, index) -> np.ndarray:
+    """``a[index]`` for an integer index array: the same rows gathered by
+    np.take, which numpy runs several times faster than fancy indexing of
+    a 2-D array (that path handles the trailing axis element by element)."""
+    return np.take(a, index, axis=0)
+
+
+def _column_extremes(points: np.ndarray, reduce) -> np.ndarray:
+    """``reduce(points, axis=0)`` of an (n, 2) array, ``reduce`` being
+    np.minimum.reduce or np.maximum.reduce: one 1-D reduction per column,
+    faster than numpy's reduction across rows and the same numbers (a
+    minimum or maximum is exact, and a nan wins either way)."""
+    return np.array([reduce(points[:, 0]), reduce(points[:, 1])])
+
+
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
     """(q, 4) scaled Jacobian at each corner of each quad: the sine of the
     corner angle, signed (negative where the quad folds)."""
@@ -46,7 +61,7 @@ def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
     if (kernel is not None and points.dtype == np.float64 and quads.dtype == np.int64 and points.ndim == 2
             and quads.ndim == 2 and quads.shape[1] == 4 and points.flags.c_contiguous and quads.flags.c_contiguous):
         return kernel(points, quads)  # the same numbers, compiled (its one signature)
-    p = points[quads]
+    p = _rows(points, quads)
     nxt = p[:, _NEXT] - p  # np.roll(p, ∓1, axis=1) − p
     prv = p[:, _PREV] - p
     nx, ny, px, py = nxt[..., 0], nxt[..., 1], prv[..., 0], prv[..., 1]
@@ -163,8 +178,8 @@ def _normalised(points, quads):
     """(origin, scale): the points' centre and their quads' median edge, so
     that (points − origin) / scale is of order one whatever the face's units
     (the squares of 1e90 or 1e-90 would overflow or vanish)."""
-    origin = 0.5 * (points.min(axis=0) + points.max(axis=0))
-    edges = row_norms(points[quads[:, 1]] - points[quads[:, 0]])  # np.linalg.norm(·, axis=1)
+    origin = 0.5 * (_column_extremes(points, np.minimum.reduce) + _column_extremes(points, np.maximum.reduce))
+    edges = row_norms(_rows(points, quads[:, 1]) - _rows(points, quads[:, 0]))  # np.linalg.norm(·, axis=1)
     scale = median(edges) if len(edges) else 1.0
     return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
 
@@ -269,7 +284,7 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
-    edge = row_norms(points[nbr[..., 2]] - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
+    edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
     first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
     dirs = _directions()
     corners = corner_jacobians(points, quads)
@@ -338,7 +353,7 @@ class _Energy:
 
     def __init__(self, points, quads, free, target, weight):
         q = np.asarray(quads)
-        v, nx, pv = q.ravel(), np.roll(q, -1, axis=1).ravel(), np.roll(q, 1, axis=1).ravel()
+        v, nx, pv = q.ravel(), q[:, _NEXT].ravel(), q[:, _PREV].ravel()  # np.roll(q, ∓1, axis=1)
         keep = free[v] | free[nx] | free[pv]
         self.v, self.nx, self.pv = v[keep], nx[keep], pv[keep]
         self.base = np.array(points, float)
@@ -348,8 +363,8 @@ class _Energy:
         self.idx = np.concatenate([slot[self.nx], slot[self.pv], slot[self.v]])
         self.n = len(self.free) + 1
         p = self.base
-        a = p[self.nx] - p[self.v]
-        b = p[self.pv] - p[self.v]
+        a = _rows(p, self.nx) - _rows(p, self.v)
+        b = _rows(p, self.pv) - _rows(p, self.v)
         area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
         self.delta2 = 4.0 * (1e-3 * median(area) if len(area) else 0.0) ** 2
         self.target, self.weight = float(target), float(weight)
@@ -371,7 +386,7 @@ class _Energy:
             grad = _kernels.corner_energy(p, self.v, self.nx, self.pv, *self._slots, self.n, self.delta2,
                                           self.target, self.weight, kappa, short)
             return float(np.dot(kappa, kappa) + self.weight * np.dot(short, short)), grad
-        pv, pn, pp = p[self.v], p[self.nx], p[self.pv]
+        pv, pn, pp = _rows(p, self.v), _rows(p, self.nx), _rows(p, self.pv)
         ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
         bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
         c = ax * by - ay * bx

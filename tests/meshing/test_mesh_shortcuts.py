@@ -198,3 +198,19 @@ def test_polish_directions_are_the_per_call_ones():
     angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
     want = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
     assert _bits(smoothing._directions()) == _bits(want)
+
+
+def test_row_gathers_and_column_extremes_are_numpys():
+    rng = np.random.default_rng(13)
+    for _ in range(200):
+        pts = rng.normal(size=(int(rng.integers(1, 300)), 2)) * 10 ** rng.uniform(-200, 200)
+        if rng.random() < 0.2:
+            pts[rng.integers(0, len(pts)), rng.integers(0, 2)] = rng.choice([np.nan, np.inf, -np.inf, -0.0])
+        index = rng.integers(-len(pts), len(pts), size=(int(rng.integers(0, 50)), int(rng.integers(1, 4))))
+        assert _bits(smoothing._rows(pts, index)) == _bits(pts[index])
+        assert _bits(smoothing._rows(pts, index[:, 0])) == _bits(pts[index[:, 0]])
+        assert _bits(smoothing._column_extremes(pts, np.minimum.reduce)) == _bits(pts.min(axis=0))
+        assert _bits(smoothing._column_extremes(pts, np.maximum.reduce)) == _bits(pts.max(axis=0))
+    quads = np.array([[0, 1, 2, 3], [4, 5, 6, 7]])
+    assert _bits(quads[:, smoothing._NEXT]) == _bits(np.roll(quads, -1, axis=1))
+    assert _bits(quads[:, smoothing._PREV]) == _bits(np.roll(quads, 1, axis=1))
