@@ -35,12 +35,18 @@ def load(size: int | None = None) -> None:
     if k is None:
         polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = corner_jacobians = None
         return
-    polish_sweeps, corner_energy = k._polish_sweeps, k._corner_energy
+    # the energy kernel's vectorised corner loop gives numpy's numbers
+    # (probed once); without it, neither it nor the L-BFGS built on it
+    if "energy" not in _DOT:
+        from .smoothing import energy_kernel_agrees
+
+        _DOT["energy"] = energy_kernel_agrees(k._corner_energy)
+    polish_sweeps, corner_energy = k._polish_sweeps, (k._corner_energy if _DOT["energy"] else None)
     laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
     transfinite, corner_jacobians = k._transfinite, k._corner_jacobians
     # the whole L-BFGS loop compiled: its dot products are np.dot's in both,
     # the same numbers only where both BLAS libraries agree (probed)
     if "agrees" not in _DOT:
         _DOT["agrees"] = k.dot_agrees()
-    lbfgs_energy = k._lbfgs_energy if _DOT["agrees"] else None
+    lbfgs_energy = k._lbfgs_energy if _DOT["agrees"] and _DOT["energy"] else None
     LBFGS_MAX = k.LBFGS_MAX

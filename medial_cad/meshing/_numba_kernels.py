@@ -71,35 +71,30 @@ def _polish_sweeps(points, nbr, mask, order, starts, step, smallest, level, dirs
             break
 
 
-@numba.njit(cache=True)
-def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, weight, kappa, short):
-    """The gradient of :class:`~.smoothing._Energy` (filling ``kappa``
-    and ``short`` for the value): its array expressions element by
-    element, the gradient summed in np.bincount's order."""
-    m = len(v)
-    gx = np.zeros(n)
-    gy = np.zeros(n)
-    gax = np.empty(m)
-    gay = np.empty(m)
-    gbx = np.empty(m)
-    gby = np.empty(m)
-    for i in range(m):
-        a, b, o = nx[i], pv[i], v[i]
-        ax, ay = p[a, 0] - p[o, 0], p[a, 1] - p[o, 1]
-        bx, by = p[b, 0] - p[o, 0], p[b, 1] - p[o, 1]
+@numba.njit(cache=True, error_model="numpy")
+def _corner_terms(sax, say, sbx, sby, delta2, target, weight, kappa, short, gax, gay, gbx, gby):
+    """The arithmetic of :func:`_corner_energy` for each corner, on its two
+    gathered sides a = (``sax``, ``say``) and b = (``sbx``, ``sby``): κ and
+    the shortfall, and the gradient's a and b parts. One branch-free loop
+    over contiguous arrays, which the compiler vectorises: the same IEEE
+    operations element by element (no contraction, no reordering), so the
+    same numbers. Returns whether a divisor (√(c² + δ²) or the regularised
+    c) was zero, where the Python error model raised."""
+    zero = False
+    for i in range(len(sax)):
+        ax, ay, bx, by = sax[i], say[i], sbx[i], sby[i]
         c = ax * by - ay * bx
         root = math.sqrt(c * c + delta2)
         creg = 0.5 * (c + root)
+        zero |= (root == 0.0) | (creg == 0.0)
         dcreg = 0.5 * (1.0 + c / root)
         aa, bb = ax * ax + ay * ay, bx * bx + by * by
         k = (aa + bb) / (2.0 * creg)
         lab = math.sqrt(aa * bb)
-        if not lab > 0:
-            lab = 1e-300
+        lab = lab if lab > 0 else 1e-300
         sine = c / lab
         sh = target - sine
-        if not sh > 0.0:
-            sh = 0.0
+        sh = sh if sh > 0.0 else 0.0
         kappa[i] = k
         short[i] = sh
         w = 2.0 * k / creg
@@ -109,6 +104,26 @@ def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, we
         fb = w - gs * sine / (bb if bb > 0 else 1e-300)
         gax[i], gay[i] = fa * ax + fc * by, fa * ay - fc * bx
         gbx[i], gby[i] = fb * bx - fc * ay, fb * by + fc * ax
+    return zero
+
+
+@numba.njit(cache=True)
+def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, weight, kappa, short):
+    """The gradient of :class:`~.smoothing._Energy` (filling ``kappa``
+    and ``short`` for the value): its array expressions element by
+    element (:func:`_corner_terms`, on the corners' sides gathered first),
+    the gradient summed in np.bincount's order."""
+    m = len(v)
+    gx = np.zeros(n)
+    gy = np.zeros(n)
+    sax, say, sbx, sby = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    for i in range(m):
+        a, b, o = nx[i], pv[i], v[i]
+        sax[i], say[i] = p[a, 0] - p[o, 0], p[a, 1] - p[o, 1]
+        sbx[i], sby[i] = p[b, 0] - p[o, 0], p[b, 1] - p[o, 1]
+    gax, gay, gbx, gby = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
+    if _corner_terms(sax, say, sbx, sby, delta2, target, weight, kappa, short, gax, gay, gbx, gby):
+        raise ZeroDivisionError("division by zero")
     for i in range(m):
         gx[slot_nx[i]] += gax[i]
         gy[slot_nx[i]] += gay[i]

@@ -195,25 +195,27 @@ def _stable_order(nodes) -> np.ndarray:
     return np.sort(nodes.astype(np.int64) * k + np.arange(k)) % k
 
 
+_AROUND = np.array([[3, 2, 1], [0, 3, 2], [1, 0, 3], [2, 1, 0]])  # corner j: (j − 1, j + 2, j + 1) mod 4
+
+
 def _incidence(n: int, quads: np.ndarray):
     """Per node, padded to the largest valence: the other three nodes of each
-    incident quad as (prev, opposite, next) in the quad's CCW order, and a mask."""
+    incident quad as (prev, opposite, next) in the quad's CCW order, and a
+    mask. Padding slots hold the node itself."""
     q = np.asarray(quads)
     nodes = q.ravel()
     order = _stable_order(nodes)
     counts = np.bincount(nodes, minlength=n)
     width = int(counts.max()) if len(counts) else 0
-    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    slot = np.arange(len(nodes)) - np.repeat(start, counts)
-    qi, j = np.divmod(order, 4)
+    start = np.zeros(n, dtype=np.int64)  # each node's first slot in the sorted order
+    np.cumsum(counts[:-1], out=start[1:])
     rows = nodes[order]
-    nbr = np.zeros((n, width, 3), dtype=np.int64)
-    nbr[rows, slot, 0] = q[qi, (j - 1) % 4]
-    nbr[rows, slot, 1] = q[qi, (j + 2) % 4]
-    nbr[rows, slot, 2] = q[qi, (j + 1) % 4]
+    slot = np.arange(len(nodes)) - start[rows]
+    nbr = np.empty((n, width, 3), dtype=np.int64)
+    nbr[...] = np.arange(n)[:, None, None]  # the padding, then every real slot over it
+    nbr[rows, slot] = np.take(q[:, _AROUND].reshape(-1, 3), order, axis=0)
     mask = np.zeros((n, width), dtype=bool)
     mask[rows, slot] = True
-    nbr[~mask] = np.arange(n)[:, None].repeat(width, axis=1)[~mask, None]  # padding: the node itself
     return nbr, mask
 
 
@@ -386,6 +388,10 @@ class _Energy:
             grad = _kernels.corner_energy(p, self.v, self.nx, self.pv, *self._slots, self.n, self.delta2,
                                           self.target, self.weight, kappa, short)
             return float(np.dot(kappa, kappa) + self.weight * np.dot(short, short)), grad
+        return self.numpy_energy(p)
+
+    def numpy_energy(self, p):
+        """(value, gradient) at the points ``p`` (n, 2), in numpy."""
         pv, pn, pp = _rows(p, self.v), _rows(p, self.nx), _rows(p, self.pv)
         ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
         bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
@@ -425,6 +431,33 @@ class _Energy:
         return _kernels.lbfgs_energy(np.asarray(x, float), self.base, self.free, self.v, self.nx, self.pv, slots,
                                      self.n, self.delta2, self.target, self.weight, int(iterations),
                                      float(first_step), int(memory), float(tol))
+
+
+def energy_kernel_agrees(kernel) -> bool:
+    """Whether the compiled energy ``kernel`` (``_numba_kernels._corner_energy``)
+    gives numpy's value and gradient bit for bit here, on random corners of
+    every shape (folded, degenerate, of wildly different sizes). Its corner
+    loop is vectorised: IEEE operations lane by lane, which no machine
+    should round otherwise, but probed once rather than assumed."""
+    rng = np.random.default_rng(2024)
+    for n, q in ((9, 6), (64, 90), (300, 517)):
+        points = rng.normal(size=(n, 2)) * 10 ** rng.uniform(-3, 3, (n, 1))
+        quads = rng.integers(0, n, (q, 4))
+        free = rng.random(n) < 0.7
+        energy = _Energy(points, quads, free, 0.9, 100.0)
+        k = len(energy.v)
+        kappa, short = np.empty(k), np.empty(k)
+        try:
+            grad = kernel(energy.base, energy.v, energy.nx, energy.pv, energy.idx[2 * k:], energy.idx[:k],
+                          energy.idx[k:2 * k], energy.n, energy.delta2, energy.target, energy.weight, kappa, short)
+        except ZeroDivisionError:  # pragma: no cover - δ > 0 here
+            return False
+        value = float(np.dot(kappa, kappa) + energy.weight * np.dot(short, short))
+        with np.errstate(all="ignore"):
+            want_value, want_grad = energy.numpy_energy(energy.base)
+        if np.float64(value).tobytes() != np.float64(want_value).tobytes() or grad.tobytes() != want_grad.tobytes():
+            return False
+    return True
 
 
 def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):

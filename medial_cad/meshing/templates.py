@@ -97,13 +97,22 @@ def choose_templates(decomposition, graph) -> tuple:
         if inside and k != m - 4:
             raise MeshingError(f"block {i} is {m}-sided but its singularities sum to {k} (needs {m - 4})")
         if inside:
-            centre = np.mean(sing.positions[list(inside)], axis=0)
+            centre = _mean_position(sing.positions, inside)
         else:
             centre = np.asarray(blk.polygon.centroid.coords[0], float)
         if not blk.polygon.contains(shapely.Point(centre)):
             centre = np.asarray(blk.polygon.point_on_surface().coords[0], float)
         out.append(Template(i, TemplateKind.MIDPOINT, m, centre, inside))
     return tuple(out)
+
+
+def _mean_position(positions, rows) -> np.ndarray:
+    """``np.mean(positions[list(rows)], axis=0)``; for one float64 row, the
+    value numpy's mean gives it without its dispatch: its sum from 0.0 (so
+    −0.0 becomes 0.0), divided by 1."""
+    if len(rows) == 1 and positions.dtype == np.float64 and positions.ndim == 2:
+        return positions[rows[0]] + 0.0
+    return np.mean(positions[list(rows)], axis=0)
 
 
 def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:

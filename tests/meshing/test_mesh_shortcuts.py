@@ -214,3 +214,43 @@ def test_row_gathers_and_column_extremes_are_numpys():
     quads = np.array([[0, 1, 2, 3], [4, 5, 6, 7]])
     assert _bits(quads[:, smoothing._NEXT]) == _bits(np.roll(quads, -1, axis=1))
     assert _bits(quads[:, smoothing._PREV]) == _bits(np.roll(quads, 1, axis=1))
+
+
+def _reference_incidence(n, quads):
+    # smoothing._incidence as it was
+    q = np.asarray(quads)
+    nodes = q.ravel()
+    order = np.argsort(nodes, kind="stable")
+    counts = np.bincount(nodes, minlength=n)
+    width = int(counts.max()) if len(counts) else 0
+    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    slot = np.arange(len(nodes)) - np.repeat(start, counts)
+    qi, j = np.divmod(order, 4)
+    rows = nodes[order]
+    nbr = np.zeros((n, width, 3), dtype=np.int64)
+    nbr[rows, slot, 0] = q[qi, (j - 1) % 4]
+    nbr[rows, slot, 1] = q[qi, (j + 2) % 4]
+    nbr[rows, slot, 2] = q[qi, (j + 1) % 4]
+    mask = np.zeros((n, width), dtype=bool)
+    mask[rows, slot] = True
+    nbr[~mask] = np.arange(n)[:, None].repeat(width, axis=1)[~mask, None]
+    return nbr, mask
+
+
+def test_incidence_is_the_reference():
+    for n, quads, _ in _quads_sets():
+        got, want = smoothing._incidence(n, quads), _reference_incidence(n, quads)
+        assert _bits(got[0]) == _bits(want[0]) and _bits(got[1]) == _bits(want[1])
+
+
+def test_mean_position_is_numpys_mean():
+    from medial_cad.meshing.templates import _mean_position
+
+    rng = np.random.default_rng(14)
+    pos = rng.normal(size=(30, 2)) * 10 ** rng.uniform(-300, 300, (30, 1))
+    pos[:4] = [[-0.0, 1.0], [0.0, -0.0], [np.nan, -np.inf], [5e-324, -5e-324]]
+    for _ in range(300):
+        rows = tuple(int(r) for r in rng.choice(30, int(rng.integers(1, 4)), replace=False))
+        assert _bits(_mean_position(pos, rows)) == _bits(np.mean(pos[list(rows)], axis=0))
+    for r in range(30):
+        assert _bits(_mean_position(pos, (r,))) == _bits(np.mean(pos[[r]], axis=0))
