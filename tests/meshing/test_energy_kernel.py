@@ -1,7 +1,8 @@
-"""The energy kernel split into a gather and a branch-free (vectorised)
-loop (:func:`medial_cad.meshing._numba_kernels._corner_energy`) gives the
-numbers of the one-loop kernel it replaced, bit for bit, and raises where
-that one's division by zero raised."""
+"""The rewritten kernels give the numbers of the ones they replaced, bit
+for bit: the energy kernel split into a gather and a branch-free
+(vectorised) loop (:func:`medial_cad.meshing._numba_kernels._corner_energy`),
+which raises where the one-loop kernel's division by zero raised; and the
+polish sweeps with the 8 directions innermost (``_qualities``)."""
 
 import math
 
@@ -134,3 +135,99 @@ def test_energy_probe_accepts_the_kernel_and_rejects_a_wrong_one():
         return grad
 
     assert not smoothing.energy_kernel_agrees(off_by_one_ulp)
+
+
+# the polish kernels as they were (one _quality call per direction)
+@numba.njit(inline="always", error_model="numpy")
+def _reference_sine(ax, ay, bx, by):
+    return (ax * by - ay * bx) / math.sqrt((ax * ax + ay * ay) * (bx * bx + by * by) + 1e-300)
+
+@numba.njit(error_model="numpy")
+def _reference_quality(points, nbr, mask, v, xx, xy):
+    out = math.inf
+    for w in range(nbr.shape[1]):
+        if not mask[v, w]:
+            continue
+        p, o, n = nbr[v, w, 0], nbr[v, w, 1], nbr[v, w, 2]
+        px, py = points[p, 0], points[p, 1]
+        ox, oy = points[o, 0], points[o, 1]
+        nx, ny = points[n, 0], points[n, 1]
+        q = min(min(_reference_sine(nx - xx, ny - xy, px - xx, py - xy), _reference_sine(ox - nx, oy - ny, xx - nx, xy - ny)),
+                _reference_sine(xx - px, xy - py, ox - px, oy - py))
+        if q < out:
+            out = q
+    return out
+
+
+@numba.njit(error_model="numpy")
+def _reference_polish_sweeps(points, nbr, mask, order, starts, step, smallest, level, dirs, sweeps, current, stale):
+    qual = dirs[:, 0].copy()
+    for _ in range(sweeps):
+        moved = False
+        for c in range(len(starts) - 1):
+            for i in range(starts[c], starts[c + 1]):
+                v = order[i]
+                if not step[v] > smallest[v]:
+                    continue
+                if stale[v]:
+                    current[v] = _reference_quality(points, nbr, mask, v, points[v, 0], points[v, 1])
+                    stale[v] = False
+                now = current[v]
+                if not now < level:
+                    continue
+                moved = True
+                x0, y0, s = points[v, 0], points[v, 1], step[v]
+                for d in range(len(dirs)):
+                    qual[d] = _reference_quality(points, nbr, mask, v, x0 + s * dirs[d, 0], y0 + s * dirs[d, 1])
+                best, top = 0, qual[0]
+                for d in range(1, len(dirs)):
+                    if qual[d] > top:
+                        best, top = d, qual[d]
+                if top > min(now, level) + 1e-9 and top > now:
+                    points[v, 0] = x0 + s * dirs[best, 0]
+                    points[v, 1] = y0 + s * dirs[best, 1]
+                    for w in range(nbr.shape[1]):
+                        for k in range(3):
+                            stale[nbr[v, w, k]] = True
+                    stale[v] = False
+                    current[v] = top
+                    step[v] = s * 1.5
+                else:
+                    step[v] = s * 0.5
+        if not moved:
+            break
+
+
+@pytest.mark.parametrize("name", ["pinched_rectangle", "plate_with_holes", "two_element_aerofoil"])
+def test_polish_sweeps_are_the_per_direction_kernel(name, monkeypatch):
+    from medial_cad.core import jit
+    from medial_cad.meshing import _kernels
+
+    mesh = meshed(name)[2]
+    points, quads, movable = mesh.points, mesh.quads, mesh.node_curve < 0
+    rng = np.random.default_rng(5)
+    calls = []
+    jit.enabled(True, min_size=0)
+    try:
+        _kernels.load(len(points))
+        kernel = _kernels.polish_sweeps
+
+        def capture(*args):
+            calls.append([a.copy() if isinstance(a, np.ndarray) else a for a in args])
+            return kernel(*args)
+
+        monkeypatch.setattr(_kernels, "load", lambda size=None: None)
+        monkeypatch.setattr(_kernels, "polish_sweeps", capture)
+        for jitter in (0.0, 0.2):
+            moved = points.copy()
+            moved[movable] += jitter * rng.normal(size=(int(movable.sum()), 2)) * mesh.size
+            smoothing.polish(moved, quads, movable)
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
+    assert calls
+    for args in calls:
+        got = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
+        want = [a.copy() if isinstance(a, np.ndarray) else a for a in args]
+        K._polish_sweeps(*got)
+        _reference_polish_sweeps(*want)
+        assert all(_bits(a) == _bits(b) for a, b in zip(got, want) if isinstance(a, np.ndarray))
