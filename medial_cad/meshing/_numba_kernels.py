@@ -137,8 +137,6 @@ def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, we
     element (:func:`_corner_terms`, on the corners' sides gathered first),
     the gradient summed in np.bincount's order."""
     m = len(v)
-    gx = np.zeros(n)
-    gy = np.zeros(n)
     sax, say, sbx, sby = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     for i in range(m):
         a, b, o = nx[i], pv[i], v[i]
@@ -147,20 +145,23 @@ def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, we
     gax, gay, gbx, gby = np.empty(m), np.empty(m), np.empty(m), np.empty(m)
     if _corner_terms(sax, say, sbx, sby, delta2, target, weight, kappa, short, gax, gay, gbx, gby):
         raise ZeroDivisionError("division by zero")
+    # each slot's x and y sums side by side (slot j at 2j, 2j + 1): every
+    # component gets the same additions in the same order as in separate
+    # arrays; the last slot (the fixed nodes') is dropped
+    g = np.zeros(2 * n)
     for i in range(m):
-        gx[slot_nx[i]] += gax[i]
-        gy[slot_nx[i]] += gay[i]
+        j = 2 * slot_nx[i]
+        g[j] += gax[i]
+        g[j + 1] += gay[i]
     for i in range(m):
-        gx[slot_pv[i]] += gbx[i]
-        gy[slot_pv[i]] += gby[i]
+        j = 2 * slot_pv[i]
+        g[j] += gbx[i]
+        g[j + 1] += gby[i]
     for i in range(m):
-        gx[slot_v[i]] += -(gax[i] + gbx[i])
-        gy[slot_v[i]] += -(gay[i] + gby[i])
-    out = np.empty(2 * (n - 1))
-    for i in range(n - 1):
-        out[2 * i] = gx[i]
-        out[2 * i + 1] = gy[i]
-    return out
+        j = 2 * slot_v[i]
+        g[j] += -(gax[i] + gbx[i])
+        g[j + 1] += -(gay[i] + gby[i])
+    return g[:2 * (n - 1)]
 
 @numba.njit(cache=True)
 def _laplace_sweeps(out, rows, indptr, indices, degree, sweeps, rate):
@@ -200,10 +201,11 @@ def _greedy_colours(nbr, mask, nodes, colour):
 
 
 @numba.njit(cache=True)
-def _energy_at(x, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short):
+def _energy_at(x, p, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short):
     """:class:`~.smoothing._Energy` at the flat free coordinates ``x``:
-    (value, gradient), as ``_Energy.__call__`` with the kernel above."""
-    p = base.copy()
+    (value, gradient), as ``_Energy.__call__`` with the kernel above. ``p``
+    is a working copy of the base points: its free rows are overwritten
+    with ``x``, its fixed ones never change (``_Energy.points``)."""
     for i in range(len(free)):
         p[free[i], 0] = x[2 * i]
         p[free[i], 1] = x[2 * i + 1]
@@ -220,7 +222,8 @@ def _lbfgs_energy(x, base, free, v, nx, pv, slots, n, delta2, target, weight, it
     :func:`dot_agrees` before this kernel is used)."""
     m = len(v)
     kappa, short = np.empty(m), np.empty(m)
-    f, g = _energy_at(x, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
+    work = base.copy()  # the points _energy_at evaluates, fixed rows from base
+    f, g = _energy_at(x, work, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
     top = 0.0
     for i in range(len(g)):
         top = max(top, abs(g[i]))
@@ -234,18 +237,26 @@ def _lbfgs_energy(x, base, free, v, nx, pv, slots, n, delta2, target, weight, it
     count, first = 0, 0  # pairs held; the ring slot of the oldest
     slots_n = memory + 1
     scaling = 1.0
+    # the vector updates as loops in place: per element the same product
+    # and the same sum or difference as the array expressions (which
+    # allocated a temporary each), so the same numbers
     for _ in range(iterations):
         d = -g
         for j in range(count - 1, -1, -1):  # newest to oldest
             r = (first + j) % slots_n
             a = np.dot(s_hist[r], d) / ys_hist[r]
             alphas[j] = a
-            d -= a * y_hist[r]
+            yr = y_hist[r]
+            for i in range(k):  # d -= a * y
+                d[i] = d[i] - a * yr[i]
         if count:
             d *= scaling
         for j in range(count):  # oldest to newest, with the alphas reversed
             r = (first + j) % slots_n
-            d += s_hist[r] * (alphas[j] - np.dot(y_hist[r], d) / ys_hist[r])
+            beta = alphas[j] - np.dot(y_hist[r], d) / ys_hist[r]
+            sr = s_hist[r]
+            for i in range(k):  # d += s * beta
+                d[i] = d[i] + sr[i] * beta
         slope = np.dot(g, d)
         if slope >= 0:
             count, first = 0, 0
@@ -259,7 +270,7 @@ def _lbfgs_energy(x, base, free, v, nx, pv, slots, n, delta2, target, weight, it
             t = first_step / max(np.abs(g).max(), 1e-300)
         while True:
             xn = x + t * d
-            fn, gn = _energy_at(xn, base, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
+            fn, gn = _energy_at(xn, work, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short)
             if fn <= f + 1e-4 * t * slope or t < 1e-12:
                 break
             t *= 0.3
