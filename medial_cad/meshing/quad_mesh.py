@@ -167,6 +167,24 @@ class _Nodes:
         return self.buf[:self.n].copy()
 
 
+def _grid_quads(grids) -> np.ndarray:
+    """(q, 4) int64: every grid's quads (i, j) in row-major order, corners
+    ``g[i, j], g[i+1, j], g[i+1, j+1], g[i, j+1]``, written into one array
+    (what concatenating each grid's ``np.stack([...], axis=-1).reshape(-1, 4)``
+    gives)."""
+    sizes = [(g.shape[0] - 1) * (g.shape[1] - 1) for g in grids]
+    out = np.empty((sum(sizes), 4), dtype=np.int64)
+    at = 0
+    for g, size in zip(grids, sizes):
+        block = out[at:at + size].reshape(g.shape[0] - 1, g.shape[1] - 1, 4)
+        block[..., 0] = g[:-1, :-1]
+        block[..., 1] = g[1:, :-1]
+        block[..., 2] = g[1:, 1:]
+        block[..., 3] = g[:-1, 1:]
+        at += size
+    return out
+
+
 def mesh_decomposition(decomposition, size: float | None = None, counts: dict | None = None,
                        smoothing: int = 30, sagitta: float = DEFAULT_SAGITTA) -> QuadMesh:
     """The quad mesh of a decomposition.
@@ -273,8 +291,7 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
         if len(inner):  # reserve's ids are one run: nodes.buf[inner] = …
             nodes.buf[inner[0]:inner[-1] + 1] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
     points = nodes.points
-    quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
-                            for g in grids])
+    quads = _grid_quads(grids)
     node_curve = np.asarray(nodes.curve, dtype=np.int64)
     # boundary nodes stay exactly on their curves; every other node may move:
     # split nodes (an O-grid's valence-3 corners too) and template centres,

@@ -256,8 +256,10 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     touching = [set() for _ in vertices]
     on_curve = []  # both ends of every boundary atom
     for row in atoms:
-        for kind, data, u, v in row:
+        for atom in row:
+            kind, data, u, v = atom
             key = (kind, data) if kind == "b" else (kind, data, min(u, v), max(u, v))
+            atom.append(key)  # the atom's identity, for its edge's key below
             touching[u].add(key)
             touching[v].add(key)
             if kind == "b":
@@ -313,8 +315,7 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         chains.append(current)
         walked = []
         for chain in chains:
-            key = frozenset((a[0], a[1]) if a[0] == "b" else (a[0], a[1], min(a[2], a[3]), max(a[2], a[3]))
-                            for a in chain)
+            key = frozenset(a[4] for a in chain)
             e = edge_of.get(key)
             if e is None:
                 e = edge_of[key] = len(chains_of_edges)
@@ -330,10 +331,11 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         starts = [edges[e].start if fw else edges[e].end for e, fw in walked]
         corner_pos = [k for k, v in enumerate(starts) if at.get(v, 2) == 1]
         sides = []
+        twice = walked + walked  # walked[(k + s) % len(walked)] for s < len(walked) is twice[k + s]
         for j, k in enumerate(corner_pos):
             stop = corner_pos[(j + 1) % len(corner_pos)]
             span = (stop - k) % len(walked) or len(walked)
-            sides.append(tuple(walked[(k + s) % len(walked)] for s in range(span)))
+            sides.append(tuple(twice[k:k + span]))
         sides_out.append(BlockSides(bi, np.array([starts[k] for k in corner_pos], dtype=np.int64), tuple(sides)))
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
 

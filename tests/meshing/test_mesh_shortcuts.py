@@ -254,3 +254,13 @@ def test_mean_position_is_numpys_mean():
         assert _bits(_mean_position(pos, rows)) == _bits(np.mean(pos[list(rows)], axis=0))
     for r in range(30):
         assert _bits(_mean_position(pos, (r,))) == _bits(np.mean(pos[[r]], axis=0))
+
+
+def test_grid_quads_are_the_stacked_ones():
+    rng = np.random.default_rng(15)
+    grids = [rng.integers(0, 10 ** 6, (int(rng.integers(2, 9)), int(rng.integers(2, 9)))) for _ in range(20)]
+    want = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
+                           for g in grids])
+    assert _bits(quad_mesh._grid_quads(grids)) == _bits(want)
+    mesh = meshed("pinched_rectangle")[2]
+    assert _bits(quad_mesh._grid_quads([b.nodes for b in mesh.sub_blocks])) == _bits(mesh.quads)
