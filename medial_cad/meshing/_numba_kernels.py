@@ -33,13 +33,14 @@ def _quality(points, nbr, mask, v, xx, xy):
     return out
 
 @numba.njit(cache=True, error_model="numpy")
-def _qualities(points, nbr, mask, v, x0, y0, s, dirs, qual):
-    """``qual[d] = _quality(points, nbr, mask, v, x0 + s · dirs[d, 0],
-    y0 + s · dirs[d, 1])`` for every direction d, the directions innermost:
-    each d sees the same corners in the same order with the same running
-    minimum, so the same numbers, and the loop over the directions
+def _qualities(points, nbr, mask, v, x0, y0, s, dx, dy, qual):
+    """``qual[d] = _quality(points, nbr, mask, v, x0 + s · dx[d], y0 + s ·
+    dy[d])`` for every direction d (``dx``, ``dy``: the directions'
+    columns), the directions innermost: each d sees the same corners in the
+    same order with the same running minimum (kept by a select, not a
+    branch), so the same numbers, and the loop over the directions
     vectorises."""
-    for d in range(len(dirs)):
+    for d in range(len(dx)):
         qual[d] = math.inf
     for w in range(nbr.shape[1]):
         if not mask[v, w]:
@@ -48,17 +49,18 @@ def _qualities(points, nbr, mask, v, x0, y0, s, dirs, qual):
         px, py = points[p, 0], points[p, 1]
         ox, oy = points[o, 0], points[o, 1]
         nx, ny = points[n, 0], points[n, 1]
-        for d in range(len(dirs)):
-            xx, xy = x0 + s * dirs[d, 0], y0 + s * dirs[d, 1]
+        for d in range(len(dx)):
+            xx, xy = x0 + s * dx[d], y0 + s * dy[d]
             q = min(min(_sine(nx - xx, ny - xy, px - xx, py - xy), _sine(ox - nx, oy - ny, xx - nx, xy - ny)),
                     _sine(xx - px, xy - py, ox - px, oy - py))
-            if q < qual[d]:
-                qual[d] = q
+            old = qual[d]
+            qual[d] = q if q < old else old
 
 
 @numba.njit(cache=True, error_model="numpy")
 def _polish_sweeps(points, nbr, mask, order, starts, step, smallest, level, dirs, sweeps, current, stale):
     qual = dirs[:, 0].copy()
+    dx, dy = dirs[:, 0].copy(), dirs[:, 1].copy()
     for _ in range(sweeps):
         moved = False
         for c in range(len(starts) - 1):
@@ -74,7 +76,7 @@ def _polish_sweeps(points, nbr, mask, order, starts, step, smallest, level, dirs
                     continue
                 moved = True
                 x0, y0, s = points[v, 0], points[v, 1], step[v]
-                _qualities(points, nbr, mask, v, x0, y0, s, dirs, qual)
+                _qualities(points, nbr, mask, v, x0, y0, s, dx, dy, qual)
                 best, top = 0, qual[0]
                 for d in range(1, len(dirs)):
                     if qual[d] > top:

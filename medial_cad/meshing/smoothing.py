@@ -239,8 +239,9 @@ def _local_quality(x, prv, opp, nxt, mask):
     return np.where(mask, q, np.inf).min(axis=-1)
 
 
-def _colours(nbr, mask, nodes):
-    """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
+def _colouring(nbr, mask, nodes) -> np.ndarray:
+    """(n,) greedy colour of each of ``nodes`` (in their order: the smallest
+    colour no node sharing a quad with it has yet), -1 elsewhere."""
     colour = np.full(len(nbr), -1, dtype=np.int64)
     _kernels.load(len(nbr))
     compiled = _kernels.greedy_colours is not None
@@ -253,6 +254,24 @@ def _colours(nbr, mask, nodes):
         while c in taken:
             c += 1
         colour[v] = c
+    return colour
+
+
+def _colour_runs(nbr, mask, nodes) -> tuple:
+    """``(order, starts)``: the groups of :func:`_colours` end to end and
+    where each begins (``np.concatenate(groups)``, ``[0, cumsum(sizes)]``),
+    from one stable sort by colour (a greedy colouring uses every colour up
+    to its largest, so no group is empty)."""
+    colour = _colouring(nbr, mask, nodes)[nodes]
+    order = nodes[_stable_order(colour)]
+    starts = np.zeros(int(colour.max()) + 2 if len(nodes) else 1, dtype=np.int64)
+    np.cumsum(np.bincount(colour), out=starts[1:])
+    return order, starts
+
+
+def _colours(nbr, mask, nodes):
+    """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
+    colour = _colouring(nbr, mask, nodes)
     if not len(nodes):
         return []
     return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
@@ -307,13 +326,13 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
             break
         step = first.copy()
         smallest = 1e-3 * first
-        groups = _colours(nbr, mask, active)
-        if _kernels.polish_sweeps is not None and groups:  # the same search, compiled
-            order = np.concatenate(groups)
-            starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
+        if _kernels.polish_sweeps is not None:  # the same search, compiled
+            order, starts = _colour_runs(nbr, mask, active)
             _kernels.polish_sweeps(points, nbr, mask, order, starts, step, smallest, float(level), dirs[1:],
                                    int(sweeps), current, stale)
             groups = []
+        else:
+            groups = _colours(nbr, mask, active)
         for _ in range(sweeps if groups else 0):
             moved = False
             for g in groups:

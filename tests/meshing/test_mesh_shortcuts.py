@@ -264,3 +264,15 @@ def test_grid_quads_are_the_stacked_ones():
     assert _bits(quad_mesh._grid_quads(grids)) == _bits(want)
     mesh = meshed("pinched_rectangle")[2]
     assert _bits(quad_mesh._grid_quads([b.nodes for b in mesh.sub_blocks])) == _bits(mesh.quads)
+
+
+def test_colour_runs_are_the_colour_groups_end_to_end():
+    for n, quads, free in _quads_sets():
+        nbr, mask = smoothing._incidence(n, quads)
+        nodes = np.nonzero(free & mask.any(axis=1))[0]
+        groups = smoothing._colours(nbr, mask, nodes)
+        order, starts = smoothing._colour_runs(nbr, mask, nodes)
+        if not len(nodes):
+            continue
+        assert _bits(order) == _bits(np.concatenate(groups))
+        assert _bits(starts) == _bits(np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64))
