@@ -277,6 +277,14 @@ def _colours(nbr, mask, nodes):
     return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
 
 
+def _any_below(corners: np.ndarray, level: float) -> np.ndarray:
+    """``(corners < level).any(axis=1)`` of a (q, 4) array, as the or of its
+    four columns (the same booleans, without numpy's slow reduction along a
+    short axis)."""
+    below = corners < level
+    return below[:, 0] | below[:, 1] | below[:, 2] | below[:, 3]
+
+
 @functools.lru_cache(maxsize=None)
 def _directions() -> np.ndarray:
     """The polish's candidate moves: none, then the 8 unit directions (the
@@ -315,13 +323,14 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     # fresh evaluation gives, so the search is unchanged, only not recomputed
     current = np.zeros(len(points))
     stale = np.ones(len(points), dtype=bool)
+    in_a_quad = mask.any(axis=1)  # the same every round
     for _ in range(rounds):
         level = min(target, worst + margin)
         if worst >= target:
             break
         near = np.zeros(len(points), dtype=bool)
-        near[quads[(corners < level).any(axis=1)].ravel()] = True
-        active = np.nonzero(near & movable & mask.any(axis=1))[0]
+        near[np.compress(_any_below(corners, level), quads, axis=0).ravel()] = True  # quads[(corners < level).any(axis=1)]
+        active = np.nonzero(near & movable & in_a_quad)[0]
         if not len(active):
             break
         step = first.copy()

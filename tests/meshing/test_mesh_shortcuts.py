@@ -276,3 +276,13 @@ def test_colour_runs_are_the_colour_groups_end_to_end():
             continue
         assert _bits(order) == _bits(np.concatenate(groups))
         assert _bits(starts) == _bits(np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64))
+
+
+def test_any_below_is_numpys_any():
+    rng = np.random.default_rng(16)
+    for _ in range(200):
+        corners = rng.uniform(-1, 1, (int(rng.integers(0, 300)), 4))
+        if len(corners) and rng.random() < 0.3:
+            corners[rng.integers(0, len(corners)), rng.integers(0, 4)] = np.nan
+        level = float(rng.uniform(-1, 1))
+        assert _bits(smoothing._any_below(corners, level)) == _bits((corners < level).any(axis=1))
