@@ -19,7 +19,7 @@ from . import _kernels
 from ..core.fastnum import linspace
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
-from .sides import edges_nodes
+from .node_placement import edges_nodes
 from .sizing import Sizing
 from .smoothing import corner_jacobians, polish, relax, untangle
 from .templates import TemplateKind, template_layout

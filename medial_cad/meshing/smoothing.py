@@ -32,26 +32,16 @@ import numpy as np
 
 from . import _kernels
 from ..core.fastnum import row_norms
+from ._arrays import any_below as _any_below
+from ._arrays import column_extremes as _column_extremes
+from ._arrays import median
+from ._arrays import rows as _rows
+from ._arrays import stable_order as _stable_order
 
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
 
 _NEXT, _PREV = np.array([1, 2, 3, 0]), np.array([3, 0, 1, 2])
-
-
-def _rows(a: np.ndarray, index) -> np.ndarray:
-    """``a[index]`` for an integer index array: the same rows gathered by
-    np.take, which numpy runs several times faster than fancy indexing of
-    a 2-D array (that path handles the trailing axis element by element)."""
-    return np.take(a, index, axis=0)
-
-
-def _column_extremes(points: np.ndarray, reduce) -> np.ndarray:
-    """``reduce(points, axis=0)`` of an (n, 2) array, ``reduce`` being
-    np.minimum.reduce or np.maximum.reduce: one 1-D reduction per column,
-    faster than numpy's reduction across rows and the same numbers (a
-    minimum or maximum is exact, and a nan wins either way)."""
-    return np.array([reduce(points[:, 0]), reduce(points[:, 1])])
 
 
 def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
@@ -160,20 +150,6 @@ def untangle(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, rounds:
     return points
 
 
-def median(x) -> float:
-    """``float(np.median(x))`` of a non-empty 1-D float64 array, without its
-    dispatch: the middle order statistic, or the two middle ones' mean as
-    np.mean takes it (their sum, divided by 2); nan when any element is."""
-    n = len(x)
-    h = n // 2
-    part = np.partition(x, [h - 1, h, n - 1] if n % 2 == 0 else [h, n - 1])  # np.median's kth
-    if part[-1] != part[-1]:  # a nan sorts last
-        return float("nan")
-    if n % 2:
-        return float(part[h])
-    return float((part[h - 1] + part[h]) / 2)
-
-
 def _normalised(points, quads):
     """(origin, scale): the points' centre and their quads' median edge, so
     that (points − origin) / scale is of order one whatever the face's units
@@ -182,17 +158,6 @@ def _normalised(points, quads):
     edges = row_norms(_rows(points, quads[:, 1]) - _rows(points, quads[:, 0]))  # np.linalg.norm(·, axis=1)
     scale = median(edges) if len(edges) else 1.0
     return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
-
-
-def _stable_order(nodes) -> np.ndarray:
-    """``np.argsort(nodes, kind="stable")`` of non-negative integers: the
-    sorted keys ``node · k + position`` (all distinct, so any sort puts them
-    in that one order) give back the positions, and numpy's sort of plain
-    integers is much faster than its stable argsort."""
-    k = len(nodes)
-    if not k or nodes.dtype.kind not in "iu" or int(nodes.min()) < 0 or int(nodes.max()) >= (2 ** 62) // k:
-        return np.argsort(nodes, kind="stable")
-    return np.sort(nodes.astype(np.int64) * k + np.arange(k)) % k
 
 
 _AROUND = np.array([[3, 2, 1], [0, 3, 2], [1, 0, 3], [2, 1, 0]])  # corner j: (j − 1, j + 2, j + 1) mod 4
@@ -275,14 +240,6 @@ def _colours(nbr, mask, nodes):
     if not len(nodes):
         return []
     return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
-
-
-def _any_below(corners: np.ndarray, level: float) -> np.ndarray:
-    """``(corners < level).any(axis=1)`` of a (q, 4) array, as the or of its
-    four columns (the same booleans, without numpy's slow reduction along a
-    short axis)."""
-    below = corners < level
-    return below[:, 0] | below[:, 1] | below[:, 2] | below[:, 3]
 
 
 @functools.lru_cache(maxsize=None)

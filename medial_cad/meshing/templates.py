@@ -123,7 +123,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
     the new vertices for :func:`~.sides.edge_graph` (``cuts``).
     """
-    from .sides import edge_samples, polyline_arc_length
+    from .node_placement import edge_samples, polyline_arc_length
 
     out, cuts = [], []
     # every side edge of a midpoint template sampled once (an edge two blocks

@@ -9,7 +9,7 @@ import pytest
 
 import medial_cad
 from medial_cad.core.geometry import Arc, Line
-from medial_cad.meshing import sides
+from medial_cad.meshing import _arrays, sides
 from medial_cad.meshing.templates import choose_templates, place_spoke_ends
 
 from . import reference_sides
@@ -107,7 +107,7 @@ def test_curve_points_are_one_call_each():
 
 def test_trig_probe_matches_numpy_here():
     x = np.random.default_rng(8).uniform(-9, 9, 300)
-    if sides.trig_is_elementwise():
+    if _arrays.trig_is_elementwise():
         assert all(_same_float(np.cos(x)[i], np.cos(x[i:i + 1])[0]) for i in range(len(x)))
 
 

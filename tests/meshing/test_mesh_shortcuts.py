@@ -11,7 +11,7 @@ import pytest
 from medial_cad.core import shapes
 from medial_cad.core.fastnum import linspace, row_norms
 from medial_cad.core.geometry import Arc, Line
-from medial_cad.meshing import quad_mesh, sides, smoothing
+from medial_cad.meshing import _arrays, node_placement, quad_mesh, sides, smoothing
 
 from .conftest import meshed
 
@@ -53,10 +53,10 @@ def test_median_is_numpys():
             x = rng.choice([0.0, 1.0, 2.5, 1e-300, 3.0], n)
         else:
             x = rng.random(n) * 10 ** rng.uniform(-300, 300)
-        got = smoothing.median(x)
+        got = _arrays.median(x)
         if rng.random() < 0.05:
             x[rng.integers(0, n)] = np.nan
-            got = smoothing.median(x)
+            got = _arrays.median(x)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 want = float(np.median(x))
@@ -95,11 +95,11 @@ def test_speeds_and_arc_length_params_are_the_reference():
     for crv in _curves():
         lo, hi = float(getattr(crv, "t0", 0.0)), float(getattr(crv, "t1", 1.0))
         t = rng.uniform(lo, hi, 50)
-        assert _bits(sides._speeds(crv, t)) == _bits(row_norms(crv.derivative(t)))
-        assert _bits(sides._speeds(crv, t[:0])) == _bits(row_norms(crv.derivative(t[:0])))
+        assert _bits(node_placement._speeds(crv, t)) == _bits(row_norms(crv.derivative(t)))
+        assert _bits(node_placement._speeds(crv, t[:0])) == _bits(row_norms(crv.derivative(t[:0])))
         for n in (1, 2, 7, 64):
             a, b = (float(v) for v in np.sort(rng.uniform(lo, hi, 2)))
-            got = sides._arc_length_params(crv, a, b, linspace(0.0, 1.0, n + 1))
+            got = node_placement._arc_length_params(crv, a, b, linspace(0.0, 1.0, n + 1))
             want = _reference_arc_length(crv, a, b, n)
             assert all(_bits(x) == _bits(y) for x, y in zip(got, want))
 
@@ -117,7 +117,7 @@ def test_polyline_nodes_are_the_reference():
         s = fraction * cum[-1]
         want = np.column_stack([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])])
         want[0], want[-1] = pts[0], pts[-1]
-        assert _bits(sides._polyline_nodes(pts, fraction)) == _bits(want)
+        assert _bits(node_placement._polyline_nodes(pts, fraction)) == _bits(want)
 
 
 @pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle"])
@@ -190,8 +190,8 @@ def test_stable_order_is_the_stable_argsort():
     for _ in range(300):
         nodes = rng.integers(0, int(rng.integers(1, 400)), int(rng.integers(0, 2000)))
         for x in (nodes, nodes.astype(np.int32), nodes.astype(np.uint16)):
-            assert _bits(smoothing._stable_order(x)) == _bits(np.argsort(x, kind="stable"))
-    assert _bits(smoothing._stable_order(np.array([3, -1, 3]))) == _bits(np.argsort([3, -1, 3], kind="stable"))
+            assert _bits(_arrays.stable_order(x)) == _bits(np.argsort(x, kind="stable"))
+    assert _bits(_arrays.stable_order(np.array([3, -1, 3]))) == _bits(np.argsort([3, -1, 3], kind="stable"))
 
 
 def test_polish_directions_are_the_per_call_ones():
@@ -207,10 +207,10 @@ def test_row_gathers_and_column_extremes_are_numpys():
         if rng.random() < 0.2:
             pts[rng.integers(0, len(pts)), rng.integers(0, 2)] = rng.choice([np.nan, np.inf, -np.inf, -0.0])
         index = rng.integers(-len(pts), len(pts), size=(int(rng.integers(0, 50)), int(rng.integers(1, 4))))
-        assert _bits(smoothing._rows(pts, index)) == _bits(pts[index])
-        assert _bits(smoothing._rows(pts, index[:, 0])) == _bits(pts[index[:, 0]])
-        assert _bits(smoothing._column_extremes(pts, np.minimum.reduce)) == _bits(pts.min(axis=0))
-        assert _bits(smoothing._column_extremes(pts, np.maximum.reduce)) == _bits(pts.max(axis=0))
+        assert _bits(_arrays.rows(pts, index)) == _bits(pts[index])
+        assert _bits(_arrays.rows(pts, index[:, 0])) == _bits(pts[index[:, 0]])
+        assert _bits(_arrays.column_extremes(pts, np.minimum.reduce)) == _bits(pts.min(axis=0))
+        assert _bits(_arrays.column_extremes(pts, np.maximum.reduce)) == _bits(pts.max(axis=0))
     quads = np.array([[0, 1, 2, 3], [4, 5, 6, 7]])
     assert _bits(quads[:, smoothing._NEXT]) == _bits(np.roll(quads, -1, axis=1))
     assert _bits(quads[:, smoothing._PREV]) == _bits(np.roll(quads, 1, axis=1))
@@ -285,4 +285,4 @@ def test_any_below_is_numpys_any():
         if len(corners) and rng.random() < 0.3:
             corners[rng.integers(0, len(corners)), rng.integers(0, 4)] = np.nan
         level = float(rng.uniform(-1, 1))
-        assert _bits(smoothing._any_below(corners, level)) == _bits((corners < level).any(axis=1))
+        assert _bits(_arrays.any_below(corners, level)) == _bits((corners < level).any(axis=1))
