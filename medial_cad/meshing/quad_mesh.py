@@ -19,7 +19,7 @@ from . import _kernels
 from ..core.fastnum import linspace
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
-from .sides import edges_nodes
+from .node_placement import edges_nodes
 from .sizing import Sizing
 from .smoothing import corner_jacobians, polish, relax, untangle
 from .templates import TemplateKind, template_layout
@@ -105,6 +105,20 @@ class QuadMesh:
         write_mesh(self, path, file_format)
 
 
+def _ints(values) -> list:
+    """``[int(c) for c in values]`` (an integer array's ``tolist`` gives those ints)."""
+    if type(values) is np.ndarray and values.dtype.kind in "iu":
+        return values.tolist()
+    return [int(c) for c in values]
+
+
+def _floats(values) -> list:
+    """``[float(t) for t in values]`` (a float64 array's ``tolist`` gives those floats)."""
+    if type(values) is np.ndarray and values.dtype == np.float64:
+        return values.tolist()
+    return [float(t) for t in values]
+
+
 class _Nodes:
     """The mesh nodes so far: positions in a growing (capacity, 2) buffer,
     boundary curve and parameter in lists."""
@@ -134,8 +148,8 @@ class _Nodes:
         rows = np.asarray(xy, float).reshape(-1, 2)
         start = self._grow(len(rows))
         self.buf[start:self.n] = rows
-        self.curve.extend([-1] * len(rows) if curve is None else [int(c) for c in curve])
-        self.param.extend([np.nan] * len(rows) if param is None else [float(t) for t in param])
+        self.curve.extend([-1] * len(rows) if curve is None else _ints(curve))
+        self.param.extend([np.nan] * len(rows) if param is None else _floats(param))
         return np.arange(start, self.n)
 
     def reserve(self, k: int) -> np.ndarray:
@@ -146,11 +160,29 @@ class _Nodes:
         return np.arange(start, self.n)
 
     def xy(self, ids) -> np.ndarray:
-        return self.buf[ids]
+        return np.take(self.buf, ids, axis=0)  # self.buf[ids], faster for integer ids
 
     @property
     def points(self) -> np.ndarray:
         return self.buf[:self.n].copy()
+
+
+def _grid_quads(grids) -> np.ndarray:
+    """(q, 4) int64: every grid's quads (i, j) in row-major order, corners
+    ``g[i, j], g[i+1, j], g[i+1, j+1], g[i, j+1]``, written into one array
+    (what concatenating each grid's ``np.stack([...], axis=-1).reshape(-1, 4)``
+    gives)."""
+    sizes = [(g.shape[0] - 1) * (g.shape[1] - 1) for g in grids]
+    out = np.empty((sum(sizes), 4), dtype=np.int64)
+    at = 0
+    for g, size in zip(grids, sizes):
+        block = out[at:at + size].reshape(g.shape[0] - 1, g.shape[1] - 1, 4)
+        block[..., 0] = g[:-1, :-1]
+        block[..., 1] = g[1:, :-1]
+        block[..., 2] = g[1:, 1:]
+        block[..., 3] = g[:-1, 1:]
+        at += size
+    return out
 
 
 def mesh_decomposition(decomposition, size: float | None = None, counts: dict | None = None,
@@ -256,10 +288,10 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     _kernels.load(nodes.n)
     for (bottom, right, top, left), inner in pending:
         grid_xy = transfinite(nodes.xy(bottom), nodes.xy(right), nodes.xy(top), nodes.xy(left))
-        nodes.buf[inner] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
+        if len(inner):  # reserve's ids are one run: nodes.buf[inner] = …
+            nodes.buf[inner[0]:inner[-1] + 1] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
     points = nodes.points
-    quads = np.concatenate([np.stack([g[:-1, :-1], g[1:, :-1], g[1:, 1:], g[:-1, 1:]], axis=-1).reshape(-1, 4)
-                            for g in grids])
+    quads = _grid_quads(grids)
     node_curve = np.asarray(nodes.curve, dtype=np.int64)
     # boundary nodes stay exactly on their curves; every other node may move:
     # split nodes (an O-grid's valence-3 corners too) and template centres,

@@ -14,6 +14,9 @@ side gets one interval count by construction.
 
 A block's **logical sides** are the chains of edges between its corners
 with n = 1 (paper §4: an m-sided block has m such corners).
+
+The nodes along the edges are placed by :mod:`.node_placement` (its
+functions are importable from here too).
 """
 
 from __future__ import annotations
@@ -22,9 +25,14 @@ import dataclasses
 
 import numpy as np
 
+from ..core.fastnum import row_norms
+from ..core.geometry import Arc, Line
 from ..core.graphs import components
-from ..core.fastnum import linspace, row_norms
+from ._arrays import trig_is_elementwise
 from .errors import MeshingError
+from .node_placement import edge_nodes, edge_samples, edges_nodes, polyline_arc_length, side_polyline  # noqa: F401
+
+_SUM = np.add.reduce  # np.sum of a 1-D array, without its dispatch
 
 __all__ = ["Edge", "BlockSides", "EdgeGraph", "edge_graph", "edge_nodes", "edge_samples", "edges_nodes", "side_polyline"]
 
@@ -104,41 +112,58 @@ class EdgeGraph:
         return [i for i, e in enumerate(self.edges) if e.curve == curve]
 
 
-def _atoms(block, boundary, cuts, tol, by_curve=None, split_xy=None, memo=None, split_inner=None):
-    """(kind, key data, start xy, end xy) for every atom of a block's outer
-    cycle, cut at the ``cuts`` lying inside them (``by_curve``: curve -> the
-    parameters of its boundary cuts, ``split_xy`` (k, 2): the split cuts'
-    points, both taken from ``cuts`` when not given; ``memo``: curve points
-    already evaluated, by (curve, parameter); ``split_inner``: id(piece) ->
-    :func:`_split_cuts` of each split piece, computed for all at once)."""
-    if by_curve is None:
-        by_curve, split_xy = _cut_index(cuts)
-    memo = {} if memo is None else memo
-
-    def at(c, t):
-        key = (c, t)
-        if key not in memo:
-            memo[key] = boundary.curves[c].evaluate(t)[0]
-        return memo[key]
-
+def _atoms(block, by_curve, split_inner):
+    """(kind, key data, start, end) for every atom of a block's outer cycle,
+    cut at the cuts lying inside them (``by_curve``: curve -> the parameters
+    of its boundary cuts; ``split_inner``: id(piece) -> :func:`_split_cuts`
+    of each split piece, or None without split cuts). A boundary atom's ends
+    are ``(curve, parameter)`` keys for :func:`_curve_points`, a split atom's
+    its (2,) points."""
     out = []
     for piece in block.pieces:
         if piece.on_boundary:
             for c, t0, t1 in piece.intervals:
-                inner = sorted(t for t in by_curve.get(int(c), ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
+                c = int(c)
+                inner = sorted(t for t in by_curve.get(c, ()) if t0 + 1e-9 * (t1 - t0) < t < t1 - 1e-9 * (t1 - t0))
                 ts = [float(t0)] + inner + [float(t1)]
                 for ta, tb in zip(ts[:-1], ts[1:]):
-                    out.append(("b", (int(c), ta, tb), at(int(c), ta), at(int(c), tb)))
+                    out.append(("b", (c, ta, tb), (c, ta), (c, tb)))
         else:
             p0, p1 = np.asarray(piece.points[0], float), np.asarray(piece.points[-1], float)
-            if split_inner is not None:
-                inner = split_inner[id(piece)]
-            else:
-                inner = _split_cuts(p0[None], p1[None], split_xy, tol)[0]
+            inner = split_inner[id(piece)] if split_inner is not None else ()
             pts = [p0] + [xy for _, xy in sorted(inner, key=lambda x: x[0])] + [p1]
             for pa, pb in zip(pts[:-1], pts[1:]):
                 out.append(("s", int(piece.split), pa, pb))
     return out
+
+
+def _batched(curve) -> bool:
+    """Whether ``curve.evaluate`` of an array gives every element the point
+    its own call gives (a line's arithmetic is element-wise; an arc's is,
+    given :func:`trig_is_elementwise`)."""
+    kind = type(curve)
+    return kind is Line or (kind is Arc and trig_is_elementwise())
+
+
+def _curve_points(boundary, keys, memo) -> None:
+    """``memo[(c, t)] = boundary.curves[c].evaluate(t)[0]`` for every key
+    ``(c, t)`` not in ``memo`` yet, bit for bit: the parameters on one line
+    or arc evaluated in one call, the other curves' one by one."""
+    groups, batched = {}, {}
+    for key in keys:
+        if key not in memo:
+            c, t = key
+            if c not in batched:
+                batched[c] = _batched(boundary.curves[c])
+            if batched[c]:
+                groups.setdefault(c, {})[t] = None
+            else:
+                memo[key] = boundary.curves[c].evaluate(t)[0]
+    for c, ts in groups.items():
+        ts = list(ts)
+        xy = boundary.curves[c].evaluate(np.array(ts, dtype=float))
+        for t, row in zip(ts, xy):
+            memo[(c, t)] = row
 
 
 def _split_cuts(p0, p1, split_xy, tol) -> list:
@@ -185,8 +210,6 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         if not blk.is_disc:
             raise MeshingError(f"block {i} has a hole: only topological discs can be meshed")
     # 1. atoms and their end points
-    atoms = []  # per block, list of [kind, data, p0, p1]
-    ends = []
     by_curve, split_xy = _cut_index(cuts)
     split_inner = None
     if len(split_xy):  # the split cuts inside every split piece, in one call
@@ -194,17 +217,26 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         p0 = np.array([np.asarray(piece.points[0], float) for piece in pieces]).reshape(-1, 2)
         p1 = np.array([np.asarray(piece.points[-1], float) for piece in pieces]).reshape(-1, 2)
         split_inner = {id(piece): inner for piece, inner in zip(pieces, _split_cuts(p0, p1, split_xy, tol))}
-    for blk in blocks:
-        row = []
-        for kind, data, p0, p1 in _atoms(blk, b, cuts, tol, by_curve, split_xy, memo, split_inner):
-            row.append([kind, data, len(ends), len(ends) + 1])
-            ends.extend([p0, p1])
-        atoms.append(row)
+    rows = [_atoms(blk, by_curve, split_inner) for blk in blocks]
+    _curve_points(b, [key for row in rows for a in row if a[0] == "b" for key in a[2:]], memo)
+    atoms = []  # per block, list of [kind, data, start end, end end]
+    ends = []
+    for row in rows:
+        out = []
+        for kind, data, p0, p1 in row:
+            out.append([kind, data, len(ends), len(ends) + 1])
+            if kind == "b":
+                p0, p1 = memo[p0], memo[p1]
+            ends.append(p0)
+            ends.append(p1)
+        atoms.append(out)
     ends = np.asarray(ends, float).reshape(-1, 2)
     from scipy.spatial import cKDTree
 
-    labels = components(len(ends), np.array(sorted(cKDTree(ends).query_pairs(tol)), dtype=np.int64))
-    _, first, vertex_of = np.unique(labels, return_index=True, return_inverse=True)
+    # the pairs in the tree's order: components labels by each component's
+    # lowest item, whatever the order of the pairs
+    labels = components(len(ends), cKDTree(ends).query_pairs(tol, output_type="ndarray"))
+    first, vertex_of = _first_of_each(labels)
     vertices = ends[first]
     vertex_of = vertex_of.tolist()
     for row in atoms:
@@ -218,37 +250,48 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     touching = [set() for _ in vertices]
     on_curve = []  # both ends of every boundary atom
     for row in atoms:
-        for kind, data, u, v in row:
+        for atom in row:
+            kind, data, u, v = atom
             key = (kind, data) if kind == "b" else (kind, data, min(u, v), max(u, v))
+            atom.append(key)  # the atom's identity, for its edge's key below
             touching[u].add(key)
             touching[v].add(key)
             if kind == "b":
                 on_curve += (u, v)
     is_vertex[on_curve] = True
     is_vertex |= np.array([len(t) != 2 for t in touching])
-    tree = cKDTree(vertices)  # one tree for every look-up below
+    # every look-up below in one query of one tree (each point's nearest
+    # vertex is its own search: the same answer as a query of its own)
+    corner_counts = [len(blk.corner_points) for blk in blocks]
+    queries = [np.asarray(blk.corner_points, float).reshape(-1, 2) for blk in blocks]
+    queries.append(np.asarray(b.corners.position, float).reshape(-1, 2) if len(b.corners) else np.zeros((0, 2)))
+    queries.append(np.array([c[3] for c in cuts], float).reshape(-1, 2))
+    dist, nearest = cKDTree(vertices).query(np.concatenate(queries))
+    n_corners = sum(corner_counts)
+    n_face = len(queries[-2])
+    dist_list, nearest_list = dist[:n_corners].tolist(), nearest[:n_corners].tolist()
     quads_at = []  # per block: vertex -> n
-    for blk in blocks:
+    at0 = 0
+    for blk, count in zip(blocks, corner_counts):
         at = {}
-        if len(blk.corner_points):
-            d, idx = tree.query(blk.corner_points)
-            for dist, vi, n in zip(d, idx, blk.corner_quads):
-                if dist <= 1e3 * tol:
-                    at[int(vi)] = int(n)
-                    if n != 2:
-                        is_vertex[vi] = True
+        for d, vi, n in zip(dist_list[at0:at0 + count], nearest_list[at0:at0 + count], blk.corner_quads.tolist()):
+            if d <= 1e3 * tol:
+                at[vi] = n
+                if n != 2:
+                    is_vertex[vi] = True
+        at0 += count
         quads_at.append(at)
-    if len(b.corners):
-        d, idx = tree.query(b.corners.position)
+    if n_face:
+        d, idx = dist[n_corners:n_corners + n_face], nearest[n_corners:n_corners + n_face]
         is_vertex[idx[d <= 1e3 * tol]] = True
     cut_vertices = np.zeros(0, dtype=np.int64)
     if len(cuts):
-        d, cut_vertices = tree.query(np.array([c[3] for c in cuts], float))
+        d, cut_vertices = dist[n_corners + n_face:], nearest[n_corners + n_face:]
         if np.any(d > 1e3 * tol):
             raise MeshingError("a template's spoke end is not on its block's outline")
         is_vertex[cut_vertices] = True
     # 3. edges: chains of atoms between vertices
-    edges, edge_of = [], {}
+    chains_of_edges, edge_of = [], {}
     block_chains = []
     is_vertex = is_vertex.tolist()
     for bi, row in enumerate(atoms):
@@ -266,14 +309,15 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         chains.append(current)
         walked = []
         for chain in chains:
-            key = frozenset((a[0], a[1]) if a[0] == "b" else (a[0], a[1], min(a[2], a[3]), max(a[2], a[3]))
-                            for a in chain)
-            if key not in edge_of:
-                edge_of[key] = len(edges)
-                edges.append(_make_edge(b, vertices, chain, memo))
-            e = edge_of[key]
-            walked.append((e, edges[e].start == chain[0][2] and edges[e].end == chain[-1][3]))
+            key = frozenset(a[4] for a in chain)
+            e = edge_of.get(key)
+            if e is None:
+                e = edge_of[key] = len(chains_of_edges)
+                chains_of_edges.append(chain)
+            first_chain = chains_of_edges[e]
+            walked.append((e, first_chain[0][2] == chain[0][2] and first_chain[-1][3] == chain[-1][3]))
         block_chains.append(walked)
+    edges = _make_edges(b, vertices, chains_of_edges, memo)
     # 4. logical sides
     sides_out = []
     for bi, walked in enumerate(block_chains):
@@ -281,143 +325,82 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
         starts = [edges[e].start if fw else edges[e].end for e, fw in walked]
         corner_pos = [k for k, v in enumerate(starts) if at.get(v, 2) == 1]
         sides = []
+        twice = walked + walked  # walked[(k + s) % len(walked)] for s < len(walked) is twice[k + s]
         for j, k in enumerate(corner_pos):
             stop = corner_pos[(j + 1) % len(corner_pos)]
             span = (stop - k) % len(walked) or len(walked)
-            sides.append(tuple(walked[(k + s) % len(walked)] for s in range(span)))
+            sides.append(tuple(twice[k:k + span]))
         sides_out.append(BlockSides(bi, np.array([starts[k] for k in corner_pos], dtype=np.int64), tuple(sides)))
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
 
 
-def _make_edge(b, vertices, chain, memo=None) -> Edge:
-    start, end = chain[0][2], chain[-1][3]
-    if chain[0][0] == "b":
-        c, t0, t1 = chain[0][1]
-        key = ("length", c, t0, t1)
-        memo = {} if memo is None else memo
-        if key not in memo:
-            memo[key] = float(b.curves[c].length_between(t0, t1)[0])
-        return Edge(start, end, c, t0, t1, vertices[[start, end]], -1, memo[key])
-    pts = vertices[[start] + [a[3] for a in chain]]  # the same rows, one fancy index
-    return Edge(start, end, -1, float("nan"), float("nan"), pts, int(chain[0][1]),
-                float(np.sum(row_norms(np.diff(pts, axis=0)))))
+def _first_of_each(labels) -> tuple:
+    """``np.unique(labels, return_index=True, return_inverse=True)[1:]``: for
+    labels numbered in order of first appearance (0, then each new one the
+    next number), as :func:`~medial_cad.core.graphs.components` numbers
+    them, each label's first index and the labels themselves; other labels
+    go to np.unique."""
+    labels = np.asarray(labels)
+    if len(labels) and labels.dtype.kind in "iu":
+        top = np.maximum.accumulate(labels)
+        new = np.empty(len(labels), dtype=bool)
+        new[0] = True
+        np.greater(top[1:], top[:-1], out=new[1:])
+        first = np.flatnonzero(new)
+        if labels[0] == 0 and np.array_equal(labels[first], np.arange(len(first))):
+            return first, labels.astype(np.intp, copy=False)
+    _, first, inverse = np.unique(labels, return_index=True, return_inverse=True)
+    return first, inverse
 
 
-def edge_nodes(boundary, edge: Edge, n: int, sizing=None) -> tuple:
-    """``n + 1`` nodes along ``edge`` from its start to its end:
-    ``(xy (n+1, 2), curve (n+1,), param (n+1,))``.
-
-    Nodes of a boundary edge lie exactly on its curve (``curve`` and
-    ``param`` give them), spaced by ``sizing`` (a :class:`~.sizing.Sizing`:
-    finer where the curve bends) or evenly by arc length; nodes of a split
-    edge lie on its polyline, evenly spaced (``curve`` -1, ``param`` nan).
-    """
-    n = int(n)
-    if n < 1:
-        raise MeshingError(f"an edge needs at least one interval, got {n}")
-    if edge.on_boundary and sizing is not None:
-        t = sizing.params(boundary.curves[edge.curve], edge.t0, edge.t1, n)
-        return boundary.curves[edge.curve].evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
-    fraction = linspace(0.0, 1.0, n + 1)
-    if not edge.on_boundary:
-        seg = row_norms(np.diff(edge.points, axis=0))
-        cum = np.concatenate([[0.0], np.cumsum(seg)])
-        s = fraction * cum[-1]
-        xy = np.column_stack([np.interp(s, cum, edge.points[:, 0]), np.interp(s, cum, edge.points[:, 1])])
-        xy[0], xy[-1] = edge.points[0], edge.points[-1]
-        return xy, np.full(n + 1, -1, dtype=np.int64), np.full(n + 1, np.nan)
-    crv = boundary.curves[edge.curve]
-    grid = linspace(edge.t0, edge.t1, 129)
-    cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
-    goal = fraction * cum[-1]
-    t = np.interp(goal, cum, grid)
-    for _ in range(3):  # Newton on s(t) = goal, exact arc length
-        inner = t[1:-1]
-        s = crv.length_between(np.full(len(inner), edge.t0), inner)
-        speed = row_norms(crv.derivative(inner))
-        t[1:-1] = np.clip(inner - (s - goal[1:-1]) / np.maximum(speed, 1e-300), edge.t0, edge.t1)
-    t[0], t[-1] = edge.t0, edge.t1
-    return crv.evaluate(t), np.full(n + 1, edge.curve, dtype=np.int64), t
-
-
-def _elementwise_curves() -> tuple:
-    # curves whose length_between, derivative and evaluate work element by
-    # element (no sums along the array), so one call on many edges' samples
-    # gives each edge's own numbers
-    from ..core.geometry import Arc, Line
-
-    return Line, Arc
-
-
-def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
-    """``[edge_nodes(boundary, e, n)[0] for e in edges]`` (arc-length spacing,
-    no sizing), bit for bit, with the boundary edges on one line or arc
-    sampled together: the same element-wise operations on the rows of one
-    array instead of one small array per edge. ``arcs`` (a dict), if given,
-    receives index -> (parameter grid (129,), arc length from the edge's
-    start (129,)) of those edges: edge_nodes' first guess, for reuse."""
-    n = int(n)
-    out = [None] * len(edges)
-    groups = {}
-    batched = _elementwise_curves()
-    for k, e in enumerate(edges):
-        if n >= 2 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
-            groups.setdefault(e.curve, []).append(k)
+def _make_edges(b, vertices, chains, memo) -> list:
+    """One :class:`Edge` per chain of atoms, bit for bit what one call per
+    edge gives (a boundary edge's exact arc length ``length_between(t0,
+    t1)``, a split edge's polyline and the sum of its segment lengths): the
+    lengths of the boundary edges on one line or arc in one call (their
+    arithmetic is element-wise), every split edge's segments in one array."""
+    groups = {}  # curve -> [(t0, t1)] of the lengths still to measure
+    splits = []  # indices of split chains
+    for k, chain in enumerate(chains):
+        if chain[0][0] == "b":
+            c, t0, t1 = chain[0][1]
+            key = ("length", c, t0, t1)
+            if key in memo:
+                continue
+            crv = b.curves[c]
+            if type(crv) in (Line, Arc):
+                groups.setdefault(c, []).append((t0, t1))
+            else:
+                memo[key] = float(crv.length_between(t0, t1)[0])
         else:
-            out[k] = edge_nodes(boundary, e, n)[0]
-    fraction = linspace(0.0, 1.0, n + 1)
-    for c, ks in groups.items():
-        crv, m = boundary.curves[c], len(ks)
-        t0 = np.array([edges[k].t0 for k in ks], float)
-        t1 = np.array([edges[k].t1 for k in ks], float)
-        grid = np.stack([linspace(edges[k].t0, edges[k].t1, 129) for k in ks])
-        ds = crv.length_between(grid[:, :-1].ravel(), grid[:, 1:].ravel()).reshape(m, 128)
-        cum = np.concatenate([np.zeros((m, 1)), np.cumsum(ds, axis=1)], axis=1)
-        goal = fraction[None, :] * cum[:, -1:]
-        t = np.stack([np.interp(goal[i], cum[i], grid[i]) for i in range(m)])
-        lo, hi, inner_goal = np.repeat(t0, n - 1), np.repeat(t1, n - 1), goal[:, 1:-1].ravel()
-        for _ in range(3):  # edge_nodes' Newton steps
-            inner = t[:, 1:-1].ravel()
-            s = crv.length_between(lo, inner)
-            speed = row_norms(crv.derivative(inner))
-            t[:, 1:-1] = np.clip(inner - (s - inner_goal) / np.maximum(speed, 1e-300), lo, hi).reshape(m, n - 1)
-        t[:, 0], t[:, -1] = t0, t1
-        xy = crv.evaluate(t.ravel()).reshape(m, n + 1, 2)
-        for i, k in enumerate(ks):
-            out[k] = xy[i]
-            if arcs is not None:
-                arcs[k] = (grid[i], cum[i])
-    return out
-
-
-def edges_nodes(boundary, edges, counts, sizing) -> list:
-    """``[edge_nodes(boundary, e, n, sizing) for e, n in zip(edges, counts)]``,
-    bit for bit, with the nodes of all edges on one line or arc evaluated in
-    one call (the parameters are each edge's own)."""
-    out = [None] * len(edges)
-    groups = {}
-    batched = _elementwise_curves()
-    for k, (e, n) in enumerate(zip(edges, counts)):
-        n = int(n)
-        if n >= 1 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
-            groups.setdefault(e.curve, []).append((k, sizing.params(boundary.curves[e.curve], e.t0, e.t1, n)))
+            splits.append(k)
+    for c, spans in groups.items():
+        lengths = b.curves[c].length_between(np.array([s[0] for s in spans], dtype=float),
+                                             np.array([s[1] for s in spans], dtype=float)).tolist()
+        for (t0, t1), length in zip(spans, lengths):
+            memo[("length", c, t0, t1)] = length
+    split_points, split_lengths = {}, {}
+    if splits:
+        index, bounds = [], []
+        for k in splits:
+            chain = chains[k]
+            bounds.append(len(index))
+            index.append(chain[0][2])
+            index.extend(a[3] for a in chain)
+        bounds.append(len(index))
+        pts = np.take(vertices, index, axis=0)  # vertices[index], faster
+        norms = row_norms(pts[1:] - pts[:-1])  # np.diff's rows, across chain joins too (not read)
+        for k, lo, hi in zip(splits, bounds[:-1], bounds[1:]):
+            split_points[k] = pts[lo:hi].copy()
+            split_lengths[k] = float(_SUM(norms[lo:hi - 1]))
+    ends = np.take(vertices, [i for chain in chains for i in (chain[0][2], chain[-1][3])], axis=0).reshape(-1, 2, 2)
+    edges = []
+    for k, chain in enumerate(chains):
+        start, end = chain[0][2], chain[-1][3]
+        if chain[0][0] == "b":
+            c, t0, t1 = chain[0][1]
+            edges.append(Edge(start, end, c, t0, t1, ends[k], -1, memo[("length", c, t0, t1)]))
         else:
-            out[k] = edge_nodes(boundary, e, n, sizing)
-    for c, items in groups.items():
-        xy = boundary.curves[c].evaluate(np.concatenate([t for _, t in items]))
-        at = 0
-        for k, t in items:
-            out[k] = xy[at:at + len(t)], np.full(len(t), c, dtype=np.int64), t
-            at += len(t)
-    return out
-
-
-def side_polyline(boundary, graph: EdgeGraph, walk, per_edge: int = 32) -> tuple:
-    """A logical side (a chain of ``(edge index, forward)``) sampled as a
-    polyline: ``(points (k, 2), arclength (k,))`` from its first corner."""
-    pieces = []
-    for e, forward in walk:
-        xy, _, _ = edge_nodes(boundary, graph.edges[e], per_edge)
-        pieces.append(xy if forward else xy[::-1])
-    pts = np.concatenate([pieces[0]] + [p[1:] for p in pieces[1:]])
-    return pts, np.concatenate([[0.0], np.cumsum(row_norms(np.diff(pts, axis=0)))])
+            edges.append(Edge(start, end, -1, float("nan"), float("nan"), split_points[k], int(chain[0][1]),
+                              split_lengths[k]))
+    return edges

@@ -24,6 +24,8 @@ from ..core.fastnum import linspace
 
 __all__ = ["Sizing"]
 
+_SUM = np.add.reduce  # np.sum of a 1-D array (the same pairwise sum), without its dispatch
+
 
 def _constant_curvature(curve):
     """|κ| of a line or an arc: the number ``np.abs(curve.curvature(t))``
@@ -84,18 +86,21 @@ class Sizing:
     def goal_and_least(self, curve, t0: float, t1: float) -> tuple:
         """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
         _, ds, kappa = self._samples(curve, t0, t1)
-        goal = float(np.sum(self._weights(curve, t0, t1)))
+        goal = float(_SUM(self._weights(curve, t0, t1)))
         constant = _constant_curvature(curve)
         if constant is not None:
-            least = float(np.sum(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
+            least = float(_SUM(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
         else:
-            least = float(np.sum(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
+            least = float(_SUM(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
         return goal, max(1, int(math.ceil(least - 1e-9)))
 
     def params(self, curve, t0: float, t1: float, n: int) -> np.ndarray:
         """(n + 1,) parameters in ``[t0, t1]`` equidistributing ρ."""
         grid = self._samples(curve, t0, t1)[0]
-        cum = np.concatenate([[0.0], np.cumsum(self._weights(curve, t0, t1))])
+        w = self._weights(curve, t0, t1)
+        cum = np.empty(len(w) + 1)  # np.concatenate([[0.0], np.cumsum(w)])
+        cum[0] = 0.0
+        np.cumsum(w, out=cum[1:])
         t = np.interp(linspace(0.0, cum[-1], n + 1), cum, grid)
         t[0], t[-1] = t0, t1
         return t

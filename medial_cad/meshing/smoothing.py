@@ -26,9 +26,17 @@ per-node repair of folded quads) remain for folds the relaxation leaves.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from . import _kernels
+from ..core.fastnum import row_norms
+from ._arrays import any_below as _any_below
+from ._arrays import column_extremes as _column_extremes
+from ._arrays import median
+from ._arrays import rows as _rows
+from ._arrays import stable_order as _stable_order
 
 __all__ = ["smooth", "relax", "polish", "untangle", "corner_jacobians"]
 
@@ -43,7 +51,7 @@ def corner_jacobians(points: np.ndarray, quads: np.ndarray) -> np.ndarray:
     if (kernel is not None and points.dtype == np.float64 and quads.dtype == np.int64 and points.ndim == 2
             and quads.ndim == 2 and quads.shape[1] == 4 and points.flags.c_contiguous and quads.flags.c_contiguous):
         return kernel(points, quads)  # the same numbers, compiled (its one signature)
-    p = points[quads]
+    p = _rows(points, quads)
     nxt = p[:, _NEXT] - p  # np.roll(p, ∓1, axis=1) − p
     prv = p[:, _PREV] - p
     nx, ny, px, py = nxt[..., 0], nxt[..., 1], prv[..., 0], prv[..., 1]
@@ -146,31 +154,33 @@ def _normalised(points, quads):
     """(origin, scale): the points' centre and their quads' median edge, so
     that (points − origin) / scale is of order one whatever the face's units
     (the squares of 1e90 or 1e-90 would overflow or vanish)."""
-    origin = 0.5 * (points.min(axis=0) + points.max(axis=0))
-    edges = np.linalg.norm(points[quads[:, 1]] - points[quads[:, 0]], axis=1)
-    scale = float(np.median(edges)) if len(edges) else 1.0
+    origin = 0.5 * (_column_extremes(points, np.minimum.reduce) + _column_extremes(points, np.maximum.reduce))
+    edges = row_norms(_rows(points, quads[:, 1]) - _rows(points, quads[:, 0]))  # np.linalg.norm(·, axis=1)
+    scale = median(edges) if len(edges) else 1.0
     return origin, (scale if np.isfinite(scale) and scale > 0 else 1.0)
+
+
+_AROUND = np.array([[3, 2, 1], [0, 3, 2], [1, 0, 3], [2, 1, 0]])  # corner j: (j − 1, j + 2, j + 1) mod 4
 
 
 def _incidence(n: int, quads: np.ndarray):
     """Per node, padded to the largest valence: the other three nodes of each
-    incident quad as (prev, opposite, next) in the quad's CCW order, and a mask."""
+    incident quad as (prev, opposite, next) in the quad's CCW order, and a
+    mask. Padding slots hold the node itself."""
     q = np.asarray(quads)
     nodes = q.ravel()
-    order = np.argsort(nodes, kind="stable")
+    order = _stable_order(nodes)
     counts = np.bincount(nodes, minlength=n)
     width = int(counts.max()) if len(counts) else 0
-    start = np.concatenate([[0], np.cumsum(counts)[:-1]])
-    slot = np.arange(len(nodes)) - np.repeat(start, counts)
-    qi, j = np.divmod(order, 4)
+    start = np.zeros(n, dtype=np.int64)  # each node's first slot in the sorted order
+    np.cumsum(counts[:-1], out=start[1:])
     rows = nodes[order]
-    nbr = np.zeros((n, width, 3), dtype=np.int64)
-    nbr[rows, slot, 0] = q[qi, (j - 1) % 4]
-    nbr[rows, slot, 1] = q[qi, (j + 2) % 4]
-    nbr[rows, slot, 2] = q[qi, (j + 1) % 4]
+    slot = np.arange(len(nodes)) - start[rows]
+    nbr = np.empty((n, width, 3), dtype=np.int64)
+    nbr[...] = np.arange(n)[:, None, None]  # the padding, then every real slot over it
+    nbr[rows, slot] = np.take(q[:, _AROUND].reshape(-1, 3), order, axis=0)
     mask = np.zeros((n, width), dtype=bool)
     mask[rows, slot] = True
-    nbr[~mask] = np.arange(n)[:, None].repeat(width, axis=1)[~mask, None]  # padding: the node itself
     return nbr, mask
 
 
@@ -194,8 +204,9 @@ def _local_quality(x, prv, opp, nxt, mask):
     return np.where(mask, q, np.inf).min(axis=-1)
 
 
-def _colours(nbr, mask, nodes):
-    """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
+def _colouring(nbr, mask, nodes) -> np.ndarray:
+    """(n,) greedy colour of each of ``nodes`` (in their order: the smallest
+    colour no node sharing a quad with it has yet), -1 elsewhere."""
     colour = np.full(len(nbr), -1, dtype=np.int64)
     _kernels.load(len(nbr))
     compiled = _kernels.greedy_colours is not None
@@ -208,9 +219,35 @@ def _colours(nbr, mask, nodes):
         while c in taken:
             c += 1
         colour[v] = c
+    return colour
+
+
+def _colour_runs(nbr, mask, nodes) -> tuple:
+    """``(order, starts)``: the groups of :func:`_colours` end to end and
+    where each begins (``np.concatenate(groups)``, ``[0, cumsum(sizes)]``),
+    from one stable sort by colour (a greedy colouring uses every colour up
+    to its largest, so no group is empty)."""
+    colour = _colouring(nbr, mask, nodes)[nodes]
+    order = nodes[_stable_order(colour)]
+    starts = np.zeros(int(colour.max()) + 2 if len(nodes) else 1, dtype=np.int64)
+    np.cumsum(np.bincount(colour), out=starts[1:])
+    return order, starts
+
+
+def _colours(nbr, mask, nodes):
+    """Greedy colouring of ``nodes`` so that no two of one colour share a quad."""
+    colour = _colouring(nbr, mask, nodes)
     if not len(nodes):
         return []
     return [nodes[colour[nodes] == c] for c in range(int(colour[nodes].max()) + 1)]
+
+
+@functools.lru_cache(maxsize=None)
+def _directions() -> np.ndarray:
+    """The polish's candidate moves: none, then the 8 unit directions (the
+    same numbers every call, computed once; read, never written)."""
+    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
+    return np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
 
 
 def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: float = 0.97,
@@ -233,10 +270,9 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
-    edge = np.linalg.norm(points[nbr[..., 2]] - points[:, None, :], axis=-1)
+    edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
     first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
-    angles = np.linspace(0.0, 2 * np.pi, 8, endpoint=False)
-    dirs = np.vstack([[0.0, 0.0], np.column_stack([np.cos(angles), np.sin(angles)])])
+    dirs = _directions()
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0
     # (for the kernel) the worst corner each node shapes where it stands, kept
@@ -244,24 +280,25 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     # fresh evaluation gives, so the search is unchanged, only not recomputed
     current = np.zeros(len(points))
     stale = np.ones(len(points), dtype=bool)
+    in_a_quad = mask.any(axis=1)  # the same every round
     for _ in range(rounds):
         level = min(target, worst + margin)
         if worst >= target:
             break
         near = np.zeros(len(points), dtype=bool)
-        near[quads[(corners < level).any(axis=1)].ravel()] = True
-        active = np.nonzero(near & movable & mask.any(axis=1))[0]
+        near[np.compress(_any_below(corners, level), quads, axis=0).ravel()] = True  # quads[(corners < level).any(axis=1)]
+        active = np.nonzero(near & movable & in_a_quad)[0]
         if not len(active):
             break
         step = first.copy()
         smallest = 1e-3 * first
-        groups = _colours(nbr, mask, active)
-        if _kernels.polish_sweeps is not None and groups:  # the same search, compiled
-            order = np.concatenate(groups)
-            starts = np.concatenate([[0], np.cumsum([len(g) for g in groups])]).astype(np.int64)
+        if _kernels.polish_sweeps is not None:  # the same search, compiled
+            order, starts = _colour_runs(nbr, mask, active)
             _kernels.polish_sweeps(points, nbr, mask, order, starts, step, smallest, float(level), dirs[1:],
                                    int(sweeps), current, stale)
             groups = []
+        else:
+            groups = _colours(nbr, mask, active)
         for _ in range(sweeps if groups else 0):
             moved = False
             for g in groups:
@@ -303,7 +340,7 @@ class _Energy:
 
     def __init__(self, points, quads, free, target, weight):
         q = np.asarray(quads)
-        v, nx, pv = q.ravel(), np.roll(q, -1, axis=1).ravel(), np.roll(q, 1, axis=1).ravel()
+        v, nx, pv = q.ravel(), q[:, _NEXT].ravel(), q[:, _PREV].ravel()  # np.roll(q, ∓1, axis=1)
         keep = free[v] | free[nx] | free[pv]
         self.v, self.nx, self.pv = v[keep], nx[keep], pv[keep]
         self.base = np.array(points, float)
@@ -313,10 +350,10 @@ class _Energy:
         self.idx = np.concatenate([slot[self.nx], slot[self.pv], slot[self.v]])
         self.n = len(self.free) + 1
         p = self.base
-        a = p[self.nx] - p[self.v]
-        b = p[self.pv] - p[self.v]
+        a = _rows(p, self.nx) - _rows(p, self.v)
+        b = _rows(p, self.pv) - _rows(p, self.v)
         area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
-        self.delta2 = 4.0 * (1e-3 * float(np.median(area)) if len(area) else 0.0) ** 2
+        self.delta2 = 4.0 * (1e-3 * median(area) if len(area) else 0.0) ** 2
         self.target, self.weight = float(target), float(weight)
 
     def points(self, flat):
@@ -336,7 +373,11 @@ class _Energy:
             grad = _kernels.corner_energy(p, self.v, self.nx, self.pv, *self._slots, self.n, self.delta2,
                                           self.target, self.weight, kappa, short)
             return float(np.dot(kappa, kappa) + self.weight * np.dot(short, short)), grad
-        pv, pn, pp = p[self.v], p[self.nx], p[self.pv]
+        return self.numpy_energy(p)
+
+    def numpy_energy(self, p):
+        """(value, gradient) at the points ``p`` (n, 2), in numpy."""
+        pv, pn, pp = _rows(p, self.v), _rows(p, self.nx), _rows(p, self.pv)
         ax, ay = pn[:, 0] - pv[:, 0], pn[:, 1] - pv[:, 1]
         bx, by = pp[:, 0] - pv[:, 0], pp[:, 1] - pv[:, 1]
         c = ax * by - ay * bx
@@ -375,6 +416,33 @@ class _Energy:
         return _kernels.lbfgs_energy(np.asarray(x, float), self.base, self.free, self.v, self.nx, self.pv, slots,
                                      self.n, self.delta2, self.target, self.weight, int(iterations),
                                      float(first_step), int(memory), float(tol))
+
+
+def energy_kernel_agrees(kernel) -> bool:
+    """Whether the compiled energy ``kernel`` (``_numba_kernels._corner_energy``)
+    gives numpy's value and gradient bit for bit here, on random corners of
+    every shape (folded, degenerate, of wildly different sizes). Its corner
+    loop is vectorised: IEEE operations lane by lane, which no machine
+    should round otherwise, but probed once rather than assumed."""
+    rng = np.random.default_rng(2024)
+    for n, q in ((9, 6), (64, 90), (300, 517)):
+        points = rng.normal(size=(n, 2)) * 10 ** rng.uniform(-3, 3, (n, 1))
+        quads = rng.integers(0, n, (q, 4))
+        free = rng.random(n) < 0.7
+        energy = _Energy(points, quads, free, 0.9, 100.0)
+        k = len(energy.v)
+        kappa, short = np.empty(k), np.empty(k)
+        try:
+            grad = kernel(energy.base, energy.v, energy.nx, energy.pv, energy.idx[2 * k:], energy.idx[:k],
+                          energy.idx[k:2 * k], energy.n, energy.delta2, energy.target, energy.weight, kappa, short)
+        except ZeroDivisionError:  # pragma: no cover - δ > 0 here
+            return False
+        value = float(np.dot(kappa, kappa) + energy.weight * np.dot(short, short))
+        with np.errstate(all="ignore"):
+            want_value, want_grad = energy.numpy_energy(energy.base)
+        if np.float64(value).tobytes() != np.float64(want_value).tobytes() or grad.tobytes() != want_grad.tobytes():
+            return False
+    return True
 
 
 def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
@@ -430,18 +498,39 @@ def _lbfgs(fun, x, iterations, first_step, memory=8, tol=1e-7):
     return x
 
 
+def _free_rows(n: int, quads: np.ndarray, rows: np.ndarray) -> tuple:
+    """``(indptr, indices, degree)`` of the rows ``rows`` (ascending) of
+    :func:`_adjacency`: what ``adj[rows].indptr``, ``adj[rows].indices`` and
+    the rows' ``max(adj.sum(axis=1), 1)`` are, without building the sparse
+    matrix. ``tocsr`` leaves the COO matrix canonical (each row's neighbours
+    once, ascending), which is the order of the sorted unique keys
+    ``row · n + column``; the sums of ones are neighbour counts."""
+    q = np.asarray(quads, dtype=np.int64)
+    a, b = q.ravel(), np.roll(q, -1, axis=1).ravel()
+    keys = np.sort(np.concatenate([a * n + b, b * n + a]))
+    first = np.ones(len(keys), dtype=bool)  # np.unique's values: each key's first copy in sorted order
+    np.not_equal(keys[1:], keys[:-1], out=first[1:])
+    row, col = np.divmod(keys[first], n)
+    counts = np.bincount(row, minlength=n)
+    keep = np.zeros(n, dtype=bool)
+    keep[rows] = True
+    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum(counts[rows], out=indptr[1:])
+    return indptr, col[keep[row]], np.maximum(counts[rows], 1).astype(float)
+
+
 def _laplace(points, quads, free, sweeps, rate=0.5):
     """Plain (unguarded) Jacobi Laplacian sweeps of the ``free`` nodes."""
-    adj = _adjacency(len(points), quads)
-    degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
     rows = np.nonzero(free)[0]
-    adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     out = points.copy()
     _kernels.load(len(points))
     if _kernels.laplace_sweeps is not None:  # the same sums in the same order, compiled
-        _kernels.laplace_sweeps(out, rows, adj.indptr.astype(np.int64), adj.indices.astype(np.int64),
-                                degree[:, 0].astype(float), int(sweeps), float(rate))
+        indptr, indices, degree = _free_rows(len(points), quads, rows)
+        _kernels.laplace_sweeps(out, rows, indptr, indices, degree, int(sweeps), float(rate))
         return out
+    adj = _adjacency(len(points), quads)
+    degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None]
+    adj, degree = adj[rows], degree[rows]  # the free rows only (the same sums, in the same order)
     for _ in range(sweeps):
         out[rows] += rate * ((adj @ out) / degree - out[rows])
     return out

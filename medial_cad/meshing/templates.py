@@ -97,13 +97,22 @@ def choose_templates(decomposition, graph) -> tuple:
         if inside and k != m - 4:
             raise MeshingError(f"block {i} is {m}-sided but its singularities sum to {k} (needs {m - 4})")
         if inside:
-            centre = np.mean(sing.positions[list(inside)], axis=0)
+            centre = _mean_position(sing.positions, inside)
         else:
             centre = np.asarray(blk.polygon.centroid.coords[0], float)
         if not blk.polygon.contains(shapely.Point(centre)):
             centre = np.asarray(blk.polygon.point_on_surface().coords[0], float)
         out.append(Template(i, TemplateKind.MIDPOINT, m, centre, inside))
     return tuple(out)
+
+
+def _mean_position(positions, rows) -> np.ndarray:
+    """``np.mean(positions[list(rows)], axis=0)``; for one float64 row, the
+    value numpy's mean gives it without its dispatch: its sum from 0.0 (so
+    −0.0 becomes 0.0), divided by 1."""
+    if len(rows) == 1 and positions.dtype == np.float64 and positions.ndim == 2:
+        return positions[rows[0]] + 0.0
+    return np.mean(positions[list(rows)], axis=0)
 
 
 def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:
@@ -114,7 +123,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
     the new vertices for :func:`~.sides.edge_graph` (``cuts``).
     """
-    from .sides import edge_samples
+    from .node_placement import edge_samples, polyline_arc_length
 
     out, cuts = [], []
     # every side edge of a midpoint template sampled once (an edge two blocks
@@ -177,13 +186,16 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                 point = crv.evaluate(t)[0]
                 cuts.append(("b", edge.curve, t, point))
             else:
-                seg = row_norms(np.diff(edge.points, axis=0))
-                cum = np.concatenate([[0.0], np.cumsum(seg)])
+                if e in arc_table:  # edge_samples' own arc-length table of the polyline
+                    cum = arc_table[e][1]
+                else:
+                    cum = polyline_arc_length(edge.points)
                 point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
                                   np.interp(local * cum[-1], cum, edge.points[:, 1])])
                 cuts.append(("s", edge.split, float("nan"), point))
             ends.append(point)
-        out.append(dataclasses.replace(tpl, spoke_ends=np.asarray(ends, float)))
+        out.append(Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
+                            np.asarray(ends, float)))  # dataclasses.replace(tpl, spoke_ends=…)
     return tuple(out), cuts
 
 
