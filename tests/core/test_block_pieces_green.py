@@ -125,6 +125,7 @@ def test_memo_is_per_boundary_and_goes_with_it():
     ma = block_pieces._memo(a)
     assert block_pieces._memo(a) is ma and block_pieces._memo(b) is not ma
     assert block_pieces._memo(a) is ma is block_pieces._MEMO[a]
+    gc.collect()  # earlier tests' boundaries left in cycles go now, not in the count below
     n = len(block_pieces._MEMO)
     del a, ma
     gc.collect()
