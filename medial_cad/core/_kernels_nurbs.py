@@ -17,7 +17,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "horner", "speeds"]
+__all__ = ["closest", "horner", "speeds", "closest_near"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -163,3 +163,183 @@ def speeds(mid, half, nodes, t0, t1, inner, origin, first, rational):
                 dy = _horner(first, i, 1, u)
             out[k, j] = math.sqrt(dx * dx + dy * dy)
     return out
+
+
+# -- Boundary.closest_near on faces of lines and NURBS ------------------------
+# The NURBS curves of a face packed flat (CurveTable.nurbs_packed): per
+# curve m, NI[m] = (inner start, inner end, origin start, origin end, coef
+# start, coefficients per span, columns, rational, reversed) into the flat
+# INNER, ORIGIN and EVERY (each curve's ``_every`` raveled), NF[m] = (t0,
+# t1, tol). The functions below are :func:`_span`, :func:`_horner`,
+# :func:`_point`, :func:`_all` and :func:`closest` on that layout, operation
+# for operation.
+
+@_inline
+def _fspan(INNER, lo, hi, t):
+    """_span on INNER[lo:hi] (the index into it)."""
+    a, b = lo, hi
+    while a < b:
+        mid = (a + b) >> 1
+        if INNER[mid] <= t:
+            a = mid + 1
+        else:
+            b = mid
+    return a - lo
+
+
+@_inline
+def _fh(E, base, nc, cols, i, col, u):
+    """_horner on the flat coefficients (span i, column col)."""
+    r = E[base + (i * nc + nc - 1) * cols + col]
+    for j in range(nc - 2, -1, -1):
+        r = r * u + E[base + (i * nc + j) * cols + col]
+    return r
+
+
+@_inline
+def _fpoint(m, t, NI, INNER, ORIGIN, EVERY):
+    """_point of packed curve m at t (in its range)."""
+    i = _fspan(INNER, NI[m, 0], NI[m, 1], t)
+    u = t - ORIGIN[NI[m, 2] + i]
+    base, nc, cols = NI[m, 4], NI[m, 5], NI[m, 6]
+    x = _fh(EVERY, base, nc, cols, i, 0, u)
+    y = _fh(EVERY, base, nc, cols, i, 1, u)
+    if NI[m, 7]:
+        w = _fh(EVERY, base, nc, cols, i, 2, u)
+        return x / w, y / w
+    return x, y
+
+
+@_inline
+def _fall(m, t, NI, INNER, ORIGIN, EVERY):
+    """_all of packed curve m at t: point, first and second derivative."""
+    i = _fspan(INNER, NI[m, 0], NI[m, 1], t)
+    u = t - ORIGIN[NI[m, 2] + i]
+    base, nc, cols = NI[m, 4], NI[m, 5], NI[m, 6]
+    if not NI[m, 7]:
+        return (_fh(EVERY, base, nc, cols, i, 0, u), _fh(EVERY, base, nc, cols, i, 1, u),
+                _fh(EVERY, base, nc, cols, i, 2, u), _fh(EVERY, base, nc, cols, i, 3, u),
+                _fh(EVERY, base, nc, cols, i, 4, u), _fh(EVERY, base, nc, cols, i, 5, u))
+    X, Y, W = _fh(EVERY, base, nc, cols, i, 0, u), _fh(EVERY, base, nc, cols, i, 1, u), _fh(EVERY, base, nc, cols, i, 2, u)
+    X1, Y1, W1 = _fh(EVERY, base, nc, cols, i, 3, u), _fh(EVERY, base, nc, cols, i, 4, u), _fh(EVERY, base, nc, cols, i, 5, u)
+    X2, Y2, W2 = _fh(EVERY, base, nc, cols, i, 6, u), _fh(EVERY, base, nc, cols, i, 7, u), _fh(EVERY, base, nc, cols, i, 8, u)
+    px, py = X / W, Y / W
+    ax, ay = (X1 - W1 * px) / W, (Y1 - W1 * py) / W
+    bx = (X2 - 2 * W1 * ax - W2 * px) / W
+    by = (Y2 - 2 * W1 * ay - W2 * py) / W
+    return px, py, ax, ay, bx, by
+
+
+@_inline
+def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY):
+    """:func:`closest` for one point on packed curve m; on a reversed one
+    (geometry.Reversed) with its parameter flips, t0 + t1 - t, on the way
+    in and out."""
+    t0, t1, tol = NF[m, 0], NF[m, 1], NF[m, 2]
+    rev = NI[m, 8] != 0
+    t = _clamp((t0 + t1) - hint if rev else hint, t0, t1)
+    for _ in range(12):
+        cx, cy, ax, ay, bx, by = _fall(m, t, NI, INNER, ORIGIN, EVERY)
+        dx, dy = cx - x, cy - y
+        f = ax * dx + ay * dy
+        speed2 = ax * ax + ay * ay
+        fp = (bx * dx + by * dy) + speed2
+        if not fp > 1e-300:
+            fp = speed2
+        t_new = _clamp(t - f / fp, t0, t1)
+        done = abs(t_new - t) <= tol
+        t = t_new
+        if done:
+            break
+    qx, qy = _fpoint(m, t, NI, INNER, ORIGIN, EVERY)
+    dx, dy = qx - x, qy - y
+    best = math.sqrt(dx * dx + dy * dy)
+    sx, sy = _fpoint(m, t0, NI, INNER, ORIGIN, EVERY)
+    dx, dy = sx - x, sy - y
+    dist = math.sqrt(dx * dx + dy * dy)
+    if dist < best:
+        t, best = t0, dist
+    ex, ey = _fpoint(m, t1, NI, INNER, ORIGIN, EVERY)
+    dx, dy = ex - x, ey - y
+    dist = math.sqrt(dx * dx + dy * dy)
+    if dist < best:
+        t = t1
+    return (t0 + t1) - t if rev else t
+
+
+@_inline
+def _feval(m, t, NI, NF, INNER, ORIGIN, EVERY):
+    """Nurbs.evaluate (clamped, flipped on a reversed curve) of packed curve m."""
+    t0, t1 = NF[m, 0], NF[m, 1]
+    if NI[m, 8] != 0:
+        t = (t0 + t1) - t
+    return _fpoint(m, _clamp(t, t0, t1), NI, INNER, ORIGIN, EVERY)
+
+
+@_inline
+def _any_closest(x, y, c, hint, kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY):
+    """CurveTable.closest for one point on curve c (a line or a packed NURBS)."""
+    m = nurbs_of[c]
+    if m >= 0:
+        return _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY)
+    t = ((x - G[c, 0]) * G[c, 2] + (y - G[c, 1]) * G[c, 3]) / G[c, 4]
+    return min(max(t, 0.0), 1.0)
+
+
+@_inline
+def _any_eval(c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY):
+    """CurveTable.evaluate for one parameter on curve c (a line or a packed NURBS)."""
+    m = nurbs_of[c]
+    if m >= 0:
+        return _feval(m, t, NI, NF, INNER, ORIGIN, EVERY)
+    return G[c, 0] + t * G[c, 2], G[c, 1] + t * G[c, 3]
+
+
+@_inline
+def _any_dist(x, y, c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY):
+    fx, fy = _any_eval(c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+    return math.sqrt((fx - x) * (fx - x) + (fy - y) * (fy - y))
+
+
+@_jit
+def closest_near(px, py, curve0, param0, tol, kind, G, t0s, t1s, nurbs_of, NI, NF, INNER, ORIGIN, EVERY,
+                 prev_c, next_c, smooth, kinked, use_kinks):
+    """boundary_queries.closest_near on faces of lines and NURBS curves
+    (plain or reversed), one point at a time: foot (k, 2), curve, param.
+    ``smooth``: the curve starts a closest point slides across; ``kinked``
+    the kinked smooth starts, searched across where ``use_kinks``
+    (across_concave). A point that does not move on in a round would not
+    in the next either, so each stops on its own where the numpy rounds
+    stop all."""
+    n = len(px)
+    F = np.empty((n, 2))
+    C = np.empty(n, dtype=np.int64)
+    P = np.empty(n)
+    for i in range(n):
+        x, y = px[i], py[i]
+        c = curve0[i]
+        t = _any_closest(x, y, c, param0[i], kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+        if use_kinks:
+            for side in range(2):
+                if not (kinked[c] if side == 0 else kinked[next_c[c]]):
+                    continue
+                cand = prev_c[c] if side == 0 else next_c[c]
+                tn = _any_closest(x, y, cand, t1s[cand] if side == 0 else t0s[cand], kind, G, nurbs_of, NI, NF,
+                                  INNER, ORIGIN, EVERY)
+                if (_any_dist(x, y, cand, tn, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+                        < _any_dist(x, y, c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY) - tol):
+                    c, t = cand, tn
+        for _ in range(3):
+            at_end = t >= t1s[c] and smooth[next_c[c]]
+            if not (at_end or (t <= t0s[c] and smooth[c])):
+                break
+            cand = next_c[c] if at_end else prev_c[c]
+            tn = _any_closest(x, y, cand, t0s[cand] if at_end else t1s[cand], kind, G, nurbs_of, NI, NF,
+                              INNER, ORIGIN, EVERY)
+            if not (_any_dist(x, y, cand, tn, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+                    < _any_dist(x, y, c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY) - tol):
+                break
+            c, t = cand, tn
+        fx, fy = _any_eval(c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+        F[i, 0], F[i, 1], C[i], P[i] = fx, fy, c, t
+    return F, C, P

@@ -8,9 +8,10 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["pair_thickness", "grid_pairs"]
+__all__ = ["pair_thickness", "grid_pairs", "band_thickness"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_jit
@@ -116,3 +117,115 @@ def grid_pairs(x, y, order, sk, ny, lim):
         b = np.empty(k, dtype=np.int64)
         _grid_pairs(x, y, order, sk, ny, lim, a, b)
     return a[:k], b[:k]
+
+
+@_inline
+def _lower_bound(a, v):
+    """np.searchsorted(a, v) (side "left") on sorted integers."""
+    lo, hi = 0, len(a)
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if a[mid] < v:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@_inline
+def _across(i, j, dist, loop, arclength, loop_lengths, loop_offsets, cum_all, cum_cvx, is_corner, convex):
+    """sampling._far for one pair at distance ``dist`` (:func:`pair_thickness`'s test)."""
+    lp = loop[i]
+    same_loop = lp == loop[j]
+    along = abs(arclength[i] - arclength[j])
+    along = min(along, loop_lengths[lp] - along)
+    if not ((not same_loop or along > 2.0 * dist) and dist > 0):
+        return False
+    if same_loop:
+        base = loop_offsets[lp]
+        off = base + lp
+        size = loop_offsets[lp + 1] - base
+        lo, hi = min(i, j) - base, max(i, j) - base
+        inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
+        inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+        if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
+            path_all, path_cvx = inner_all, inner_cvx
+        else:
+            path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
+            path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
+        if path_all == 1 and path_cvx == 1:
+            return False  # round one convex corner: its flare
+    return True
+
+
+@_jit
+def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop_lengths, loop_offsets,
+                   cum_all, cum_cvx, is_corner, convex):
+    """sampling._band_pairs and :func:`pair_thickness` in one pass: for
+    each band of reaches, the samples of the band against all samples in
+    the neighbouring cells of a grid of side the band's largest reach
+    (a hair more), each ordered pair (i in the band, j != i) at distance
+    below ``reach[i]`` counted for i and lowering ``thick[i]`` when across
+    the face. Pairs are taken in another order than the KD-tree gives
+    them; the counts and minima do not depend on it.
+
+    Returns False, touching nothing, where a band's grid would need more
+    than 1e6 cells a side (the caller then searches with KD-trees)."""
+    n = len(x)
+    nb = len(bands)
+    if n == 0:
+        return True
+    xmin, xmax, ymin, ymax = x[0], x[0], y[0], y[0]
+    for p in range(n):
+        xmin, xmax = min(xmin, x[p]), max(xmax, x[p])
+        ymin, ymax = min(ymin, y[p]), max(ymax, y[p])
+    span = max(xmax - xmin, ymax - ymin)
+    top = np.full(nb, -np.inf)
+    for p in range(n):
+        k = _lower_bound(bands, band[p])
+        if reach[p] > top[k]:
+            top[k] = reach[p]
+    for k in range(nb):
+        if not (top[k] > 0 and span < 1e6 * top[k]):
+            return False
+    key = np.empty(n, dtype=np.int64)
+    sk = np.empty(n, dtype=np.int64)
+    sx, sy = np.empty(n), np.empty(n)
+    for kb in range(nb):
+        cell = top[kb] * (1 + 1e-9)
+        ny = int(math.floor((ymax - ymin) / cell)) + 3
+        for p in range(n):
+            ix = int(math.floor((x[p] - xmin) / cell))
+            iy = int(math.floor((y[p] - ymin) / cell))
+            key[p] = ix * ny + iy + 1
+        order = np.argsort(key)
+        for p in range(n):
+            o = order[p]
+            sk[p], sx[p], sy[p] = key[o], x[o], y[o]
+        for i in range(n):
+            if band[i] != bands[kb]:
+                continue
+            xi, yi, ri = x[i], y[i], reach[i]
+            # squared distances above this are at least ri away (a wide
+            # margin over sqrt's rounding): no square root for them
+            lim = ri * ri * (1 + 1e-6)
+            c_i, t_i = count[i], thick[i]
+            for d in range(-1, 2):
+                kc = key[i] + d * ny
+                q = _lower_bound(sk, kc - 1)
+                while q < n and sk[q] <= kc + 1:
+                    dx, dy = sx[q] - xi, sy[q] - yi
+                    j = order[q]
+                    q += 1
+                    s2 = dx * dx + dy * dy
+                    if s2 > lim or j == i:
+                        continue
+                    dist = math.sqrt(s2)
+                    if not dist < ri:
+                        continue
+                    c_i += 1
+                    if dist < t_i and _across(i, j, dist, loop, arclength, loop_lengths, loop_offsets,
+                                              cum_all, cum_cvx, is_corner, convex):
+                        t_i = dist
+            count[i], thick[i] = c_i, t_i
+    return True

@@ -28,6 +28,10 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
     table = b.curve_table
     points = np.atleast_2d(np.asarray(points, dtype=float))
     curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
+    if len(table.others) and jit.kernels(len(curve)) is not None:
+        packed = table.nurbs_packed
+        if packed is not None:
+            return _closest_near_nurbs(b, packed, points, curve, param, across_concave)
     param = table.closest(points, curve, np.asarray(param, dtype=float).reshape(-1))
     prev_c, next_c = b._curve_neighbours
     if across_concave:
@@ -64,6 +68,23 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
         curve[idx] = cand[better]
         param[idx] = t_new[better]
     return table.evaluate(curve, param), curve, param
+
+
+def _closest_near_nurbs(b, packed, points, curve, param, across_concave):
+    """:func:`closest_near` on a face of lines and NURBS curves in one
+    kernel pass (:func:`._kernels_nurbs.closest_near`, the same arithmetic)."""
+    from . import _kernels_nurbs
+
+    table = b.curve_table
+    kind, G = table.packed
+    nurbs_of, NI, NF, INNER, ORIGIN, EVERY = packed
+    prev_c, next_c = b._curve_neighbours
+    smooth = (b._smooth_start | b._concave_start) if across_concave else b._smooth_start
+    return _kernels_nurbs.closest_near(
+        np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]), curve,
+        np.ascontiguousarray(np.asarray(param, dtype=float).reshape(-1)), 1e-15 * b.diagonal, kind, G,
+        table.t0, table.t1, nurbs_of, NI, NF, INNER, ORIGIN, EVERY, prev_c, next_c, smooth, b._kinked_start,
+        bool(across_concave))
 
 
 def _across_kinks(b, points, curve, param, kinked, prev_c, next_c) -> None:

@@ -73,6 +73,42 @@ class CurveTable:
                 self.scale, np.cos(self.start), np.sin(self.start))
         return self.kind.astype(np.int64), np.column_stack(cols).astype(float)
 
+    @functools.cached_property
+    def nurbs_packed(self):
+        """For :func:`._kernels_nurbs.closest_near`: where every curve is a
+        line or a NURBS curve (:class:`~.nurbs.Nurbs`, plain or reversed by
+        :class:`~.geometry.Reversed`), and at least one is, (nurbs_of (E,)
+        int64: each curve's packed NURBS or -1, NI, NF, INNER, ORIGIN,
+        EVERY) as that module lays them out; else None."""
+        from .geometry import Reversed
+        from .nurbs import Nurbs
+
+        if not len(self.others) or np.any(self.kind == ARC):
+            return None
+        nurbs_of = np.full(len(self.curves), -1, dtype=np.int64)
+        NI, NF, inner, origin, every = [], [], [], [], []
+        sizes = [0, 0, 0]
+        for m, ci in enumerate(self._others_list):
+            c = self.curves[ci]
+            rev = type(c) is Reversed
+            base = c.base if rev else c
+            if type(base) is not Nurbs:
+                return None
+            nurbs_of[ci] = m
+            ev = base._every
+            NI.append([sizes[0], sizes[0] + len(base._inner), sizes[1], sizes[1] + len(base._origin), sizes[2],
+                       ev.shape[1], ev.shape[2], int(base._rational), int(rev)])
+            t0, t1 = base.t0, base.t1
+            NF.append([t0, t1, 1e-14 * (t1 - t0)])  # Nurbs.closest's tolerance
+            inner.append(base._inner)
+            origin.append(base._origin)
+            every.append(ev.ravel())
+            sizes = [sizes[0] + len(base._inner), sizes[1] + len(base._origin), sizes[2] + ev.size]
+        return (nurbs_of, np.array(NI, dtype=np.int64), np.array(NF, dtype=float),
+                np.ascontiguousarray(np.concatenate(inner), dtype=float),
+                np.ascontiguousarray(np.concatenate(origin), dtype=float),
+                np.ascontiguousarray(np.concatenate(every), dtype=float))
+
     # -- helpers ---------------------------------------------------------
     def _groups(self, curve):
         """(lines, arcs, [(curve index, rows) for other curves]) of queries."""

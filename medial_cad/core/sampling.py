@@ -96,8 +96,6 @@ def thickness_within(boundary, reach) -> np.ndarray:
     a sample with NEIGHBOURS or more others in reach falls back to that
     query (its nearest NEIGHBOURS might not hold them all).
     """
-    from scipy.spatial import cKDTree
-
     points = boundary.points
     n = len(points)
     reach = np.asarray(reach, dtype=float)
@@ -109,12 +107,20 @@ def thickness_within(boundary, reach) -> np.ndarray:
     bands = np.unique(band)
     K = jit.kernels(n)
     x, y = np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1])
+    counts = boundary.corner_counts()
+    if K is not None and len(bands) > 1:
+        # several bands: each band's samples against the grid of its reach
+        # in one kernel pass (the pairs the KD-trees of _band_pairs find)
+        count = np.zeros(n, dtype=np.int64)
+        bd = boundary
+        if K.band_thickness(band, bands, x, y, reach, thick, count, bd.loop, bd.arclength, bd.loop_lengths,
+                            bd.loop_offsets, counts[0], counts[1], bd.is_corner, bd.convex_mask):
+            return _crowded_fallback(boundary, count >= NEIGHBOURS, reach, thick, counts)
     if K is not None and len(bands) == 1 and max(np.ptp(x), np.ptp(y)) < 1e6 * top:
         # one band: every pair within reach once, from a grid of cells
         parts = [_grid_pairs(K, x, y, top) + (True,)]
     else:
         parts = _band_pairs(points, reach, band, bands)
-    counts = boundary.corner_counts()
     K = jit.kernels(sum(len(p[0]) for p in parts))
     if K is not None:
         count = np.zeros(n, dtype=np.int64)
@@ -126,9 +132,17 @@ def thickness_within(boundary, reach) -> np.ndarray:
         crowded = count >= NEIGHBOURS
     else:
         crowded = _pairs_numpy(boundary, parts, reach, thick, counts)
+    return _crowded_fallback(boundary, crowded, reach, thick, counts)
+
+
+def _crowded_fallback(boundary, crowded, reach, thick, counts) -> np.ndarray:
+    """``thick`` with the samples that have NEIGHBOURS or more others in
+    reach (``crowded``) answered by the nearest-neighbour query instead."""
+    from scipy.spatial import cKDTree
+
     rows = np.nonzero(crowded)[0]
     if len(rows):
-        near = _nearest_thickness(boundary, cKDTree(points), rows, counts)
+        near = _nearest_thickness(boundary, cKDTree(boundary.points), rows, counts)
         thick[rows] = np.where(near < reach[rows], near, np.inf)
     return thick
 

@@ -1,0 +1,136 @@
+"""The numba shortcuts of stages 1-2 against the code they replace, bit
+for bit: sampling's one-pass band search (_kernels_sampling.band_thickness
+against the KD-tree pairs of sampling._band_pairs fed to pair_thickness)
+and Boundary.closest_near on faces of lines and NURBS curves
+(_kernels_nurbs.closest_near against the numpy rounds of
+boundary_queries.closest_near), on paper faces and random inputs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from medial_cad.core import boundary_queries, jit, sampling, shapes
+from medial_cad.core.boundary import Boundary
+from medial_cad.core.geometry import Line, Nurbs
+
+pytest.importorskip("numba")
+
+R2 = math.sqrt(0.5)
+
+
+def _paper(name):
+    return next(s for s in shapes.paper_set() if s.name == name)
+
+
+def _circle(cx, cy, r):
+    """A full circle as a rational quadratic NURBS (counter-clockwise)."""
+    knots = np.array([0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4], float)
+    ctrl = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1], [1, 0]], float)
+    return Nurbs(knots, ctrl * r + [cx, cy], 2, np.array([1, R2, 1, R2, 1, R2, 1, R2, 1]))
+
+
+def _nurbs_faces():
+    """The aerofoil (reversed polynomial splines in a box) and a plate
+    whose top is a spline and whose holes are rational circles."""
+    rng = np.random.default_rng(3)
+    xs = np.linspace(100.0, 0.0, 9)
+    top = Nurbs.interpolate(np.column_stack([xs, 40 + rng.uniform(-4, 4, len(xs))]))
+    outer = (Line([0.0, 40.0], [0.0, 0.0]), Line([0.0, 0.0], [100.0, 0.0]), Line([100.0, 0.0], [100.0, 40.0]))
+    outer = (outer[0], outer[1], outer[2], Nurbs(top.knots, np.vstack([[100.0, 40.0], top.control_points[1:-1],
+                                                                       [0.0, 40.0]]), 3))
+    holes = [(_circle(30.0, 20.0, 8.0),), (_circle(70.0, 18.0, 5.0),)]
+    return [_paper("two_element_aerofoil").boundary(), Boundary.from_loops(outer, holes)]
+
+
+@pytest.fixture
+def kernels():
+    before = jit.kernels() is not None
+    jit.enabled(True)
+    yield jit.kernels()
+    jit.enabled(before)
+
+
+def _band_reference(K, b, reach):
+    top = reach.max()
+    band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
+    bands = np.unique(band)
+    x, y = np.ascontiguousarray(b.points[:, 0]), np.ascontiguousarray(b.points[:, 1])
+    cc = b.corner_counts()
+    args = (x, y, reach)
+    rest = (b.loop, b.arclength, b.loop_lengths, b.loop_offsets, cc[0], cc[1], b.is_corner, b.convex_mask)
+    ref, ref_n = np.full(len(x), np.inf), np.zeros(len(x), dtype=np.int64)
+    for a, c, both in sampling._band_pairs(b.points, reach, band, bands):
+        K.pair_thickness(np.ascontiguousarray(a), np.ascontiguousarray(c), both, *args, ref, ref_n, *rest)
+    got, got_n = np.full(len(x), np.inf), np.zeros(len(x), dtype=np.int64)
+    ok = K.band_thickness(band, bands, *args, got, got_n, *rest)
+    return ok, (ref, ref_n), (got, got_n)
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "annulus",
+                                  "l_shape"])
+def test_band_thickness_matches_kd_tree_pairs(kernels, name):
+    b = _paper(name).boundary()
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        reach = b.diagonal * 10 ** rng.uniform(-4.5, -0.3, len(b.points))
+        ok, ref, got = _band_reference(kernels, b, reach)
+        assert ok
+        np.testing.assert_array_equal(got[0], ref[0])
+        np.testing.assert_array_equal(got[1], ref[1])
+
+
+def test_band_thickness_declines_huge_grids(kernels):
+    b = _paper("rectangle").boundary()
+    reach = np.full(len(b.points), b.diagonal * 0.1)
+    reach[0] = b.diagonal * 1e-9
+    ok, _, got = _band_reference(kernels, b, reach)
+    assert not ok and np.all(got[0] == np.inf) and not got[1].any()
+
+
+def test_thickness_within_same_with_and_without_kernels():
+    b = _paper("two_element_aerofoil").boundary()
+    rng = np.random.default_rng(5)
+    reach = b.diagonal * 10 ** rng.uniform(-4, -0.5, len(b.points))
+    before = jit.kernels() is not None
+    try:
+        jit.enabled(False)
+        ref = sampling.thickness_within(b, reach)
+        jit.enabled(True)
+        got = sampling.thickness_within(b, reach)
+    finally:
+        jit.enabled(before)
+    np.testing.assert_array_equal(got, ref)
+
+
+@pytest.mark.parametrize("face", [0, 1])
+def test_closest_near_nurbs_kernel_matches_numpy(face):
+    b = _nurbs_faces()[face]
+    assert b.curve_table.nurbs_packed is not None
+    rng = np.random.default_rng(face)
+    lo, hi = b.points.min(axis=0), b.points.max(axis=0)
+    before = jit.kernels() is not None
+    try:
+        for trial in range(8):
+            k = 400
+            if trial % 2:
+                pts = rng.uniform(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo), (k, 2))
+            else:
+                pts = b.points[rng.integers(0, len(b.points), k)]
+                pts = pts + rng.normal(0, 1, (k, 2)) * 10 ** rng.uniform(-7, -1, (k, 1)) * b.diagonal
+            smp = rng.integers(0, len(b.points), k)
+            for across in (False, True):
+                jit.enabled(True)
+                got = boundary_queries.closest_near(b, pts, b.curve[smp], b.param[smp], across)
+                jit.enabled(False)
+                ref = boundary_queries.closest_near(b, pts, b.curve[smp], b.param[smp], across)
+                for g, r in zip(got, ref):
+                    np.testing.assert_array_equal(g, r)
+    finally:
+        jit.enabled(before)
+
+
+def test_nurbs_packed_only_for_lines_and_nurbs():
+    assert _paper("plate_with_holes").boundary().curve_table.nurbs_packed is None  # arcs
+    assert _paper("ellipse").boundary().curve_table.nurbs_packed is None
+    assert _paper("rectangle").boundary().curve_table.nurbs_packed is None  # no NURBS
