@@ -166,13 +166,13 @@ def speeds(mid, half, nodes, t0, t1, inner, origin, first, rational):
 
 
 # -- Boundary.closest_near on faces of lines and NURBS ------------------------
-# The NURBS curves of a face packed flat (CurveTable.nurbs_packed): per
-# curve m, NI[m] = (inner start, inner end, origin start, origin end, coef
-# start, coefficients per span, columns, rational, reversed) into the flat
-# INNER, ORIGIN and EVERY (each curve's ``_every`` raveled), NF[m] = (t0,
-# t1, tol). The functions below are :func:`_span`, :func:`_horner`,
-# :func:`_point`, :func:`_all` and :func:`closest` on that layout, operation
-# for operation.
+# The NURBS curves of a face packed (CurveTable.nurbs_packed): per curve
+# m, NI[m] = (inner start, inner end, span start, span end, 0, 0, 0,
+# rational, reversed) into INNER and ORIGIN (the curves' breakpoints and
+# span origins one after the other) and EVERY (their ``_every`` stacked
+# span by span, the columns padded to the widest; all of one degree), NF[m]
+# = (t0, t1, tol). The functions below are :func:`_span`, :func:`_point`,
+# :func:`_all` and :func:`closest` on that layout, operation for operation.
 
 @_inline
 def _fspan(INNER, lo, hi, t):
@@ -188,41 +188,31 @@ def _fspan(INNER, lo, hi, t):
 
 
 @_inline
-def _fh(E, base, nc, cols, i, col, u):
-    """_horner on the flat coefficients (span i, column col)."""
-    r = E[base + (i * nc + nc - 1) * cols + col]
-    for j in range(nc - 2, -1, -1):
-        r = r * u + E[base + (i * nc + j) * cols + col]
-    return r
-
-
-@_inline
-def _fpoint(m, t, NI, INNER, ORIGIN, EVERY):
-    """_point of packed curve m at t (in its range)."""
-    i = _fspan(INNER, NI[m, 0], NI[m, 1], t)
-    u = t - ORIGIN[NI[m, 2] + i]
-    base, nc, cols = NI[m, 4], NI[m, 5], NI[m, 6]
-    x = _fh(EVERY, base, nc, cols, i, 0, u)
-    y = _fh(EVERY, base, nc, cols, i, 1, u)
-    if NI[m, 7]:
-        w = _fh(EVERY, base, nc, cols, i, 2, u)
+def _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
+    """_point at t (in its range) of the packed curve whose breakpoints are
+    INNER[lo:hi] and whose spans start at o0."""
+    o = o0 + _fspan(INNER, lo, hi, t)
+    u = t - ORIGIN[o]
+    x = _horner(EVERY, o, 0, u)
+    y = _horner(EVERY, o, 1, u)
+    if rational:
+        w = _horner(EVERY, o, 2, u)
         return x / w, y / w
     return x, y
 
 
 @_inline
-def _fall(m, t, NI, INNER, ORIGIN, EVERY):
-    """_all of packed curve m at t: point, first and second derivative."""
-    i = _fspan(INNER, NI[m, 0], NI[m, 1], t)
-    u = t - ORIGIN[NI[m, 2] + i]
-    base, nc, cols = NI[m, 4], NI[m, 5], NI[m, 6]
-    if not NI[m, 7]:
-        return (_fh(EVERY, base, nc, cols, i, 0, u), _fh(EVERY, base, nc, cols, i, 1, u),
-                _fh(EVERY, base, nc, cols, i, 2, u), _fh(EVERY, base, nc, cols, i, 3, u),
-                _fh(EVERY, base, nc, cols, i, 4, u), _fh(EVERY, base, nc, cols, i, 5, u))
-    X, Y, W = _fh(EVERY, base, nc, cols, i, 0, u), _fh(EVERY, base, nc, cols, i, 1, u), _fh(EVERY, base, nc, cols, i, 2, u)
-    X1, Y1, W1 = _fh(EVERY, base, nc, cols, i, 3, u), _fh(EVERY, base, nc, cols, i, 4, u), _fh(EVERY, base, nc, cols, i, 5, u)
-    X2, Y2, W2 = _fh(EVERY, base, nc, cols, i, 6, u), _fh(EVERY, base, nc, cols, i, 7, u), _fh(EVERY, base, nc, cols, i, 8, u)
+def _fall(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
+    """_all at t of a packed curve (as :func:`_fpoint`): point, first and
+    second derivative."""
+    o = o0 + _fspan(INNER, lo, hi, t)
+    u = t - ORIGIN[o]
+    if not rational:
+        return (_horner(EVERY, o, 0, u), _horner(EVERY, o, 1, u), _horner(EVERY, o, 2, u),
+                _horner(EVERY, o, 3, u), _horner(EVERY, o, 4, u), _horner(EVERY, o, 5, u))
+    X, Y, W = _horner(EVERY, o, 0, u), _horner(EVERY, o, 1, u), _horner(EVERY, o, 2, u)
+    X1, Y1, W1 = _horner(EVERY, o, 3, u), _horner(EVERY, o, 4, u), _horner(EVERY, o, 5, u)
+    X2, Y2, W2 = _horner(EVERY, o, 6, u), _horner(EVERY, o, 7, u), _horner(EVERY, o, 8, u)
     px, py = X / W, Y / W
     ax, ay = (X1 - W1 * px) / W, (Y1 - W1 * py) / W
     bx = (X2 - 2 * W1 * ax - W2 * px) / W
@@ -231,15 +221,15 @@ def _fall(m, t, NI, INNER, ORIGIN, EVERY):
 
 
 @_inline
-def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY):
+def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY, ENDS):
     """:func:`closest` for one point on packed curve m; on a reversed one
     (geometry.Reversed) with its parameter flips, t0 + t1 - t, on the way
-    in and out."""
+    in and out. ENDS[m]: the curve's points at t0 and t1 (:func:`_fends`)."""
     t0, t1, tol = NF[m, 0], NF[m, 1], NF[m, 2]
-    rev = NI[m, 8] != 0
+    lo, hi, o0, rational, rev = NI[m, 0], NI[m, 1], NI[m, 2], NI[m, 7] != 0, NI[m, 8] != 0
     t = _clamp((t0 + t1) - hint if rev else hint, t0, t1)
     for _ in range(12):
-        cx, cy, ax, ay, bx, by = _fall(m, t, NI, INNER, ORIGIN, EVERY)
+        cx, cy, ax, ay, bx, by = _fall(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY)
         dx, dy = cx - x, cy - y
         f = ax * dx + ay * dy
         speed2 = ax * ax + ay * ay
@@ -251,20 +241,31 @@ def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY):
         t = t_new
         if done:
             break
-    qx, qy = _fpoint(m, t, NI, INNER, ORIGIN, EVERY)
+    qx, qy = _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY)
     dx, dy = qx - x, qy - y
     best = math.sqrt(dx * dx + dy * dy)
-    sx, sy = _fpoint(m, t0, NI, INNER, ORIGIN, EVERY)
-    dx, dy = sx - x, sy - y
+    dx, dy = ENDS[m, 0] - x, ENDS[m, 1] - y
     dist = math.sqrt(dx * dx + dy * dy)
     if dist < best:
         t, best = t0, dist
-    ex, ey = _fpoint(m, t1, NI, INNER, ORIGIN, EVERY)
-    dx, dy = ex - x, ey - y
+    dx, dy = ENDS[m, 2] - x, ENDS[m, 3] - y
     dist = math.sqrt(dx * dx + dy * dy)
     if dist < best:
         t = t1
     return (t0 + t1) - t if rev else t
+
+
+@_inline
+def _fends(NI, NF, INNER, ORIGIN, EVERY):
+    """(M, 4) the packed curves' points at t0 and t1 (what :func:`closest`
+    computes once a call)."""
+    M = len(NF)
+    ENDS = np.empty((M, 4))
+    for m in range(M):
+        lo, hi, o0, rational = NI[m, 0], NI[m, 1], NI[m, 2], NI[m, 7] != 0
+        ENDS[m, 0], ENDS[m, 1] = _fpoint(lo, hi, o0, rational, NF[m, 0], INNER, ORIGIN, EVERY)
+        ENDS[m, 2], ENDS[m, 3] = _fpoint(lo, hi, o0, rational, NF[m, 1], INNER, ORIGIN, EVERY)
+    return ENDS
 
 
 @_inline
@@ -273,15 +274,15 @@ def _feval(m, t, NI, NF, INNER, ORIGIN, EVERY):
     t0, t1 = NF[m, 0], NF[m, 1]
     if NI[m, 8] != 0:
         t = (t0 + t1) - t
-    return _fpoint(m, _clamp(t, t0, t1), NI, INNER, ORIGIN, EVERY)
+    return _fpoint(NI[m, 0], NI[m, 1], NI[m, 2], NI[m, 7] != 0, _clamp(t, t0, t1), INNER, ORIGIN, EVERY)
 
 
 @_inline
-def _any_closest(x, y, c, hint, kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY):
+def _any_closest(x, y, c, hint, kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY, ENDS):
     """CurveTable.closest for one point on curve c (a line or a packed NURBS)."""
     m = nurbs_of[c]
     if m >= 0:
-        return _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY)
+        return _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY, ENDS)
     t = ((x - G[c, 0]) * G[c, 2] + (y - G[c, 1]) * G[c, 3]) / G[c, 4]
     return min(max(t, 0.0), 1.0)
 
@@ -315,17 +316,18 @@ def closest_near(px, py, curve0, param0, tol, kind, G, t0s, t1s, nurbs_of, NI, N
     F = np.empty((n, 2))
     C = np.empty(n, dtype=np.int64)
     P = np.empty(n)
+    ENDS = _fends(NI, NF, INNER, ORIGIN, EVERY)
     for i in range(n):
         x, y = px[i], py[i]
         c = curve0[i]
-        t = _any_closest(x, y, c, param0[i], kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+        t = _any_closest(x, y, c, param0[i], kind, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY, ENDS)
         if use_kinks:
             for side in range(2):
                 if not (kinked[c] if side == 0 else kinked[next_c[c]]):
                     continue
                 cand = prev_c[c] if side == 0 else next_c[c]
                 tn = _any_closest(x, y, cand, t1s[cand] if side == 0 else t0s[cand], kind, G, nurbs_of, NI, NF,
-                                  INNER, ORIGIN, EVERY)
+                                  INNER, ORIGIN, EVERY, ENDS)
                 if (_any_dist(x, y, cand, tn, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
                         < _any_dist(x, y, c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY) - tol):
                     c, t = cand, tn
@@ -335,7 +337,7 @@ def closest_near(px, py, curve0, param0, tol, kind, G, t0s, t1s, nurbs_of, NI, N
                 break
             cand = next_c[c] if at_end else prev_c[c]
             tn = _any_closest(x, y, cand, t0s[cand] if at_end else t1s[cand], kind, G, nurbs_of, NI, NF,
-                              INNER, ORIGIN, EVERY)
+                              INNER, ORIGIN, EVERY, ENDS)
             if not (_any_dist(x, y, cand, tn, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
                     < _any_dist(x, y, c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY) - tol):
                 break

@@ -77,7 +77,8 @@ class CurveTable:
     def nurbs_packed(self):
         """For :func:`._kernels_nurbs.closest_near`: where every curve is a
         line or a NURBS curve (:class:`~.nurbs.Nurbs`, plain or reversed by
-        :class:`~.geometry.Reversed`), and at least one is, (nurbs_of (E,)
+        :class:`~.geometry.Reversed`), at least one is, and all of these
+        are of one degree, (nurbs_of (E,)
         int64: each curve's packed NURBS or -1, NI, NF, INNER, ORIGIN,
         EVERY) as that module lays them out; else None."""
         from .geometry import Reversed
@@ -86,27 +87,27 @@ class CurveTable:
         if not len(self.others) or np.any(self.kind == ARC):
             return None
         nurbs_of = np.full(len(self.curves), -1, dtype=np.int64)
-        NI, NF, inner, origin, every = [], [], [], [], []
-        sizes = [0, 0, 0]
-        for m, ci in enumerate(self._others_list):
-            c = self.curves[ci]
-            rev = type(c) is Reversed
-            base = c.base if rev else c
-            if type(base) is not Nurbs:
-                return None
+        bases = [c.base if type(c) is Reversed else c for c in (self.curves[ci] for ci in self._others_list)]
+        if any(type(base) is not Nurbs for base in bases) or len({base._every.shape[1] for base in bases}) != 1:
+            return None
+        cols = max(base._every.shape[2] for base in bases)
+        NI, NF, every = [], [], []
+        n_inner = n_span = 0
+        for m, (ci, base) in enumerate(zip(self._others_list, bases)):
             nurbs_of[ci] = m
             ev = base._every
-            NI.append([sizes[0], sizes[0] + len(base._inner), sizes[1], sizes[1] + len(base._origin), sizes[2],
-                       ev.shape[1], ev.shape[2], int(base._rational), int(rev)])
+            NI.append([n_inner, n_inner + len(base._inner), n_span, n_span + len(base._origin), 0, 0, 0,
+                       int(base._rational), int(type(self.curves[ci]) is Reversed)])
             t0, t1 = base.t0, base.t1
             NF.append([t0, t1, 1e-14 * (t1 - t0)])  # Nurbs.closest's tolerance
-            inner.append(base._inner)
-            origin.append(base._origin)
-            every.append(ev.ravel())
-            sizes = [sizes[0] + len(base._inner), sizes[1] + len(base._origin), sizes[2] + ev.size]
+            padded = np.zeros((ev.shape[0], ev.shape[1], cols))
+            padded[:, :, :ev.shape[2]] = ev
+            every.append(padded)
+            n_inner += len(base._inner)
+            n_span += len(base._origin)
         return (nurbs_of, np.array(NI, dtype=np.int64), np.array(NF, dtype=float),
-                np.ascontiguousarray(np.concatenate(inner), dtype=float),
-                np.ascontiguousarray(np.concatenate(origin), dtype=float),
+                np.ascontiguousarray(np.concatenate([base._inner for base in bases]), dtype=float),
+                np.ascontiguousarray(np.concatenate([base._origin for base in bases]), dtype=float),
                 np.ascontiguousarray(np.concatenate(every), dtype=float))
 
     # -- helpers ---------------------------------------------------------

@@ -31,14 +31,15 @@ def _circle(cx, cy, r):
 
 
 def _nurbs_faces():
-    """The aerofoil (reversed polynomial splines in a box) and a plate
-    whose top is a spline and whose holes are rational circles."""
+    """The aerofoil (reversed polynomial cubics in a box) and a plate whose
+    top is a rational quadratic and whose holes are rational circles
+    (reversed: holes run clockwise)."""
     rng = np.random.default_rng(3)
-    xs = np.linspace(100.0, 0.0, 9)
-    top = Nurbs.interpolate(np.column_stack([xs, 40 + rng.uniform(-4, 4, len(xs))]))
-    outer = (Line([0.0, 40.0], [0.0, 0.0]), Line([0.0, 0.0], [100.0, 0.0]), Line([100.0, 0.0], [100.0, 40.0]))
-    outer = (outer[0], outer[1], outer[2], Nurbs(top.knots, np.vstack([[100.0, 40.0], top.control_points[1:-1],
-                                                                       [0.0, 40.0]]), 3))
+    ctrl = np.column_stack([np.linspace(100.0, 0.0, 9), 40 + rng.uniform(-4, 4, 9)])
+    ctrl[[0, -1], 1] = 40.0
+    knots = np.concatenate([[0.0] * 3, np.sort(rng.uniform(0.0, 1.0, 6)), [1.0] * 3])
+    top = Nurbs(knots, ctrl, 2, rng.uniform(0.5, 2.0, 9))
+    outer = (Line([0.0, 40.0], [0.0, 0.0]), Line([0.0, 0.0], [100.0, 0.0]), Line([100.0, 0.0], [100.0, 40.0]), top)
     holes = [(_circle(30.0, 20.0, 8.0),), (_circle(70.0, 18.0, 5.0),)]
     return [_paper("two_element_aerofoil").boundary(), Boundary.from_loops(outer, holes)]
 
@@ -130,7 +131,11 @@ def test_closest_near_nurbs_kernel_matches_numpy(face):
         jit.enabled(before)
 
 
-def test_nurbs_packed_only_for_lines_and_nurbs():
+def test_nurbs_packed_only_for_lines_and_nurbs_of_one_degree():
+    b = _nurbs_faces()[1]
+    mixed = Boundary.from_loops(b.curves[:3] + (Nurbs.interpolate(b.curves[3].evaluate(np.linspace(0, 1, 9))),),
+                                [(_circle(30.0, 20.0, 8.0),)])
+    assert mixed.curve_table.nurbs_packed is None
     assert _paper("plate_with_holes").boundary().curve_table.nurbs_packed is None  # arcs
     assert _paper("ellipse").boundary().curve_table.nurbs_packed is None
     assert _paper("rectangle").boundary().curve_table.nurbs_packed is None  # no NURBS
