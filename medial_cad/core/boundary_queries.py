@@ -28,10 +28,17 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
     table = b.curve_table
     points = np.atleast_2d(np.asarray(points, dtype=float))
     curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
-    if len(table.others) and jit.kernels(len(curve)) is not None:
-        packed = table.nurbs_packed
-        if packed is not None:
-            return _closest_near_nurbs(b, packed, points, curve, param, across_concave)
+    K = jit.kernels(len(curve))
+    if K is not None:
+        if not len(table.others):
+            from ._kernels_ellipse import trig_matches_numpy
+
+            if trig_matches_numpy():  # (the kernel's atan2, cos and sin are numpy's)
+                return _closest_near_lines_arcs(K, b, points, curve, param, across_concave)
+        else:
+            packed = table.nurbs_packed
+            if packed is not None:
+                return _closest_near_nurbs(b, packed, points, curve, param, across_concave)
     param = table.closest(points, curve, np.asarray(param, dtype=float).reshape(-1))
     prev_c, next_c = b._curve_neighbours
     if across_concave:
@@ -68,6 +75,22 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
         curve[idx] = cand[better]
         param[idx] = t_new[better]
     return table.evaluate(curve, param), curve, param
+
+
+def _closest_near_lines_arcs(K, b, points, curve, param, across_concave):
+    """:func:`closest_near` on a face of lines and arcs in one kernel pass
+    (``project_points`` of :mod:`._kernels_curves`, which mirrors it; without
+    ``across_concave`` the smooth starts alone and no kinks)."""
+    kind, G = b.curve_table.packed
+    prev_c, next_c = b._curve_neighbours
+    if across_concave:
+        smooth, kinked = b._smooth_start | b._concave_start, b._kinked_start
+    else:
+        smooth, kinked = b._smooth_start, np.zeros(len(b.curves), dtype=bool)
+    F, C, P, _, _ = K.project_points(np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]), curve,
+                                     np.ascontiguousarray(np.asarray(param, dtype=float).reshape(-1)), b.diagonal,
+                                     kind, G, prev_c, next_c, smooth, kinked)
+    return F, C, P
 
 
 def _closest_near_nurbs(b, packed, points, curve, param, across_concave):

@@ -394,6 +394,14 @@ class EllipticArc(Curve):
         + |C'|²: a zero term adds nothing, and where both are zero the sum
         is |C'|², or zero either way), the sums as ``add.reduce``."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
+        fast = self._kernel(len(points))
+        if fast is not None:
+            hint = np.broadcast_to(_as_t(t_hint), (len(points),))
+            rot = self._rot
+            return fast.closest(np.ascontiguousarray(points), np.ascontiguousarray(hint), float(self.centre[0]),
+                                float(self.centre[1]), float(self.a), float(self.b), rot[0, 0], rot[0, 1],
+                                rot[1, 0], rot[1, 1], float(self.t0), float(self.t1),
+                                1e-14 * (self.t1 - self.t0))
         t = _clamp(_as_t(t_hint), self.t0, self.t1)
         add = np.add.reduce
         centre = self.centre[None, :]
@@ -413,6 +421,17 @@ class EllipticArc(Curve):
             if done:
                 break
         return self._or_nearer_end(t, points)
+
+    def _kernel(self, size):
+        """:mod:`._kernels_ellipse` where :mod:`.jit` says the kernels are in
+        use and that module's kernel gives numpy's numbers for this arc."""
+        from . import jit
+
+        if jit.kernels(size) is None:
+            return None
+        from . import _kernels_ellipse
+
+        return _kernels_ellipse if _kernels_ellipse.usable(self._rot) else None
 
     def curvature(self, t):
         # Curve.curvature with the sine and cosine computed once

@@ -3,7 +3,9 @@ for bit: sampling's one-pass band search (_kernels_sampling.band_thickness
 against the KD-tree pairs of sampling._band_pairs fed to pair_thickness)
 and Boundary.closest_near on faces of lines and NURBS curves
 (_kernels_nurbs.closest_near against the numpy rounds of
-boundary_queries.closest_near), on paper faces and random inputs."""
+boundary_queries.closest_near), and EllipticArc.closest
+(_kernels_ellipse.closest against its numpy Newton steps), on paper faces
+and random inputs."""
 
 import math
 
@@ -12,7 +14,7 @@ import pytest
 
 from medial_cad.core import boundary_queries, jit, sampling, shapes
 from medial_cad.core.boundary import Boundary
-from medial_cad.core.geometry import Line, Nurbs
+from medial_cad.core.geometry import EllipticArc, Line, Nurbs
 
 pytest.importorskip("numba")
 
@@ -139,3 +141,97 @@ def test_nurbs_packed_only_for_lines_and_nurbs_of_one_degree():
     assert _paper("plate_with_holes").boundary().curve_table.nurbs_packed is None  # arcs
     assert _paper("ellipse").boundary().curve_table.nurbs_packed is None
     assert _paper("rectangle").boundary().curve_table.nurbs_packed is None  # no NURBS
+
+
+def test_ellipse_closest_kernel_matches_numpy():
+    from medial_cad.core import _kernels_ellipse
+
+    rng = np.random.default_rng(2)
+    before = jit.kernels() is not None
+    try:
+        for trial in range(120):
+            partial = trial % 3 == 0
+            t0 = float(rng.uniform(0, 1)) if partial else 0.0
+            t1 = t0 + (float(rng.uniform(0.5, 6.0)) if partial else 2 * math.pi)
+            arc = EllipticArc(rng.uniform(-50, 50, 2), float(rng.uniform(1, 60)), float(rng.uniform(1, 60)),
+                              0.0, t0, t1)
+            k = int(rng.integers(1, 60))
+            pts = rng.uniform(-100, 100, (k, 2))
+            if trial % 4 == 1:  # near the curve
+                pts = arc.evaluate(rng.uniform(t0, t1, k)) + rng.normal(0, 1e-3, (k, 2))
+            hint = rng.uniform(t0 - 1, t1 + 1, k) if trial % 5 else rng.uniform(t0, t1, 1)
+            jit.enabled(True)
+            assert arc._kernel(k) is (_kernels_ellipse if _kernels_ellipse.trig_matches_numpy() else None)
+            got = arc.closest(pts, hint)
+            jit.enabled(False)
+            np.testing.assert_array_equal(got, arc.closest(pts, hint))
+    finally:
+        jit.enabled(before)
+
+
+def test_ellipse_kernel_only_for_exact_rotations():
+    from medial_cad.core import _kernels_ellipse
+
+    assert not _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, 0.3)._rot)
+    assert not _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, math.pi / 2)._rot)  # cos is 6e-17
+    assert _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, 0.0)._rot) == \
+        _kernels_ellipse.trig_matches_numpy()
+
+
+def test_ellipse_paper_face_same_with_and_without_kernels():
+    from medial_cad.core.medial import medial_axis
+    from medial_cad.core.singularities import locate_singularities
+
+    before = jit.kernels() is not None
+    out = []
+    try:
+        for flag in (True, False):
+            jit.enabled(flag)
+            s = locate_singularities(medial_axis(_paper("ellipse").boundary()))
+            out.append((s.types.tolist(), s.positions.copy()))
+    finally:
+        jit.enabled(before)
+    assert out[0][0] == out[1][0]
+    np.testing.assert_array_equal(out[0][1], out[1][1])
+
+
+@pytest.mark.parametrize("name", ["plate_with_holes", "stadium", "annulus", "disc", "squeezed_rectangle",
+                                  "pinched_rectangle", "l_shape"])
+def test_closest_near_lines_arcs_kernel_matches_numpy(name):
+    from medial_cad.core import _kernels_ellipse
+
+    if not _kernels_ellipse.trig_matches_numpy():
+        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    b = _paper(name).boundary()
+    rng = np.random.default_rng(7)
+    lo, hi = b.points.min(axis=0), b.points.max(axis=0)
+    before = jit.kernels() is not None
+    try:
+        for trial in range(6):
+            k = 300
+            if trial % 2:
+                pts = rng.uniform(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo), (k, 2))
+            else:
+                pts = b.points[rng.integers(0, len(b.points), k)]
+                pts = pts + rng.normal(0, 1, (k, 2)) * 10 ** rng.uniform(-8, -1, (k, 1)) * b.diagonal
+            smp = rng.integers(0, len(b.points), k)
+            for across in (False, True):
+                jit.enabled(True)
+                got = boundary_queries.closest_near(b, pts, b.curve[smp], b.param[smp], across)
+                jit.enabled(False)
+                ref = boundary_queries.closest_near(b, pts, b.curve[smp], b.param[smp], across)
+                for g, r in zip(got, ref):
+                    np.testing.assert_array_equal(g, r)
+    finally:
+        jit.enabled(before)
+
+
+def test_trig_probe_agrees_with_a_direct_check():
+    from medial_cad.core import _kernels_ellipse
+
+    t = np.linspace(-4.0, 4.0, 1001)
+    c, s, a = _kernels_ellipse._trig(t, np.sin(t), np.cos(t))
+    same = np.array_equal(c, np.cos(t)) and np.array_equal(s, np.sin(t)) and \
+        np.array_equal(a, np.arctan2(np.sin(t), np.cos(t)))
+    if _kernels_ellipse.trig_matches_numpy():  # (where it fails, this grid may still agree)
+        assert same
