@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import jit
+from .fastnum import row_norms
 
 __all__ = ["closest_near", "locate", "sample_keys"]
 
@@ -67,8 +68,8 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
         t_new = table.closest(p, cand, hint)
         old = table.evaluate(curve[rows], param[rows])
         new = table.evaluate(cand, t_new)
-        better = (np.linalg.norm(new - p, axis=1)
-                  < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        better = (row_norms(new - p)
+                  < row_norms(old - p) - 1e-15 * b.diagonal)
         if not better.any():
             break
         idx = rows[better]
@@ -124,7 +125,7 @@ def _across_kinks(b, points, curve, param, kinked, prev_c, next_c) -> None:
         t_new = table.closest(p, cand, table.t1[cand] if at_start else table.t0[cand])
         old = table.evaluate(curve[rows], param[rows])
         new = table.evaluate(cand, t_new)
-        better = (np.linalg.norm(new - p, axis=1) < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        better = (row_norms(new - p) < row_norms(old - p) - 1e-15 * b.diagonal)
         curve[rows[better]] = cand[better]
         param[rows[better]] = t_new[better]
 

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .fastnum import linspace
+from .fastnum import linspace, row_norms
 
 __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]  # noqa: F822 (Nurbs: __getattr__)
 
@@ -89,14 +89,14 @@ class Curve:
     def tangent(self, t) -> np.ndarray:
         """Unit tangents, shape (k, 2)."""
         d = self.derivative(t)
-        return d / np.linalg.norm(d, axis=1, keepdims=True)
+        return d / row_norms(d)[:, None]
 
     def curvature(self, t) -> np.ndarray:
         """Signed curvature (positive turning left), shape (k,)."""
         d1 = self.derivative(t)
         d2 = self.second_derivative(t)
         cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        return cross / np.linalg.norm(d1, axis=1) ** 3
+        return cross / row_norms(d1) ** 3
 
     def length_between(self, ta, tb) -> np.ndarray:
         """Arc length from ``ta`` to ``tb`` (8-point Gauss–Legendre per interval)."""
@@ -104,7 +104,7 @@ class Curve:
         half = 0.5 * (tb - ta)
         mid = 0.5 * (tb + ta)
         nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]
-        speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
+        speed = row_norms(self.derivative(nodes.ravel())).reshape(nodes.shape)
         return half * (speed @ _GAUSS_W)
 
     def green(self, ta: float, tb: float, pieces: int = 64) -> float:
@@ -161,9 +161,9 @@ class Curve:
         evaluation for the parameters and both ends)."""
         n = len(t)
         at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
-        best = np.linalg.norm(at[:n] - points, axis=1)
+        best = row_norms(at[:n] - points)
         for k, end in ((1, self.t0), (2, self.t1)):
-            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
+            dist = row_norms(at[k * n:(k + 1) * n] - points)
             better = dist < best
             t = np.where(better, end, t)
             best = np.where(better, dist, best)
@@ -440,4 +440,4 @@ class EllipticArc(Curve):
         d1 = self._stack(-s, c)
         d2 = self._stack(-c, -s)
         cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        return cross / np.linalg.norm(d1, axis=1) ** 3
+        return cross / row_norms(d1) ** 3

@@ -44,6 +44,7 @@ from ..errors import MedialAxisError
 from ..options import Options
 from .boundary import Boundary
 from .curve_table import LINE
+from .fastnum import row_norms
 from .triangulate import Triangulation, triangulate
 
 __all__ = ["VertexKind", "Contacts", "MedialVertex", "MedialEdge", "MedialAxis", "medial_axis"]
@@ -133,7 +134,7 @@ class MedialEdge:
 
     @property
     def length(self) -> float:
-        return float(np.linalg.norm(np.diff(self.points, axis=0), axis=1).sum())
+        return float(row_norms(np.diff(self.points, axis=0)).sum())
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -205,8 +206,8 @@ def check_medial_axis(axis: MedialAxis) -> None:
     tol = 1e-6 * diag
     _check_empty_circles(axis, tol)
     for i, e in enumerate(axis.edges):
-        dl = np.linalg.norm(e.left.points - e.points, axis=1)
-        dr = np.linalg.norm(e.right.points - e.points, axis=1)
+        dl = row_norms(e.left.points - e.points)
+        dr = row_norms(e.right.points - e.points)
         if np.any(np.abs(dl - e.radius) > tol) or np.any(np.abs(dr - e.radius) > tol):
             raise MedialAxisError(f"medial edge {i}: a radius differs from its touching distances")
         if np.any((e.medial_angle < -1e-12) | (e.medial_angle > math.pi + 1e-12)):
@@ -266,7 +267,7 @@ def _check_empty_circles(axis: MedialAxis, tol: float) -> None:
     curved = b.curve_table.kind[b.curve[si]] != LINE
     if curved.any():
         foot, _, _ = b.closest(points[rows[curved]], si[curved])
-        dist[curved] = np.linalg.norm(foot - points[rows[curved]], axis=1)
+        dist[curved] = row_norms(foot - points[rows[curved]])
     bad = np.nonzero(dist < radius[rows] - slack[rows])[0]
     if len(bad):
         k = bad[np.argmax(radius[rows[bad]] - dist[bad])]

@@ -194,6 +194,8 @@ def _side(table, points, foot, curve, param) -> np.ndarray:
     else +1."""
     side = np.ones(len(curve))
     kind = table.kind[curve]
+    if not (kind <= ARC).any():
+        return side  # on other curves only (NURBS, ellipses): +1 throughout
     inner = (param > table.t0[curve]) & (param < table.t1[curve])
     vx, vy = foot[:, 0] - points[:, 0], foot[:, 1] - points[:, 1]
     r = np.nonzero(inner & (kind == LINE))[0]

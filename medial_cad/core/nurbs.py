@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from . import jit
+from .fastnum import row_norms
 from .geometry import _GAUSS_W, _GAUSS_X, Curve, _as_t, _clamp
 
 __all__ = ["Nurbs"]
@@ -177,7 +178,7 @@ class Nurbs(Curve):
         mid = 0.5 * (tb + ta)
         if jit.kernels(len(mid) * len(_GAUSS_X)) is None:
             nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]
-            speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
+            speed = row_norms(self.derivative(nodes.ravel())).reshape(nodes.shape)
         else:
             speed = _kernels_nurbs().speeds(np.ascontiguousarray(mid), np.ascontiguousarray(half), _GAUSS_X,
                                             self.t0, self.t1, self._inner, self._origin, self._first,

@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import MedialCadError
 from .crossfield import QUARTER, CrossAngles, wrap_quarter
+from .fastnum import row_norms
 from .medial import MedialAxis, MedialEdge
 from .switches import contact_key, sliver_switches
 
@@ -137,7 +138,7 @@ def _flow_types(edge: MedialEdge, psi_left, psi_right):
     theta = np.abs(np.mod(a - b + math.pi, 2 * math.pi) - math.pi)
     # a flare end or curvature contact (r = 0 or one touching point): the
     # geometric medial angle is the right one
-    degenerate = np.linalg.norm(edge.left.points - edge.right.points, axis=1) <= 1e-12
+    degenerate = row_norms(edge.left.points - edge.right.points) <= 1e-12
     theta = np.where(degenerate, edge.medial_angle, theta)
     return np.clip(np.floor((math.pi - theta) / QUARTER + 0.5), 0, 2).astype(np.int64)
 
@@ -177,7 +178,7 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
         right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
         rho = _settle_end_ties(wrap_quarter(pl - pr), left_turn + right_turn)
         vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
-            np.linalg.norm(e.left.points - e.right.points, axis=1) > 1e-12)
+            row_norms(e.left.points - e.right.points) > 1e-12)
         flow = _continuous_flow(_flow_types(e, pl, pr), rho, vertex_contact)
         flows.append(FlowField(rho, flow, pl, pr))
         states.append(((pl, sl, ll), (pr, sr, lr)))

@@ -25,6 +25,7 @@ import math
 import numpy as np
 
 from .crossfield import QUARTER, CrossAngles
+from .fastnum import row_norms
 
 __all__ = ["sliver_switches", "medial_points", "medial_point", "contact_key"]
 
@@ -56,7 +57,7 @@ def _closest_among(b, points, hints):
     m, h = curves.shape
     rep = np.repeat(points, h, axis=0)
     foot, crv, par = b.closest_near(rep, curves.ravel(), params.ravel(), across_concave=True)
-    dist = np.linalg.norm(foot - rep, axis=1).reshape(m, h)
+    dist = row_norms(foot - rep).reshape(m, h)
     rows = np.arange(m) * h + np.argmin(dist, axis=1)
     return foot[rows], crv[rows], par[rows], dist.ravel()[rows]
 
@@ -106,7 +107,7 @@ def _onto_axis(b, guesses, hints_l, hints_r) -> np.ndarray:
         moving = nn >= 1e-12
         step = ((dl - dr) / np.where(moving, nn, 1.0))[:, None] * diff
         c[active[moving]] += step[moving]
-        going = moving & (np.linalg.norm(step, axis=1) >= small)
+        going = moving & (row_norms(step) >= small)
         active = active[going]
     return c
 

@@ -235,3 +235,20 @@ def test_trig_probe_agrees_with_a_direct_check():
         np.array_equal(a, np.arctan2(np.sin(t), np.cos(t)))
     if _kernels_ellipse.trig_matches_numpy():  # (where it fails, this grid may still agree)
         assert same
+
+
+def test_side_on_other_curves_only_is_plus_one_as_the_full_test_gives():
+    from medial_cad.core import medial_refine
+    from medial_cad.core.curve_table import LINE
+
+    b = _paper("two_element_aerofoil").boundary()
+    table = b.curve_table
+    rng = np.random.default_rng(4)
+    rows = rng.integers(0, len(b.points), 300)
+    pts = b.points[rows] + rng.normal(0, 1e-2 * b.diagonal, (300, 2))
+    foot, crv, par = b.closest(pts, rows, across_concave=True)
+    nurbs = np.nonzero(table.kind[crv] != LINE)[0]
+    assert len(nurbs) and np.all(medial_refine._side(table, pts[nurbs], foot[nurbs], crv[nurbs], par[nurbs]) == 1.0)
+    # with lines among them the full test runs, and gives +1 on the NURBS rows too
+    full = medial_refine._side(table, pts, foot, crv, par)
+    np.testing.assert_array_equal(full[nurbs], 1.0)
