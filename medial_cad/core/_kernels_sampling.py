@@ -11,7 +11,8 @@ import numpy as np
 __all__ = ["pair_thickness", "grid_pairs", "band_thickness"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
-_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+#: band_thickness' grid cells are this many times finer than a band's largest reach
+SPLIT = 4
 
 
 @_jit
@@ -119,45 +120,6 @@ def grid_pairs(x, y, order, sk, ny, lim):
     return a[:k], b[:k]
 
 
-@_inline
-def _lower_bound(a, v):
-    """np.searchsorted(a, v) (side "left") on sorted integers."""
-    lo, hi = 0, len(a)
-    while lo < hi:
-        mid = (lo + hi) >> 1
-        if a[mid] < v:
-            lo = mid + 1
-        else:
-            hi = mid
-    return lo
-
-
-@_inline
-def _across(i, j, dist, loop, arclength, loop_lengths, loop_offsets, cum_all, cum_cvx, is_corner, convex):
-    """sampling._far for one pair at distance ``dist`` (:func:`pair_thickness`'s test)."""
-    lp = loop[i]
-    same_loop = lp == loop[j]
-    along = abs(arclength[i] - arclength[j])
-    along = min(along, loop_lengths[lp] - along)
-    if not ((not same_loop or along > 2.0 * dist) and dist > 0):
-        return False
-    if same_loop:
-        base = loop_offsets[lp]
-        off = base + lp
-        size = loop_offsets[lp + 1] - base
-        lo, hi = min(i, j) - base, max(i, j) - base
-        inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
-        inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
-        if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
-            path_all, path_cvx = inner_all, inner_cvx
-        else:
-            path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
-            path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
-        if path_all == 1 and path_cvx == 1:
-            return False  # round one convex corner: its flare
-    return True
-
-
 @_jit
 def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop_lengths, loop_offsets,
                    cum_all, cum_cvx, is_corner, convex):
@@ -167,7 +129,9 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
     (a hair more), each ordered pair (i in the band, j != i) at distance
     below ``reach[i]`` counted for i and lowering ``thick[i]`` when across
     the face. Pairs are taken in another order than the KD-tree gives
-    them; the counts and minima do not depend on it.
+    them; the counts and minima do not depend on it. (The cells are SPLIT
+    times finer than the band's reach and each sample scans as many as its
+    own reach needs: reaches within a band differ by up to four.)
 
     Returns False, touching nothing, where a band's grid would need more
     than 1e6 cells a side (the caller then searches with KD-trees)."""
@@ -182,7 +146,7 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
     span = max(xmax - xmin, ymax - ymin)
     top = np.full(nb, -np.inf)
     for p in range(n):
-        k = _lower_bound(bands, band[p])
+        k = np.searchsorted(bands, band[p])
         if reach[p] > top[k]:
             top[k] = reach[p]
     for k in range(nb):
@@ -192,12 +156,14 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
     sk = np.empty(n, dtype=np.int64)
     sx, sy = np.empty(n), np.empty(n)
     for kb in range(nb):
-        cell = top[kb] * (1 + 1e-9)
-        ny = int(math.floor((ymax - ymin) / cell)) + 3
+        # cells SPLIT times finer than the band's largest reach: each sample
+        # scans the columns and rows its own reach can reach (a hair more)
+        cell = top[kb] * (1 + 1e-9) / SPLIT
+        ny = int(math.floor((ymax - ymin) / cell)) + 2 * SPLIT + 3
         for p in range(n):
             ix = int(math.floor((x[p] - xmin) / cell))
             iy = int(math.floor((y[p] - ymin) / cell))
-            key[p] = ix * ny + iy + 1
+            key[p] = ix * ny + iy + SPLIT + 1
         order = np.argsort(key)
         for p in range(n):
             o = order[p]
@@ -206,14 +172,22 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
             if band[i] != bands[kb]:
                 continue
             xi, yi, ri = x[i], y[i], reach[i]
+            m = min(int(math.ceil(ri / cell + 1e-6)), SPLIT + 1)
             # squared distances above this are at least ri away (a wide
             # margin over sqrt's rounding): no square root for them
             lim = ri * ri * (1 + 1e-6)
             c_i, t_i = count[i], thick[i]
-            for d in range(-1, 2):
+            for d in range(-m, m + 1):
                 kc = key[i] + d * ny
-                q = _lower_bound(sk, kc - 1)
-                while q < n and sk[q] <= kc + 1:
+                # np.searchsorted(sk, kc - m), written out (see below)
+                q, hi = 0, n
+                while q < hi:
+                    mid = (q + hi) >> 1
+                    if sk[mid] < kc - m:
+                        q = mid + 1
+                    else:
+                        hi = mid
+                while q < n and sk[q] <= kc + m:
                     dx, dy = sx[q] - xi, sy[q] - yi
                     j = order[q]
                     q += 1
@@ -224,8 +198,31 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
                     if not dist < ri:
                         continue
                     c_i += 1
-                    if dist < t_i and _across(i, j, dist, loop, arclength, loop_lengths, loop_offsets,
-                                              cum_all, cum_cvx, is_corner, convex):
-                        t_i = dist
+                    if not dist < t_i:
+                        continue
+                    # sampling._far, as in pair_thickness (written out: even
+                    # an inlined helper with array arguments costs reference
+                    # counting on every call, here most of the time)
+                    lp = loop[i]
+                    same_loop = lp == loop[j]
+                    along = abs(arclength[i] - arclength[j])
+                    along = min(along, loop_lengths[lp] - along)
+                    if not ((not same_loop or along > 2.0 * dist) and dist > 0):
+                        continue
+                    if same_loop:
+                        base = loop_offsets[lp]
+                        off = base + lp
+                        size = loop_offsets[lp + 1] - base
+                        lo, hi = min(i, j) - base, max(i, j) - base
+                        inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
+                        inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+                        if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
+                            path_all, path_cvx = inner_all, inner_cvx
+                        else:
+                            path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
+                            path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
+                        if path_all == 1 and path_cvx == 1:
+                            continue  # round one convex corner: its flare
+                    t_i = dist
             count[i], thick[i] = c_i, t_i
     return True
