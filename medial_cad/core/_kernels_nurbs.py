@@ -17,7 +17,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "horner", "speeds", "closest_near"]
+__all__ = ["closest", "horner", "speeds", "closest_near", "signed_distances"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -188,10 +188,17 @@ def _fspan(INNER, lo, hi, t):
 
 
 @_inline
-def _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
-    """_point at t (in its range) of the packed curve whose breakpoints are
-    INNER[lo:hi] and whose spans start at o0."""
-    o = o0 + _fspan(INNER, lo, hi, t)
+def _fspan_near(INNER, lo, hi, t, g):
+    """:func:`_fspan`, trying span ``g`` first (the previous Newton step's:
+    the parameter rarely leaves it): the same index, found in O(1) mostly."""
+    if g >= 0 and (g == 0 or INNER[lo + g - 1] <= t) and (lo + g == hi or INNER[lo + g] > t):
+        return g
+    return _fspan(INNER, lo, hi, t)
+
+
+@_inline
+def _fpoint_at(o, rational, t, ORIGIN, EVERY):
+    """_point at t in span o (of the stacked spans) of a packed curve."""
     u = t - ORIGIN[o]
     x = _horner(EVERY, o, 0, u)
     y = _horner(EVERY, o, 1, u)
@@ -202,10 +209,16 @@ def _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
 
 
 @_inline
-def _fall(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
-    """_all at t of a packed curve (as :func:`_fpoint`): point, first and
-    second derivative."""
-    o = o0 + _fspan(INNER, lo, hi, t)
+def _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
+    """_point at t (in its range) of the packed curve whose breakpoints are
+    INNER[lo:hi] and whose spans start at o0."""
+    return _fpoint_at(o0 + _fspan(INNER, lo, hi, t), rational, t, ORIGIN, EVERY)
+
+
+@_inline
+def _fall_at(o, rational, t, ORIGIN, EVERY):
+    """_all at t in span o of a packed curve: point, first and second
+    derivative."""
     u = t - ORIGIN[o]
     if not rational:
         return (_horner(EVERY, o, 0, u), _horner(EVERY, o, 1, u), _horner(EVERY, o, 2, u),
@@ -228,8 +241,10 @@ def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY, ENDS):
     t0, t1, tol = NF[m, 0], NF[m, 1], NF[m, 2]
     lo, hi, o0, rational, rev = NI[m, 0], NI[m, 1], NI[m, 2], NI[m, 7] != 0, NI[m, 8] != 0
     t = _clamp((t0 + t1) - hint if rev else hint, t0, t1)
+    g = -1
     for _ in range(12):
-        cx, cy, ax, ay, bx, by = _fall(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY)
+        g = _fspan_near(INNER, lo, hi, t, g)
+        cx, cy, ax, ay, bx, by = _fall_at(o0 + g, rational, t, ORIGIN, EVERY)
         dx, dy = cx - x, cy - y
         f = ax * dx + ay * dy
         speed2 = ax * ax + ay * ay
@@ -241,7 +256,7 @@ def _fclosest(x, y, hint, m, NI, NF, INNER, ORIGIN, EVERY, ENDS):
         t = t_new
         if done:
             break
-    qx, qy = _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY)
+    qx, qy = _fpoint_at(o0 + _fspan_near(INNER, lo, hi, t, g), rational, t, ORIGIN, EVERY)
     dx, dy = qx - x, qy - y
     best = math.sqrt(dx * dx + dy * dy)
     dx, dy = ENDS[m, 0] - x, ENDS[m, 1] - y
@@ -345,3 +360,57 @@ def closest_near(px, py, curve0, param0, tol, kind, G, t0s, t1s, nurbs_of, NI, N
         fx, fy = _any_eval(c, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
         F[i, 0], F[i, 1], C[i], P[i] = fx, fy, c, t
     return F, C, P
+
+
+@_jit
+def signed_distances(px, py, samples, sample_curve, sample_param, diag, kind, G, t0s, t1s, nurbs_of, NI, NF,
+                     INNER, ORIGIN, EVERY, prev_c, next_c, smooth, kinked, kink):
+    """medial_refine.distances(signed=True) on faces of lines and NURBS
+    curves: distance, unit direction (x, y) and side (k,) each, from each
+    point ``p`` to its closest exact boundary point near sample
+    ``samples``: inside a line (away from a kinked join) directly, else by
+    medial_refine.project (:func:`closest_near` with across_concave: here
+    ``smooth`` the smooth or concave starts, ``kinked`` the kinked ones),
+    the side then from medial_refine._side (a foot strictly inside a line
+    only; there are no arcs)."""
+    n = len(px)
+    D = np.empty(n)
+    UX = np.empty(n)
+    UY = np.empty(n)
+    S = np.ones(n)
+    rest = np.empty(n, dtype=np.int64)
+    m = 0
+    for i in range(n):
+        x, y = px[i], py[i]
+        c = sample_curve[samples[i]]
+        if kind[c] == 0 and not kink[c]:
+            ax, ay, bx, by = G[c, 0], G[c, 1], G[c, 2], G[c, 3]
+            t = ((x - ax) * bx + (y - ay) * by) / G[c, 4]
+            if t > 0.0 and t < 1.0:
+                vx = (ax + t * bx) - x
+                vy = (ay + t * by) - y
+                if bx * vy - by * vx > 0.0:
+                    S[i] = -1.0
+                dist = math.sqrt(vx * vx + vy * vy)
+                d = max(dist, 1e-300)
+                D[i], UX[i], UY[i] = dist, vx / d, vy / d
+                continue
+        rest[m] = i
+        m += 1
+    if m == 0:
+        return D, UX, UY, S
+    rest = rest[:m]
+    qx, qy = px[rest], py[rest]
+    s = samples[rest]
+    F, C, P = closest_near(qx, qy, sample_curve[s], sample_param[s], 1e-15 * diag, kind, G, t0s, t1s, nurbs_of, NI,
+                           NF, INNER, ORIGIN, EVERY, prev_c, next_c, smooth, kinked, True)
+    for k in range(m):
+        i = rest[k]
+        vx, vy = F[k, 0] - qx[k], F[k, 1] - qy[k]
+        dist = math.sqrt(vx * vx + vy * vy)
+        d = max(dist, 1e-300)
+        D[i], UX[i], UY[i] = dist, vx / d, vy / d
+        c, t = C[k], P[k]
+        if nurbs_of[c] < 0 and t > t0s[c] and t < t1s[c] and G[c, 2] * vy - G[c, 3] * vx > 0.0:
+            S[i] = -1.0
+    return D, UX, UY, S

@@ -53,9 +53,28 @@ def _slow_steps(K, b, cx, cy, rows, H, tol):
     D, UX, UY, S, slow = K.signed_distances(cx, cy, rows, H, b.curve, kind, G, b._kink_ends)
     i, j = np.nonzero(slow)
     r = rows[i]
-    d, u, s = distances(b, np.column_stack([cx[r], cy[r]]), H[r, j], signed=True)
-    D[i, j], UX[i, j], UY[i, j], S[i, j] = d, u[:, 0], u[:, 1], s
+    packed = b.curve_table.nurbs_packed if len(b.curve_table.others) else None
+    if packed is not None:  # lines and NURBS: the numpy distances in one kernel pass
+        D[i, j], UX[i, j], UY[i, j], S[i, j] = _nurbs_signed_distances(b, packed, cx[r], cy[r], H[r, j])
+    else:
+        d, u, s = distances(b, np.column_stack([cx[r], cy[r]]), H[r, j], signed=True)
+        D[i, j], UX[i, j], UY[i, j], S[i, j] = d, u[:, 0], u[:, 1], s
     return K.newton_apply(cx, cy, rows, D, UX, UY, S, H, tol)
+
+
+def _nurbs_signed_distances(b, packed, x, y, samples):
+    """medial_refine.distances(b, (x, y), samples, signed=True) on a face of
+    lines and NURBS curves (:func:`._kernels_nurbs.signed_distances`, the
+    same arithmetic): distance, unit x, unit y, side."""
+    from . import _kernels_nurbs
+
+    table = b.curve_table
+    kind, G = table.packed
+    prev_c, next_c = b._curve_neighbours
+    return _kernels_nurbs.signed_distances(
+        np.ascontiguousarray(x), np.ascontiguousarray(y), np.ascontiguousarray(samples, dtype=np.int64), b.curve,
+        b.param, b.diagonal, kind, G, table.t0, table.t1, *packed, prev_c, next_c,
+        b._smooth_start | b._concave_start, b._kinked_start, b._kink_ends)
 
 
 def _slow_project(K, b, cx, cy, H):

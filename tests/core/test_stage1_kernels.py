@@ -252,3 +252,34 @@ def test_side_on_other_curves_only_is_plus_one_as_the_full_test_gives():
     # with lines among them the full test runs, and gives +1 on the NURBS rows too
     full = medial_refine._side(table, pts, foot, crv, par)
     np.testing.assert_array_equal(full[nurbs], 1.0)
+
+
+@pytest.mark.parametrize("face", [0, 1])
+def test_nurbs_signed_distances_kernel_matches_numpy(face):
+    from medial_cad.core import medial_refine, medial_refine_fast
+
+    b = _nurbs_faces()[face]
+    rng = np.random.default_rng(10 + face)
+    lo, hi = b.points.min(axis=0), b.points.max(axis=0)
+    before = jit.kernels() is not None
+    sides = 0
+    try:
+        for trial in range(8):
+            k = 400
+            if trial % 2:  # some outside the face: behind a line
+                pts = rng.uniform(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo), (k, 2))
+            else:
+                pts = b.points[rng.integers(0, len(b.points), k)]
+                pts = pts + rng.normal(0, 1, (k, 2)) * 10 ** rng.uniform(-8, -1, (k, 1)) * b.diagonal
+            smp = rng.integers(0, len(b.points), k)
+            jit.enabled(True)
+            got = medial_refine_fast._nurbs_signed_distances(b, b.curve_table.nurbs_packed, pts[:, 0], pts[:, 1],
+                                                              smp)
+            jit.enabled(False)
+            d, u, s = medial_refine.distances(b, pts, smp, signed=True)
+            for g, r in zip(got, (d, u[:, 0], u[:, 1], s)):
+                np.testing.assert_array_equal(g, r)
+            sides += int((s < 0).sum())
+    finally:
+        jit.enabled(before)
+    assert sides > 0
