@@ -100,7 +100,9 @@ class Curve:
 
     def length_between(self, ta, tb) -> np.ndarray:
         """Arc length from ``ta`` to ``tb`` (8-point Gauss–Legendre per interval)."""
-        ta, tb = np.broadcast_arrays(_as_t(ta), _as_t(tb))
+        ta, tb = _as_t(ta), _as_t(tb)
+        if ta.shape != tb.shape:  # (broadcast_arrays costs more than the quadrature on a few points)
+            ta, tb = np.broadcast_arrays(ta, tb)
         half = 0.5 * (tb - ta)
         mid = 0.5 * (tb + ta)
         nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]

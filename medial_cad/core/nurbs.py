@@ -173,7 +173,9 @@ class Nurbs(Curve):
     def length_between(self, ta, tb):
         """:meth:`Curve.length_between`, the speeds at the Gauss nodes in
         one kernel call where :mod:`.jit` says so (the same arithmetic)."""
-        ta, tb = np.broadcast_arrays(_as_t(ta), _as_t(tb))
+        ta, tb = _as_t(ta), _as_t(tb)
+        if ta.shape != tb.shape:  # (broadcast_arrays costs more than the quadrature on a few points)
+            ta, tb = np.broadcast_arrays(ta, tb)
         half = 0.5 * (tb - ta)
         mid = 0.5 * (tb + ta)
         if jit.kernels(len(mid) * len(_GAUSS_X)) is None:
