@@ -17,7 +17,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "horner", "speeds", "closest_near", "signed_distances"]
+__all__ = ["closest", "horner", "speeds", "closest_near", "signed_distances", "nearer_across_convex"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -414,3 +414,31 @@ def signed_distances(px, py, samples, sample_curve, sample_param, diag, kind, G,
         if nurbs_of[c] < 0 and t > t0s[c] and t < t1s[c] and G[c, 2] * vy - G[c, 3] * vx > 0.0:
             S[i] = -1.0
     return D, UX, UY, S
+
+
+@_jit
+def nearer_across_convex(px, py, curve, dist, tol, starts, ends, prev_c, next_c, convex, first, last, G, t0s, t1s,
+                         nurbs_of, NI, NF, INNER, ORIGIN, EVERY):
+    """medial_refine.nearer_across_convex on faces of lines and NURBS
+    curves: (near, sample) (k,) each. The curves' starts first, then their
+    ends, as there (where both are nearer the end's sample wins)."""
+    n = len(curve)
+    near = np.zeros(n, dtype=np.bool_)
+    sample = np.full(n, -1, dtype=np.int64)
+    ENDS = _fends(NI, NF, INNER, ORIGIN, EVERY)
+    for side in range(2):
+        for i in range(n):
+            c = curve[i]
+            ci = starts[c] if side == 0 else ends[c]
+            if ci < 0 or not convex[ci]:
+                continue
+            cand = prev_c[c] if side == 0 else next_c[c]
+            x, y = px[i], py[i]
+            t = _any_closest(x, y, cand, t1s[cand] if side == 0 else t0s[cand], G, G, nurbs_of, NI, NF, INNER,
+                             ORIGIN, EVERY, ENDS)
+            qx, qy = _any_eval(cand, t, G, nurbs_of, NI, NF, INNER, ORIGIN, EVERY)
+            d = math.sqrt((qx - x) * (qx - x) + (qy - y) * (qy - y))
+            if d < dist[i] - tol:
+                near[i] = True
+                sample[i] = last[cand] if side == 0 else first[cand]
+    return near, sample

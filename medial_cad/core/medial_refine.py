@@ -66,6 +66,19 @@ def nearer_across_convex(b, points, curve, dist, tol, which=False):
             np.ascontiguousarray(curve, dtype=np.int64), np.ascontiguousarray(dist, dtype=float), float(tol),
             starts, ends, prev_c, next_c, np.ascontiguousarray(convex, dtype=bool), first, last, kind, G)
         return (out, sample) if which else out
+    packed = b.curve_table.nurbs_packed if K is not None and len(b.curve_table.others) else None
+    if packed is not None:  # lines and NURBS: in one kernel pass, the same arithmetic
+        from . import _kernels_nurbs
+
+        _, first, last, _ = b._sample_keys
+        kind, G = b.curve_table.packed
+        points = np.asarray(points, dtype=float)
+        out, sample = _kernels_nurbs.nearer_across_convex(
+            np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]),
+            np.ascontiguousarray(curve, dtype=np.int64), np.ascontiguousarray(dist, dtype=float), float(tol),
+            starts, ends, prev_c, next_c, np.ascontiguousarray(convex, dtype=bool), first, last, G,
+            np.ascontiguousarray(b.curve_t0, dtype=float), np.ascontiguousarray(b.curve_t1, dtype=float), *packed)
+        return (out, sample) if which else out
     out = np.zeros(len(curve), dtype=bool)
     rows, cand, hint = [], [], []
     for corner, neighbour, t_hint in ((starts, prev_c, b.curve_t1), (ends, next_c, b.curve_t0)):

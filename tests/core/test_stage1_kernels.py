@@ -283,3 +283,31 @@ def test_nurbs_signed_distances_kernel_matches_numpy(face):
     finally:
         jit.enabled(before)
     assert sides > 0
+
+
+@pytest.mark.parametrize("face", [0, 1])
+def test_nearer_across_convex_nurbs_kernel_matches_numpy(face):
+    from medial_cad.core import medial_refine
+
+    b = _nurbs_faces()[face]
+    rng = np.random.default_rng(20 + face)
+    lo, hi = b.points.min(axis=0), b.points.max(axis=0)
+    before = jit.kernels() is not None
+    hits = 0
+    try:
+        for _ in range(8):
+            k = 400
+            pts = rng.uniform(lo, hi, (k, 2))
+            curve = rng.integers(0, len(b.curves), k)
+            dist = rng.uniform(0, 0.5, k) * b.diagonal
+            tol = 1e-9 * b.diagonal
+            jit.enabled(True)
+            got = medial_refine.nearer_across_convex(b, pts, curve, dist, tol, which=True)
+            jit.enabled(False)
+            ref = medial_refine.nearer_across_convex(b, pts, curve, dist, tol, which=True)
+            for g, r in zip(got, ref):
+                np.testing.assert_array_equal(g, r)
+            hits += int(ref[0].sum())
+    finally:
+        jit.enabled(before)
+    assert hits > 0
