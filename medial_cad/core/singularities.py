@@ -149,6 +149,8 @@ def _continuous_flow(flow, rho, vertex_contact):
     continuous ρ, vertex-contact points take the type of the nearest point
     touching two edges."""
     flow = flow.copy()
+    if not vertex_contact.any() or vertex_contact.all():
+        return flow  # no point to take a type, or none to take it from
     cuts = np.nonzero(np.abs(np.diff(rho)) > QUARTER / 2)[0] + 1
     for run in np.split(np.arange(len(rho)), cuts):
         free = run[~vertex_contact[run]]

@@ -311,3 +311,24 @@ def test_nearer_across_convex_nurbs_kernel_matches_numpy(face):
     finally:
         jit.enabled(before)
     assert hits > 0
+
+
+def test_continuous_flow_shortcut_matches_the_run_walk():
+    from medial_cad.core import singularities
+
+    rng = np.random.default_rng(30)
+    for _ in range(200):
+        n = int(rng.integers(1, 30))
+        flow = rng.integers(0, 3, n)
+        rho = np.cumsum(rng.choice([0.0, 0.01, 1.0], n))
+        contact = rng.random(n) < rng.choice([0.0, 0.3, 1.0])
+        got = singularities._continuous_flow(flow, rho, contact)
+        # the walk over runs of continuous rho, written out
+        ref = flow.copy()
+        cuts = np.nonzero(np.abs(np.diff(rho)) > singularities.QUARTER / 2)[0] + 1
+        for run in np.split(np.arange(n), cuts):
+            free, fixed = run[~contact[run]], run[contact[run]]
+            if len(free) and len(fixed):
+                ref[fixed] = flow[free[np.argmin(np.abs(fixed[:, None] - free[None, :]), axis=1)]]
+        np.testing.assert_array_equal(got, ref)
+        assert got is not flow
