@@ -17,7 +17,8 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "horner", "speeds", "closest_near", "signed_distances", "nearer_across_convex"]
+__all__ = ["closest", "horner", "speeds", "closest_near", "signed_distances", "nearer_across_convex",
+           "sample_at_or_before"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -442,3 +443,30 @@ def nearer_across_convex(px, py, curve, dist, tol, starts, ends, prev_c, next_c,
                 near[i] = True
                 sample[i] = last[cand] if side == 0 else first[cand]
     return near, sample
+
+
+@_jit
+def sample_at_or_before(curve, param, first, last, sample_param):
+    """boundary_queries.locate's sample index for faces its kernel does not
+    take: for each (curve, param) the last sample of that curve whose
+    parameter is at most param, or the curve's first sample if none is
+    (the fixed point its numpy search settles on: the samples of a curve
+    are in increasing parameter order); a NaN param gets the curve's last
+    sample, as numpy's search puts NaN after everything."""
+    n = len(curve)
+    out = np.empty(n, dtype=np.int64)
+    for k in range(n):
+        c, t = curve[k], param[k]
+        lo, hi = first[c], last[c]
+        if t != t:
+            out[k] = hi
+            continue
+        a, b = lo, hi + 1
+        while a < b:
+            mid = (a + b) >> 1
+            if sample_param[mid] <= t:
+                a = mid + 1
+            else:
+                b = mid
+        out[k] = max(a - 1, lo)
+    return out

@@ -142,7 +142,13 @@ def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:
         kind, G = b.curve_table.packed
         return K.locate(curve, param, keys, first, last, inv_span, b.curve_t0, b.param, b.arclength, kind, G)
     lo, hi = first[curve], last[curve]
-    if len(curve):
+    if len(curve) and K is not None:
+        # other curves (NURBS, ellipses): the sample search in a kernel, the
+        # lengths as below
+        from ._kernels_nurbs import sample_at_or_before
+
+        i = sample_at_or_before(curve, np.ascontiguousarray(param), first, last, b.param)
+    elif len(curve):
         # samples are sorted by (curve, parameter): search one increasing
         # float key, then settle the last few ulps with exact comparisons
         t0 = b.curve_t0[curve]

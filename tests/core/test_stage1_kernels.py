@@ -332,3 +332,35 @@ def test_continuous_flow_shortcut_matches_the_run_walk():
                 ref[fixed] = flow[free[np.argmin(np.abs(fixed[:, None] - free[None, :]), axis=1)]]
         np.testing.assert_array_equal(got, ref)
         assert got is not flow
+
+
+@pytest.mark.parametrize("which", ["aerofoil", "plate", "ellipse"])
+def test_locate_sample_search_kernel_matches_numpy(which):
+    if which == "aerofoil":
+        b = _nurbs_faces()[0]
+    elif which == "plate":
+        b = _nurbs_faces()[1]
+    else:
+        b = _paper("ellipse").boundary()
+    rng = np.random.default_rng(40)
+    k = 3000
+    curve = rng.integers(0, len(b.curves), k)
+    t0, t1 = b.curve_t0[curve], b.curve_t1[curve]
+    param = t0 + (t1 - t0) * rng.uniform(-0.05, 1.05, k)
+    exact = rng.random(k) < 0.3  # on samples exactly, and a hair either side
+    smp = rng.integers(0, len(b.points), k)
+    curve[exact], param[exact] = b.curve[smp[exact]], b.param[smp[exact]]
+    nudge = rng.random(k) < 0.1
+    param[nudge] = np.nextafter(param[nudge], rng.choice([-np.inf, np.inf], int(nudge.sum())))
+    param[:3] = [np.nan, np.inf, -np.inf]
+    before = jit.kernels() is not None
+    try:
+        with np.errstate(invalid="ignore"):  # (the lengths at inf and NaN)
+            jit.enabled(True)
+            got = boundary_queries.locate(b, curve, param)
+            jit.enabled(False)
+            ref = boundary_queries.locate(b, curve, param)
+    finally:
+        jit.enabled(before)
+    np.testing.assert_array_equal(got[0], ref[0])
+    np.testing.assert_array_equal(got[1], ref[1])
