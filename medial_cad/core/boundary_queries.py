@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import jit
+from .fastnum import row_norms
 
 __all__ = ["closest_near", "locate", "sample_keys"]
 
@@ -28,6 +29,17 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
     table = b.curve_table
     points = np.atleast_2d(np.asarray(points, dtype=float))
     curve = np.array(curve, dtype=np.int64, copy=True).reshape(-1)
+    K = jit.kernels(len(curve))
+    if K is not None:
+        if not len(table.others):
+            from ._kernels_ellipse import trig_matches_numpy
+
+            if trig_matches_numpy():  # (the kernel's atan2, cos and sin are numpy's)
+                return _closest_near_lines_arcs(K, b, points, curve, param, across_concave)
+        else:
+            packed = table.nurbs_packed
+            if packed is not None:
+                return _closest_near_nurbs(b, packed, points, curve, param, across_concave)
     param = table.closest(points, curve, np.asarray(param, dtype=float).reshape(-1))
     prev_c, next_c = b._curve_neighbours
     if across_concave:
@@ -56,14 +68,47 @@ def closest_near(b, points, curve, param, across_concave: bool = False) -> tuple
         t_new = table.closest(p, cand, hint)
         old = table.evaluate(curve[rows], param[rows])
         new = table.evaluate(cand, t_new)
-        better = (np.linalg.norm(new - p, axis=1)
-                  < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        better = (row_norms(new - p)
+                  < row_norms(old - p) - 1e-15 * b.diagonal)
         if not better.any():
             break
         idx = rows[better]
         curve[idx] = cand[better]
         param[idx] = t_new[better]
     return table.evaluate(curve, param), curve, param
+
+
+def _closest_near_lines_arcs(K, b, points, curve, param, across_concave):
+    """:func:`closest_near` on a face of lines and arcs in one kernel pass
+    (``project_points`` of :mod:`._kernels_curves`, which mirrors it; without
+    ``across_concave`` the smooth starts alone and no kinks)."""
+    kind, G = b.curve_table.packed
+    prev_c, next_c = b._curve_neighbours
+    if across_concave:
+        smooth, kinked = b._smooth_start | b._concave_start, b._kinked_start
+    else:
+        smooth, kinked = b._smooth_start, np.zeros(len(b.curves), dtype=bool)
+    F, C, P, _, _ = K.project_points(np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]), curve,
+                                     np.ascontiguousarray(np.asarray(param, dtype=float).reshape(-1)), b.diagonal,
+                                     kind, G, prev_c, next_c, smooth, kinked)
+    return F, C, P
+
+
+def _closest_near_nurbs(b, packed, points, curve, param, across_concave):
+    """:func:`closest_near` on a face of lines and NURBS curves in one
+    kernel pass (:func:`._kernels_nurbs.closest_near`, the same arithmetic)."""
+    from . import _kernels_nurbs
+
+    table = b.curve_table
+    kind, G = table.packed
+    nurbs_of, NI, NF, INNER, ORIGIN, EVERY = packed
+    prev_c, next_c = b._curve_neighbours
+    smooth = (b._smooth_start | b._concave_start) if across_concave else b._smooth_start
+    return _kernels_nurbs.closest_near(
+        np.ascontiguousarray(points[:, 0]), np.ascontiguousarray(points[:, 1]), curve,
+        np.ascontiguousarray(np.asarray(param, dtype=float).reshape(-1)), 1e-15 * b.diagonal, kind, G,
+        table.t0, table.t1, nurbs_of, NI, NF, INNER, ORIGIN, EVERY, prev_c, next_c, smooth, b._kinked_start,
+        bool(across_concave))
 
 
 def _across_kinks(b, points, curve, param, kinked, prev_c, next_c) -> None:
@@ -80,7 +125,7 @@ def _across_kinks(b, points, curve, param, kinked, prev_c, next_c) -> None:
         t_new = table.closest(p, cand, table.t1[cand] if at_start else table.t0[cand])
         old = table.evaluate(curve[rows], param[rows])
         new = table.evaluate(cand, t_new)
-        better = (np.linalg.norm(new - p, axis=1) < np.linalg.norm(old - p, axis=1) - 1e-15 * b.diagonal)
+        better = (row_norms(new - p) < row_norms(old - p) - 1e-15 * b.diagonal)
         curve[rows[better]] = cand[better]
         param[rows[better]] = t_new[better]
 
@@ -97,7 +142,13 @@ def locate(b, curve, param) -> tuple[np.ndarray, np.ndarray]:
         kind, G = b.curve_table.packed
         return K.locate(curve, param, keys, first, last, inv_span, b.curve_t0, b.param, b.arclength, kind, G)
     lo, hi = first[curve], last[curve]
-    if len(curve):
+    if len(curve) and K is not None:
+        # other curves (NURBS, ellipses): the sample search in a kernel, the
+        # lengths as below
+        from ._kernels_nurbs import sample_at_or_before
+
+        i = sample_at_or_before(curve, np.ascontiguousarray(param), first, last, b.param)
+    elif len(curve):
         # samples are sorted by (curve, parameter): search one increasing
         # float key, then settle the last few ulps with exact comparisons
         t0 = b.curve_t0[curve]

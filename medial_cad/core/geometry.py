@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from .fastnum import linspace
+from .fastnum import linspace, row_norms
 
 __all__ = ["Curve", "Line", "Arc", "EllipticArc", "Nurbs", "Reversed"]  # noqa: F822 (Nurbs: __getattr__)
 
@@ -89,22 +89,24 @@ class Curve:
     def tangent(self, t) -> np.ndarray:
         """Unit tangents, shape (k, 2)."""
         d = self.derivative(t)
-        return d / np.linalg.norm(d, axis=1, keepdims=True)
+        return d / row_norms(d)[:, None]
 
     def curvature(self, t) -> np.ndarray:
         """Signed curvature (positive turning left), shape (k,)."""
         d1 = self.derivative(t)
         d2 = self.second_derivative(t)
         cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        return cross / np.linalg.norm(d1, axis=1) ** 3
+        return cross / row_norms(d1) ** 3
 
     def length_between(self, ta, tb) -> np.ndarray:
         """Arc length from ``ta`` to ``tb`` (8-point Gauss–Legendre per interval)."""
-        ta, tb = np.broadcast_arrays(_as_t(ta), _as_t(tb))
+        ta, tb = _as_t(ta), _as_t(tb)
+        if ta.shape != tb.shape:  # (broadcast_arrays costs more than the quadrature on a few points)
+            ta, tb = np.broadcast_arrays(ta, tb)
         half = 0.5 * (tb - ta)
         mid = 0.5 * (tb + ta)
         nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]
-        speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
+        speed = row_norms(self.derivative(nodes.ravel())).reshape(nodes.shape)
         return half * (speed @ _GAUSS_W)
 
     def green(self, ta: float, tb: float, pieces: int = 64) -> float:
@@ -161,9 +163,9 @@ class Curve:
         evaluation for the parameters and both ends)."""
         n = len(t)
         at = self.evaluate(np.concatenate([t, np.full(n, self.t0), np.full(n, self.t1)]))
-        best = np.linalg.norm(at[:n] - points, axis=1)
+        best = row_norms(at[:n] - points)
         for k, end in ((1, self.t0), (2, self.t1)):
-            dist = np.linalg.norm(at[k * n:(k + 1) * n] - points, axis=1)
+            dist = row_norms(at[k * n:(k + 1) * n] - points)
             better = dist < best
             t = np.where(better, end, t)
             best = np.where(better, dist, best)
@@ -394,6 +396,14 @@ class EllipticArc(Curve):
         + |C'|²: a zero term adds nothing, and where both are zero the sum
         is |C'|², or zero either way), the sums as ``add.reduce``."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
+        fast = self._kernel(len(points))
+        if fast is not None:
+            hint = np.broadcast_to(_as_t(t_hint), (len(points),))
+            rot = self._rot
+            return fast.closest(np.ascontiguousarray(points), np.ascontiguousarray(hint), float(self.centre[0]),
+                                float(self.centre[1]), float(self.a), float(self.b), rot[0, 0], rot[0, 1],
+                                rot[1, 0], rot[1, 1], float(self.t0), float(self.t1),
+                                1e-14 * (self.t1 - self.t0))
         t = _clamp(_as_t(t_hint), self.t0, self.t1)
         add = np.add.reduce
         centre = self.centre[None, :]
@@ -414,6 +424,17 @@ class EllipticArc(Curve):
                 break
         return self._or_nearer_end(t, points)
 
+    def _kernel(self, size):
+        """:mod:`._kernels_ellipse` where :mod:`.jit` says the kernels are in
+        use and that module's kernel gives numpy's numbers for this arc."""
+        from . import jit
+
+        if jit.kernels(size) is None:
+            return None
+        from . import _kernels_ellipse
+
+        return _kernels_ellipse if _kernels_ellipse.usable(self._rot) else None
+
     def curvature(self, t):
         # Curve.curvature with the sine and cosine computed once
         t = _as_t(t)
@@ -421,4 +442,4 @@ class EllipticArc(Curve):
         d1 = self._stack(-s, c)
         d2 = self._stack(-c, -s)
         cross = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
-        return cross / np.linalg.norm(d1, axis=1) ** 3
+        return cross / row_norms(d1) ** 3

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from . import jit
+from .fastnum import row_norms
 from .geometry import _GAUSS_W, _GAUSS_X, Curve, _as_t, _clamp
 
 __all__ = ["Nurbs"]
@@ -172,12 +173,14 @@ class Nurbs(Curve):
     def length_between(self, ta, tb):
         """:meth:`Curve.length_between`, the speeds at the Gauss nodes in
         one kernel call where :mod:`.jit` says so (the same arithmetic)."""
-        ta, tb = np.broadcast_arrays(_as_t(ta), _as_t(tb))
+        ta, tb = _as_t(ta), _as_t(tb)
+        if ta.shape != tb.shape:  # (broadcast_arrays costs more than the quadrature on a few points)
+            ta, tb = np.broadcast_arrays(ta, tb)
         half = 0.5 * (tb - ta)
         mid = 0.5 * (tb + ta)
         if jit.kernels(len(mid) * len(_GAUSS_X)) is None:
             nodes = mid[:, None] + half[:, None] * _GAUSS_X[None, :]
-            speed = np.linalg.norm(self.derivative(nodes.ravel()), axis=1).reshape(nodes.shape)
+            speed = row_norms(self.derivative(nodes.ravel())).reshape(nodes.shape)
         else:
             speed = _kernels_nurbs().speeds(np.ascontiguousarray(mid), np.ascontiguousarray(half), _GAUSS_X,
                                             self.t0, self.t1, self._inner, self._origin, self._first,
