@@ -120,7 +120,6 @@ def test_memo_is_per_boundary_and_goes_with_it():
 
     from medial_cad.core import block_pieces
 
-    gc.collect()  # boundaries earlier tests left in reference cycles must not count in n below
     shape = shapes.paper_set()[0]
     a, b = shape.boundary(), shape.boundary()
     ma = block_pieces._memo(a)
