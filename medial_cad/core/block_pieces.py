@@ -97,6 +97,20 @@ def _diff(a: np.ndarray) -> np.ndarray:
     return a[1:] - a[:-1]
 
 
+def _arc_kernel():
+    """The compiled arc weights (:mod:`._kernels_pieces`) where the kernels
+    are already in use (a piece's 513 samples never load numba) and numba's
+    cos, sin and atan2 are numpy's here; else None."""
+    from . import jit
+
+    if jit.kernels(513) is None:
+        return None
+    from ._kernels_ellipse import trig_matches_numpy
+    from ._kernels_pieces import arc_weights
+
+    return arc_weights if trig_matches_numpy() else None
+
+
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     """Points along a piece of a curve, as dense as the boundary's samples:
     at most half its spacing apart and never turning more than 2.5° between
@@ -108,6 +122,13 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         return crv.evaluate(linspace(t0, t1, n))
     grid = linspace(t0, t1, 513)
     if type(crv) is Arc:
+        kernel = _arc_kernel()
+        if kernel is not None:
+            (cx, cy) = crv.centre.tolist()
+            weight, ok = kernel(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
+            if ok:  # (else the angles need unwrapping: numpy below)
+                n = _count(weight[-1])
+                return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
         # Arc.derivative and Arc.evaluate column by column (the same products
         # and sums), with one cosine and sine between them
         a = crv._angle(grid)
