@@ -1,9 +1,14 @@
-"""Numba kernel: the sampling weights of a piece of a circular arc (see
-:mod:`.jit`), for :func:`.block_pieces._sample_piece`. Imported there only
-when :func:`.jit.kernels` says the kernels are in use and numba's cos, sin
-and atan2 are numpy's bit for bit (:func:`._kernels_ellipse.trig_matches_numpy`).
+"""Numba kernels of the decomposition's geometry (see :mod:`.jit`), each
+imported by its caller only when :func:`.jit.kernels` says the kernels are
+in use:
 
-The kernel does, element by element and in the same order, what the numpy
+* :func:`arc_weights`, the sampling weights of a piece of a circular arc
+  for :func:`.block_pieces._sample_piece`, only where numba's cos, sin and
+  atan2 are numpy's bit for bit (:func:`._kernels_ellipse.trig_matches_numpy`);
+* :func:`chord_crossings`, where a ray crosses the chords of the boundary
+  samples, for :func:`.cuts._boundary_hit` (plain arithmetic: no probe).
+
+The arc kernel does, element by element and in the same order, what the numpy
 code there does to the 513 grid parameters: the angle, one cosine and sine,
 the tangent's direction (atan2), the chords' lengths and the turns between
 samples, the steps and their running sum. Every operation is one IEEE
@@ -19,7 +24,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["arc_weights"]
+__all__ = ["arc_weights", "chord_crossings"]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -53,3 +58,33 @@ def arc_weights(grid, start_angle, sweep, radius, cx, cy, spacing):
         weight[i] = total
         px, py, pa = x, y, angle
     return weight, ok
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def chord_crossings(side, along, same):
+    """(k, approx): the i (ascending) where the samples' signed distances
+    ``side`` to the ray's line change sign (or touch 0) between samples i and
+    i + 1 of one curve (``same[i]``) and one of the two lies ahead
+    (max(along) > 0), with the chord's estimate of the distance along the
+    ray there: numpy's ``sign``, ``maximum`` (nan wins) and the estimate's
+    division, product and sum, in its order."""
+    n = len(side)
+    k = np.empty(max(n - 1, 0), dtype=np.int64)
+    approx = np.empty(max(n - 1, 0))
+    m = 0
+    for i in range(n - 1):
+        if not same[i]:
+            continue
+        s0, s1 = side[i], side[i + 1]
+        g0 = 1.0 if s0 > 0 else (-1.0 if s0 < 0 else (0.0 if s0 == 0 else s0))
+        g1 = 1.0 if s1 > 0 else (-1.0 if s1 < 0 else (0.0 if s1 == 0 else s1))
+        if not g0 * g1 <= 0:
+            continue
+        a0, a1 = along[i], along[i + 1]
+        if a0 != a0 or a1 != a1 or not (a0 if a0 >= a1 else a1) > 0:
+            continue
+        w = s0 / (1.0 if s0 == s1 else s0 - s1)
+        approx[m] = a0 + w * (a1 - a0)
+        k[m] = i
+        m += 1
+    return k[:m], approx[:m]

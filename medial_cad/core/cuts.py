@@ -94,6 +94,18 @@ def _side_of(crv, origin, normal):
     return side
 
 
+def _crossings_kernel(size):
+    """:func:`._kernels_pieces.chord_crossings` once the kernels are in use
+    (a ray's few thousand samples never load numba), else None."""
+    from . import jit
+
+    if jit.kernels(size) is None:
+        return None
+    from ._kernels_pieces import chord_crossings
+
+    return chord_crossings
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
@@ -107,12 +119,17 @@ def _boundary_hit(boundary, origin, direction):
     rel = pts - origin
     side = rel @ normal
     along = rel @ direction
-    # sign changes between consecutive samples of one curve, ahead of the origin
-    sign = np.sign(side)
-    k = np.nonzero((sign[:-1] * sign[1:] <= 0) & _same_curve(boundary) & (np.maximum(along[:-1], along[1:]) > 0))[0]
-    # chord estimates of the hit distance; only the nearest few are refined
-    w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
-    approx = along[k] + w * (along[k + 1] - along[k])
+    kernel = _crossings_kernel(len(side))
+    if kernel is not None:  # the same, in one pass
+        k, approx = kernel(side, along, _same_curve(boundary))
+    else:
+        # sign changes between consecutive samples of one curve, ahead of the origin
+        sign = np.sign(side)
+        k = np.nonzero((sign[:-1] * sign[1:] <= 0) & _same_curve(boundary)
+                       & (np.maximum(along[:-1], along[1:]) > 0))[0]
+        # chord estimates of the hit distance; only the nearest few are refined
+        w = side[k] / np.where(side[k] == side[k + 1], 1.0, side[k] - side[k + 1])
+        approx = along[k] + w * (along[k + 1] - along[k])
     tol = 1e-9 * boundary.diagonal
     order = np.argsort(np.where(approx > -tol, approx, np.inf))[:4]
     for j in k[order]:
