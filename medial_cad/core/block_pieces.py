@@ -10,6 +10,7 @@ import weakref
 
 import numpy as np
 
+from . import jit
 from .boundary import Boundary
 from .fastnum import linspace
 from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Line, Nurbs, Reversed
@@ -101,14 +102,17 @@ def _arc_kernel():
     """The compiled arc weights (:mod:`._kernels_pieces`) where the kernels
     are already in use (a piece's 513 samples never load numba) and numba's
     cos, sin and atan2 are numpy's here; else None."""
-    from . import jit
-
     if jit.kernels(513) is None:
         return None
-    from ._kernels_ellipse import trig_matches_numpy
-    from ._kernels_pieces import arc_weights
+    if not _ARC_KERNEL:  # imported once (an import statement costs a lookup a call)
+        from ._kernels_ellipse import trig_matches_numpy
+        from ._kernels_pieces import arc_weights
 
-    return arc_weights if trig_matches_numpy() else None
+        _ARC_KERNEL.append(arc_weights if trig_matches_numpy() else None)
+    return _ARC_KERNEL[0]
+
+
+_ARC_KERNEL: list = []
 
 
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:

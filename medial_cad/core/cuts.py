@@ -9,6 +9,7 @@ import weakref
 
 import numpy as np
 
+from . import jit
 from .block_pieces import _memo
 from .blocks import Split
 from .closest_rows import closest_among_many
@@ -97,13 +98,16 @@ def _side_of(crv, origin, normal):
 def _crossings_kernel(size):
     """:func:`._kernels_pieces.chord_crossings` once the kernels are in use
     (a ray's few thousand samples never load numba), else None."""
-    from . import jit
-
     if jit.kernels(size) is None:
         return None
-    from ._kernels_pieces import chord_crossings
+    if not _CROSSINGS:  # imported once (an import statement costs a lookup a call)
+        from ._kernels_pieces import chord_crossings
 
-    return chord_crossings
+        _CROSSINGS.append(chord_crossings)
+    return _CROSSINGS[0]
+
+
+_CROSSINGS: list = []
 
 
 def _boundary_hit(boundary, origin, direction):
