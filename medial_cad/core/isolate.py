@@ -315,9 +315,11 @@ def convexify(sing, splits, node_quads, resolved, tries=8) -> list:
         done.add((round(q[0] / b.diagonal, 9), round(q[1] / b.diagonal, 9)))
         import shapely
 
-        near = blk.polygon.buffer(1e-6 * b.diagonal)  # a −1 on the projection line counts
-        inside = [j for j in range(len(sing)) if j not in resolved and sing.types[j] == -1
-                  and near.contains(shapely.Point(*sing.positions[j]))]
+        minus = [j for j in range(len(sing)) if j not in resolved and sing.types[j] == -1]
+        inside = []
+        if minus:
+            near = blk.polygon.buffer(1e-6 * b.diagonal)  # a −1 on the projection line counts
+            inside = [j for j in minus if near.contains(shapely.Point(*sing.positions[j]))]
         absorbed = min(inside, key=lambda j: np.linalg.norm(sing.positions[j] - q)) if inside else None
         options = []
         for d, bisects in arms:
