@@ -17,8 +17,11 @@ The faces reach gmsh through its OpenCASCADE kernel: lines as lines, whole
 circles as circles, every other curve as an interpolating spline through
 points of the exact curve (closed curves in two halves). gmsh's time is geometry construction plus
 ``mesh.generate(2)``, best of ``--repeat`` runs, as ours is (wall time, or
-process time with ``--cpu``). Ours runs with the optional numba kernels
-loaded before timing (``--numpy``: without them). Every mesh is measured by
+process time with ``--cpu``). Each of our runs meshes a new copy of the
+face (new curve objects, made before the clock starts): nothing an earlier
+run remembered carries over, as for a face read afresh from CAD. Ours runs
+with the optional numba kernels loaded before timing (``--numpy``: without
+them). Every mesh is measured by
 ``medial_cad.quality`` on the same exact face.
 """
 
@@ -37,13 +40,37 @@ import numpy as np
 CLOCK = time.perf_counter  # --cpu: time.process_time (less disturbed by other jobs)
 
 
-def _best(fn, repeat):
+def _best(fn, repeat, prepare=None):
+    """(best time, last result) of ``repeat`` calls; with ``prepare``, each
+    call is ``fn(prepare())`` and only ``fn`` is timed."""
     best, out = float("inf"), None
     for _ in range(repeat):
+        arg = prepare() if prepare is not None else None
         t = CLOCK()
-        out = fn()
+        out = fn() if prepare is None else fn(arg)
         best = min(best, CLOCK() - t)
     return best, out
+
+
+def fresh_curve(c):
+    """A new curve object equal to ``c`` (its own fields, through its
+    constructor): nothing a previous run remembered on the curve, or keyed
+    by it, carries over, as for a face read afresh from CAD."""
+    import dataclasses
+
+    from medial_cad.core.geometry import Reversed
+
+    if isinstance(c, Reversed):
+        return Reversed(fresh_curve(c.base))
+    return dataclasses.replace(c)
+
+
+def fresh_shape(shape):
+    """``shape`` with every curve made anew (:func:`fresh_curve`)."""
+    import dataclasses
+
+    return dataclasses.replace(shape, outer=tuple(fresh_curve(c) for c in shape.outer),
+                               holes=tuple(tuple(fresh_curve(c) for c in hole) for hole in shape.holes))
 
 
 class _Mesh:
@@ -143,10 +170,11 @@ def run(names=None, repeat=3) -> list:
         entries = {}
         mesh_stage = math.nan
         try:
-            t, mesh = _best(functools.partial(ours, shape, h), repeat)
+            # every run on new curve objects: a run must not find what an earlier one remembered
+            t, mesh = _best(lambda s: ours(s, h), repeat, functools.partial(fresh_shape, shape))
             entries["medial_cad"] = (t, mesh, 0)
-            dec = medial_cad.partition(shape).decompose(strict=False)
-            mesh_stage = _best(functools.partial(medial_cad.mesh, dec, size=h), repeat)[0]
+            mesh_stage = _best(lambda d: medial_cad.mesh(d, size=h), repeat,
+                               lambda: medial_cad.partition(fresh_shape(shape)).decompose(strict=False))[0]
         except medial_cad.MedialCadError as exc:
             entries["medial_cad"] = (math.nan, None, str(exc))
         t, m = _best(functools.partial(gmsh_mesh, shape, 2 * h, 11, False), repeat)
