@@ -36,6 +36,7 @@ _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
 
 _F64 = np.dtype(np.float64)
+_ONE_T = np.zeros(1)
 
 
 def _as_t(t) -> np.ndarray:
@@ -90,6 +91,14 @@ class Curve:
         """Unit tangents, shape (k, 2)."""
         d = self.derivative(t)
         return d / row_norms(d)[:, None]
+
+    def _kept(self, key: str, make) -> np.ndarray:
+        """A copy of ``make()``, computed once per curve (curves are immutable;
+        lines and arcs use it for their ends and a line for its tangent)."""
+        v = self.__dict__.get(key)
+        if v is None:
+            v = self.__dict__[key] = make()
+        return v.copy()
 
     def curvature(self, t) -> np.ndarray:
         """Signed curvature (positive turning left), shape (k,)."""
@@ -237,10 +246,26 @@ class Line(Curve):
         return self.p0[None, :] + t[:, None] * (self.p1 - self.p0)[None, :]
 
     def derivative(self, t):
-        return np.broadcast_to(self.p1 - self.p0, (len(_as_t(t)), 2)).copy()
+        out = np.empty((len(_as_t(t)), 2))  # (np.broadcast_to(p1 - p0, (k, 2)).copy(), cheaper)
+        out[:] = self.p1 - self.p0
+        return out
 
     def second_derivative(self, t):
         return np.zeros((len(_as_t(t)), 2))
+
+    @property
+    def start(self):
+        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
+
+    @property
+    def end(self):
+        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
+
+    def tangent(self, t):
+        # every row of Curve.tangent's d / |d| is the same one: made once
+        out = np.empty((len(_as_t(t)), 2))
+        out[:] = self._kept("_unit", lambda: Curve.tangent(self, _ONE_T)[0])
+        return out
 
     def curvature(self, t):
         return np.zeros(len(_as_t(t)))
@@ -296,6 +321,14 @@ class Arc(Curve):
     def second_derivative(self, t):
         a = self._angle(t)
         return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
+
+    @property
+    def start(self):
+        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
+
+    @property
+    def end(self):
+        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))

@@ -77,9 +77,9 @@ def _delaunay(points: np.ndarray, segments: np.ndarray, backend: TriangulationBa
     # on the points moved to the origin and scaled to unit size (Delaunay
     # triangles do not change; Qhull's precision tests and its lifting to
     # x² + y² then do not depend on where the face is, nor on its scale).
-    jittered = _jittered(points)
     lo, hi = points.min(axis=0), points.max(axis=0)
     size = float(np.max(hi - lo)) or 1.0
+    jittered = points + _jitter(points.shape) * size  # (_jittered, its size being this one)
     mid = 0.5 * (lo + hi)
     far = mid + 10.0 * size * np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]])
     try:
@@ -97,8 +97,24 @@ def _delaunay(points: np.ndarray, segments: np.ndarray, backend: TriangulationBa
 def _jittered(points: np.ndarray) -> np.ndarray:
     """The points Qhull triangulates: ours moved by a deterministic 1e-9 of the size."""
     size = float(np.max(points.max(axis=0) - points.min(axis=0))) or 1.0
-    rng = np.random.default_rng(12345)
-    return points + rng.uniform(-1e-9, 1e-9, points.shape) * size
+    return points + _jitter(points.shape) * size
+
+
+_JITTER: list = [np.zeros((0, 2))]
+
+
+def _jitter(shape) -> np.ndarray:
+    """``np.random.default_rng(12345).uniform(-1e-9, 1e-9, shape)``: a fresh
+    generator's first draws, so a prefix of one longer draw, kept between
+    calls (making the generator costs more than the rest of the jitter)."""
+    if len(shape) != 2 or shape[1] != 2:
+        return np.random.default_rng(12345).uniform(-1e-9, 1e-9, shape)
+    have = _JITTER[0]
+    if len(have) < shape[0]:
+        have = np.random.default_rng(12345).uniform(-1e-9, 1e-9, (max(shape[0], 2 * len(have), 4096), 2))
+        have.flags.writeable = False
+        _JITTER[0] = have
+    return have[:shape[0]]
 
 
 def triangulate(boundary: Boundary, backend: TriangulationBackend = TriangulationBackend.SCIPY,

@@ -1,0 +1,59 @@
+"""The stage-1..3 shortcuts on lines, arcs and the Delaunay jitter give the
+bits of the code they replace."""
+
+import numpy as np
+import pytest
+
+from medial_cad.core import triangulate
+from medial_cad.core.geometry import Arc, Curve, Line
+
+
+def _lines(rng, n):
+    for _ in range(n):
+        scale = rng.uniform(1e-3, 1e3)
+        yield Line(rng.normal(size=2) * scale, rng.normal(size=2) * scale)
+
+
+def test_line_tangent_derivative_and_ends_are_the_generic_ones():
+    rng = np.random.default_rng(3)
+    for line in _lines(rng, 500):
+        for t in (rng.uniform(0, 1, int(rng.integers(1, 7))), 0.25, [0.0, 1.0]):
+            ref_d = np.broadcast_to(line.p1 - line.p0, (len(np.atleast_1d(t)), 2)).copy()
+            assert line.derivative(t).tobytes() == ref_d.tobytes()
+            assert line.tangent(t).tobytes() == Curve.tangent(line, t).tobytes()
+            assert line.tangent(t).shape == Curve.tangent(line, t).shape
+        for _ in range(2):  # computed, then kept
+            assert line.start.tobytes() == line.evaluate(0.0)[0].tobytes()
+            assert line.end.tobytes() == line.evaluate(1.0)[0].tobytes()
+
+
+def test_arc_ends_are_the_generic_ones():
+    rng = np.random.default_rng(4)
+    for _ in range(500):
+        arc = Arc(rng.normal(size=2) * 10, rng.uniform(0.1, 10), rng.uniform(-7, 7), rng.uniform(-6.3, 6.3))
+        for _ in range(2):
+            assert arc.start.tobytes() == arc.evaluate(0.0)[0].tobytes()
+            assert arc.end.tobytes() == arc.evaluate(1.0)[0].tobytes()
+
+
+def test_kept_values_are_copies():
+    line = Line([0.0, 0.0], [1.0, 2.0])
+    line.start[0] = 9.0
+    line.tangent([0.5])[0, 0] = 9.0
+    assert line.start[0] == 0.0
+    assert line.tangent([0.5])[0, 0] == Curve.tangent(line, [0.5])[0, 0]
+
+
+@pytest.mark.parametrize("n", [0, 1, 2, 3, 17, 333, 4095, 4096, 4097, 9000, 3])
+def test_jitter_is_a_fresh_generators(n):
+    ref = np.random.default_rng(12345).uniform(-1e-9, 1e-9, (n, 2))
+    got = triangulate._jitter((n, 2))
+    assert got.shape == ref.shape and got.tobytes() == ref.tobytes()
+
+
+def test_jittered_points_unchanged():
+    rng = np.random.default_rng(5)
+    p = rng.uniform(-50, 50, (257, 2))
+    size = float(np.max(p.max(axis=0) - p.min(axis=0))) or 1.0
+    ref = p + np.random.default_rng(12345).uniform(-1e-9, 1e-9, p.shape) * size
+    assert triangulate._jittered(p).tobytes() == ref.tobytes()
