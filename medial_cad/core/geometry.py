@@ -277,11 +277,14 @@ class Line(Curve):
         return np.clip(t, 0.0, 1.0)
 
     def length_between(self, ta, tb):
-        return (_as_t(tb) - _as_t(ta)) * float(np.hypot(*(self.p1 - self.p0)))
+        return (_as_t(tb) - _as_t(ta)) * self.length
 
     @property
     def length(self):
-        return float(np.hypot(*(self.p1 - self.p0)))
+        v = self.__dict__.get("_length")
+        if v is None:  # made once per line
+            v = self.__dict__["_length"] = float(np.hypot(*(self.p1 - self.p0)))
+        return v
 
     def reversed(self):
         return Line(self.p1, self.p0)
@@ -332,6 +335,17 @@ class Arc(Curve):
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))
+
+    def speed(self, t):
+        """``row_norms(self.derivative(t))``, without the (k, 2) array."""
+        a = self._angle(t)
+        rs = self.radius * self.sweep
+        x = rs * -np.sin(a)
+        y = rs * np.cos(a)
+        x *= x
+        y *= y
+        x += y
+        return np.sqrt(x, out=x)
 
     def closest(self, points, t_hint=None):
         points = np.atleast_2d(np.asarray(points, dtype=float))

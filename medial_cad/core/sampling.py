@@ -10,7 +10,7 @@ import numpy as np
 
 from . import jit
 from .fastnum import linspace
-from .geometry import Curve
+from .geometry import Arc, Curve
 
 __all__ = ["initial_params", "feature_targets", "thickness_within", "refine_to_features"]
 
@@ -24,9 +24,13 @@ def initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
         n = max(1, math.ceil(curve.length / h - 1e-9))
         return linspace(curve.t0, curve.t1, n + 1)[:-1]
     grid = linspace(curve.t0, curve.t1, 513)
-    speed = np.linalg.norm(curve.derivative(grid), axis=1)
-    kappa = np.abs(curve.curvature(grid))
-    density = speed * np.maximum(1.0 / h, kappa / max_turn)
+    if type(curve) is Arc:  # the same values without the (513, 2) arrays (constant curvature)
+        kappa = abs(math.copysign(1.0 / curve.radius, curve.sweep))
+        density = curve.speed(grid) * np.maximum(1.0 / h, kappa / max_turn)
+    else:
+        speed = np.linalg.norm(curve.derivative(grid), axis=1)
+        kappa = np.abs(curve.curvature(grid))
+        density = speed * np.maximum(1.0 / h, kappa / max_turn)
     cum = np.concatenate([[0.0], np.cumsum(0.5 * (density[1:] + density[:-1]) * np.diff(grid))])
     n = max(2, math.ceil(cum[-1] - 1e-9))
     return np.interp(linspace(0.0, cum[-1], n + 1)[:-1], cum, grid)
