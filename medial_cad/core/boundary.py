@@ -37,7 +37,7 @@ from ..errors import InvalidFaceError, UnsupportedInputError
 from ..options import DEFAULT_OPTIONS, Options
 from . import boundary_queries, boundary_samples, jit
 from .curve_table import CurveTable
-from .fastnum import linspace
+from .fastnum import grid
 from .geometry import Curve, Line
 from .frame import Frame
 from .patterns import corner_pattern
@@ -191,7 +191,7 @@ class Boundary:
             raise InvalidFaceError(f"a coordinate is beyond ±{MAX_COORDINATE:g}: the face's areas and "
                                    "circumcentres would overflow; scale the face to sensible units")
         lo, hi = ends.reshape(-1, 2).min(axis=0), ends.reshape(-1, 2).max(axis=0)
-        preview = [np.concatenate([c.evaluate(linspace(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
+        preview = [np.concatenate([c.evaluate(grid(c.t0, c.t1, 17)) for c in lp]) for lp in loops]
         allp = np.concatenate(preview)
         diag = float(np.hypot(*(allp.max(axis=0) - allp.min(axis=0))))
         if not diag > 0:
@@ -210,7 +210,7 @@ class Boundary:
                     raise InvalidFaceError(
                         f"loop {li} is open: curve {lp_ids[k]} ends {gap:.3g} away from "
                         f"the start of the next curve; close the wire")
-            ring = np.concatenate([c.evaluate(linspace(c.t0, c.t1, 33))[:-1] for c in lp])
+            ring = np.concatenate([c.evaluate(grid(c.t0, c.t1, 33))[:-1] for c in lp])
             if len(ring) >= 3 and not shapely.LinearRing(ring).is_simple:
                 raise InvalidFaceError(f"the face's boundary is not simple: loop {li} crosses itself")
             area = _signed_area(ring)

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-__all__ = ["linspace", "linspace_at", "row_norms", "norm_is_sqrt"]
+__all__ = ["linspace", "grid", "linspace_at", "row_norms", "norm_is_sqrt"]
 
 _SQRT, _ADD = np.sqrt, np.add.reduce
 
@@ -38,6 +38,22 @@ def linspace(start, stop, num: int) -> np.ndarray:
     if num > 1:
         y[-1] = stop
     return y
+
+
+_GRIDS: dict = {}
+
+
+def grid(start, stop, num: int) -> np.ndarray:
+    """:func:`linspace` ``(start, stop, num)``, for callers that do not write
+    to it: on [0, 1] (a line's or an arc's parameter range; a start of −0.0
+    gives the same points) one read-only array per ``num``, made once."""
+    if start == 0.0 and stop == 1.0:
+        g = _GRIDS.get(num)
+        if g is None:
+            g = _GRIDS[num] = linspace(0.0, 1.0, num)
+            g.flags.writeable = False
+        return g
+    return linspace(start, stop, num)
 
 
 def linspace_at(start, stop, num: int, k: int) -> float:

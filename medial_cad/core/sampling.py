@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from . import jit
+from .fastnum import grid as unit_grid
 from .fastnum import linspace
 from .geometry import Arc, Curve
 
@@ -23,7 +24,7 @@ def initial_params(curve: Curve, h: float, max_turn: float) -> np.ndarray:
     if curve.kind == "line":
         n = max(1, math.ceil(curve.length / h - 1e-9))
         return linspace(curve.t0, curve.t1, n + 1)[:-1]
-    grid = linspace(curve.t0, curve.t1, 513)
+    grid = unit_grid(curve.t0, curve.t1, 513)  # (linspace's, read-only)
     if type(curve) is Arc:  # the same values without the (513, 2) arrays (constant curvature)
         kappa = abs(math.copysign(1.0 / curve.radius, curve.sweep))
         density = curve.speed(grid) * np.maximum(1.0 / h, kappa / max_turn)

@@ -39,3 +39,14 @@ def test_norm_probe_agrees_with_numpy_where_it_says_so():
         return  # callers use np.linalg.norm on this machine
     v = np.random.default_rng(9).normal(size=(2000, 2))
     assert all(float(np.linalg.norm(x)) == float(r) for x, r in zip(v, row_norms(v)))
+
+
+def test_grid_is_linspace():
+    from medial_cad.core.fastnum import grid
+
+    for start, stop in ((0.0, 1.0), (-0.0, 1.0), (0.25, 3.5), (1.0, 0.0)):
+        for num in (1, 2, 17, 33, 513):
+            for _ in range(2):  # made, then kept
+                got = grid(start, stop, num)
+                assert got.tobytes() == np.linspace(start, stop, num).tobytes()
+    assert not grid(0.0, 1.0, 17).flags.writeable
