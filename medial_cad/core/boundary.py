@@ -414,8 +414,8 @@ class Boundary:
             p = self.curves[prev_c[c]]
             if p is self.curves[c]:
                 continue
-            t_in = p.tangent(p.t1)[0]
-            t_out = self.curves[c].tangent(self.curves[c].t0)[0]
+            t_in = p.tangent_at_end()
+            t_out = self.curves[c].tangent_at_start()
             kinked[c] = abs(math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))) > 1e-12
         return kinked
 

@@ -85,8 +85,8 @@ def sample_curves(curves, curve_loop, params, corner_tolerance, reuse=None) -> t
                 else:
                     # corner test at the curve's start against the previous curve's end
                     prev = curves[members[k - 1]]
-                    t_in = prev.tangent(prev.t1)[0]
-                    t_out = c.tangent(c.t0)[0]
+                    t_in = prev.tangent_at_end()
+                    t_out = c.tangent_at_start()
                     turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
                 seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
                 p_c, tan_c = c.evaluate(t), c.tangent(t)

@@ -70,7 +70,7 @@ class CrossAngles:
         starts = np.nonzero(b.param == b.curve_t0[b.curve])[0]
         for s in starts:
             prev = b.curves[prev_c[b.curve[s]]]
-            in_angle[s] = _angle(prev.tangent(prev.t1)[0])
+            in_angle[s] = _angle(prev.tangent_at_end())
         jump = corner_source(b.corners.angle, b.corners.n_c)
         jump_at = np.zeros(n)
         jump_at[b.corners.sample] = jump

@@ -92,6 +92,14 @@ class Curve:
         d = self.derivative(t)
         return d / row_norms(d)[:, None]
 
+    def tangent_at_start(self) -> np.ndarray:
+        """``self.tangent(self.t0)[0]`` (kept per curve on lines and arcs)."""
+        return self.tangent(self.t0)[0]
+
+    def tangent_at_end(self) -> np.ndarray:
+        """``self.tangent(self.t1)[0]`` (kept per curve on lines and arcs)."""
+        return self.tangent(self.t1)[0]
+
     def _kept(self, key: str, make) -> np.ndarray:
         """A copy of ``make()``, computed once per curve (curves are immutable;
         lines and arcs use it for their ends and a line for its tangent)."""
@@ -261,6 +269,12 @@ class Line(Curve):
     def end(self):
         return self._kept("_end", lambda: self.evaluate(self.t1)[0])
 
+    def tangent_at_start(self):
+        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
+
+    def tangent_at_end(self):
+        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
+
     def tangent(self, t):
         # every row of Curve.tangent's d / |d| is the same one: made once
         out = np.empty((len(_as_t(t)), 2))
@@ -332,6 +346,12 @@ class Arc(Curve):
     @property
     def end(self):
         return self._kept("_end", lambda: self.evaluate(self.t1)[0])
+
+    def tangent_at_start(self):
+        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
+
+    def tangent_at_end(self):
+        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))

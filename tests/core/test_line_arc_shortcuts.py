@@ -94,3 +94,17 @@ def test_line_length_is_kept_and_the_same():
         for _ in range(2):
             assert line.length == ref
             assert line.length_between(ta, tb).tobytes() == ((tb - ta) * ref).tobytes()
+
+
+def test_end_tangents_are_the_tangents_there():
+    from medial_cad.core.geometry import EllipticArc
+
+    rng = np.random.default_rng(8)
+    curves = list(_lines(rng, 100))
+    curves += [Arc(rng.normal(size=2), rng.uniform(0.1, 10), rng.uniform(-7, 7), rng.uniform(-6.3, 6.3))
+               for _ in range(100)]
+    curves += [EllipticArc([0.0, 0.0], 3.0, 1.0, 0.3, 0.2, 2.0)]
+    for c in curves + [c.reversed() for c in curves]:
+        for _ in range(2):
+            assert c.tangent_at_start().tobytes() == c.tangent(c.t0)[0].tobytes()
+            assert c.tangent_at_end().tobytes() == c.tangent(c.t1)[0].tobytes()
