@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 
+from .geometry import Arc
+
 __all__ = ["sample_curves", "refined_params"]
 
 
@@ -89,7 +91,7 @@ def sample_curves(curves, curve_loop, params, corner_tolerance, reuse=None) -> t
                     t_out = c.tangent_at_start()
                     turn = math.atan2(t_in[0] * t_out[1] - t_in[1] * t_out[0], float(t_in @ t_out))
                 seg = c.length_between(t[:-1], t[1:]) if len(t) > 1 else np.zeros(0)
-                p_c, tan_c = c.evaluate(t), c.tangent(t)
+                p_c, tan_c = c.points_and_tangents(t) if type(c) is Arc else (c.evaluate(t), c.tangent(t))
                 tail = float(c.length_between(t[-1], c.t1)[0])
             per_curve[int(ci)] = (t, turn, seg, p_c, tan_c, tail)
             s = s0 + np.concatenate([[0.0], np.cumsum(seg)])

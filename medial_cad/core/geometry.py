@@ -356,6 +356,14 @@ class Arc(Curve):
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))
 
+    def points_and_tangents(self, t):
+        """``(self.evaluate(t), self.tangent(t))``, the sines and cosines made once."""
+        a = self._angle(t)
+        sin, cos = np.sin(a), np.cos(a)
+        p = self.centre[None, :] + self.radius * _cols(cos, sin)
+        d = self.radius * self.sweep * _cols(-sin, cos)
+        return p, d / row_norms(d)[:, None]
+
     def speed(self, t):
         """``row_norms(self.derivative(t))``, without the (k, 2) array."""
         a = self._angle(t)

@@ -108,3 +108,13 @@ def test_end_tangents_are_the_tangents_there():
         for _ in range(2):
             assert c.tangent_at_start().tobytes() == c.tangent(c.t0)[0].tobytes()
             assert c.tangent_at_end().tobytes() == c.tangent(c.t1)[0].tobytes()
+
+
+def test_arc_points_and_tangents_are_evaluate_and_tangent():
+    rng = np.random.default_rng(9)
+    for _ in range(300):
+        arc = Arc(rng.normal(size=2) * 10, rng.uniform(1e-2, 1e2), rng.uniform(-7, 7), rng.uniform(-6.3, 6.3))
+        t = rng.uniform(0, 1, int(rng.integers(1, 40)))
+        p, tan = arc.points_and_tangents(t)
+        assert p.tobytes() == arc.evaluate(t).tobytes()
+        assert tan.tobytes() == arc.tangent(t).tobytes()
