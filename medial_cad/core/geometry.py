@@ -36,6 +36,7 @@ _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(8)
 
 
 _F64 = np.dtype(np.float64)
+_ONE_T = np.zeros(1)
 
 
 def _as_t(t) -> np.ndarray:
@@ -90,6 +91,22 @@ class Curve:
         """Unit tangents, shape (k, 2)."""
         d = self.derivative(t)
         return d / row_norms(d)[:, None]
+
+    def tangent_at_start(self) -> np.ndarray:
+        """``self.tangent(self.t0)[0]`` (kept per curve on lines and arcs)."""
+        return self.tangent(self.t0)[0]
+
+    def tangent_at_end(self) -> np.ndarray:
+        """``self.tangent(self.t1)[0]`` (kept per curve on lines and arcs)."""
+        return self.tangent(self.t1)[0]
+
+    def _kept(self, key: str, make) -> np.ndarray:
+        """A copy of ``make()``, computed once per curve (curves are immutable;
+        lines and arcs use it for their ends and a line for its tangent)."""
+        v = self.__dict__.get(key)
+        if v is None:
+            v = self.__dict__[key] = make()
+        return v.copy()
 
     def curvature(self, t) -> np.ndarray:
         """Signed curvature (positive turning left), shape (k,)."""
@@ -237,10 +254,32 @@ class Line(Curve):
         return self.p0[None, :] + t[:, None] * (self.p1 - self.p0)[None, :]
 
     def derivative(self, t):
-        return np.broadcast_to(self.p1 - self.p0, (len(_as_t(t)), 2)).copy()
+        out = np.empty((len(_as_t(t)), 2))  # (np.broadcast_to(p1 - p0, (k, 2)).copy(), cheaper)
+        out[:] = self.p1 - self.p0
+        return out
 
     def second_derivative(self, t):
         return np.zeros((len(_as_t(t)), 2))
+
+    @property
+    def start(self):
+        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
+
+    @property
+    def end(self):
+        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
+
+    def tangent_at_start(self):
+        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
+
+    def tangent_at_end(self):
+        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
+
+    def tangent(self, t):
+        # every row of Curve.tangent's d / |d| is the same one: made once
+        out = np.empty((len(_as_t(t)), 2))
+        out[:] = self._kept("_unit", lambda: Curve.tangent(self, _ONE_T)[0])
+        return out
 
     def curvature(self, t):
         return np.zeros(len(_as_t(t)))
@@ -252,11 +291,14 @@ class Line(Curve):
         return np.clip(t, 0.0, 1.0)
 
     def length_between(self, ta, tb):
-        return (_as_t(tb) - _as_t(ta)) * float(np.hypot(*(self.p1 - self.p0)))
+        return (_as_t(tb) - _as_t(ta)) * self.length
 
     @property
     def length(self):
-        return float(np.hypot(*(self.p1 - self.p0)))
+        v = self.__dict__.get("_length")
+        if v is None:  # made once per line
+            v = self.__dict__["_length"] = float(np.hypot(*(self.p1 - self.p0)))
+        return v
 
     def reversed(self):
         return Line(self.p1, self.p0)
@@ -297,8 +339,41 @@ class Arc(Curve):
         a = self._angle(t)
         return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
 
+    @property
+    def start(self):
+        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
+
+    @property
+    def end(self):
+        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
+
+    def tangent_at_start(self):
+        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
+
+    def tangent_at_end(self):
+        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
+
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))
+
+    def points_and_tangents(self, t):
+        """``(self.evaluate(t), self.tangent(t))``, the sines and cosines made once."""
+        a = self._angle(t)
+        sin, cos = np.sin(a), np.cos(a)
+        p = self.centre[None, :] + self.radius * _cols(cos, sin)
+        d = self.radius * self.sweep * _cols(-sin, cos)
+        return p, d / row_norms(d)[:, None]
+
+    def speed(self, t):
+        """``row_norms(self.derivative(t))``, without the (k, 2) array."""
+        a = self._angle(t)
+        rs = self.radius * self.sweep
+        x = rs * -np.sin(a)
+        y = rs * np.cos(a)
+        x *= x
+        y *= y
+        x += y
+        return np.sqrt(x, out=x)
 
     def closest(self, points, t_hint=None):
         points = np.atleast_2d(np.asarray(points, dtype=float))
