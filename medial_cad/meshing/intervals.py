@@ -170,23 +170,13 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
                     lo.append(0.0)
                     hi.append(0.0)
                     rule_block.append(sides.block)
-    for j, (x, g, sc) in enumerate(zip(unknown.tolist(), goals, scale)):  # d_j >= ±(x - g)/scale ; z >= d_j
-        rows.append({x: -1.0 / sc, n_int + j: 1.0})
-        lo.append(-g / sc)
-        hi.append(np.inf)
-        rows.append({x: 1.0 / sc, n_int + j: 1.0})
-        lo.append(g / sc)
-        hi.append(np.inf)
-        rows.append({n_int + j: -1.0, n_var - 1: 1.0})
-        lo.append(0.0)
-        hi.append(np.inf)
-        fl = math.floor(g)
-        if _CHORDS and fl < g:  # d_j >= the chord through (⌊g⌋, (g − ⌊g⌋)/scale) and (⌊g⌋ + 1, (⌊g⌋ + 1 − g)/scale)
-            slope = (2 * fl + 1 - 2 * g) / sc
-            rows.append({x: -slope, n_int + j: 1.0})
-            lo.append((g - fl) / sc - slope * fl)
-            hi.append(np.inf)
-    base = (_csr(rows, n_var), np.array(lo), np.array(hi))
+    # the goal rows on whole arrays (what _reference_goal_rows builds row by
+    # row), and the matrix in the CSC form milp converts it to (once here,
+    # not in each of its two calls: the same arrays)
+    cols, vals, low = _goal_rows(unknown, goals, scale, n_int, n_var)
+    a = _csr(rows, n_var, (cols, vals))
+    base = (a.tocsc(), np.concatenate([np.array(lo, float), low]),
+            np.concatenate([np.array(hi, float), np.full(len(low), np.inf)]))
     fixed_rows = {}
     for c, n in counts.items():
         r = np.zeros(n_var)
@@ -238,9 +228,61 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     return IntervalAssignment(x[:n_edges], spokes, deviation)
 
 
-def _csr(rows, n_var):
+def _goal_rows(unknown, goals, scale, n_int, n_var):
+    """The rows of every goal j, those :func:`_reference_goal_rows` builds
+    one goal at a time: d_j >= ±(x − g)/scale, z >= d_j and (where g is not
+    an integer) the chord through (⌊g⌋, (g − ⌊g⌋)/scale) and (⌊g⌋ + 1,
+    (⌊g⌋ + 1 − g)/scale), as (n_rows, 2) columns (increasing along each row)
+    and values (a 0 where :func:`_csr` leaves the entry out) and (n_rows,)
+    lower bounds; the same floating-point operations on whole arrays."""
+    n = len(unknown)
+    d = n_int + np.arange(n)
+    fl = np.floor(goals)
+    chord = (fl < goals) if _CHORDS else np.zeros(n, dtype=bool)
+    slope = (2 * fl + 1 - 2 * goals) / scale
+    cols = np.empty((n, 4, 2), dtype=np.int64)
+    vals = np.empty((n, 4, 2))
+    low = np.empty((n, 4))
+    cols[:, 0, 0] = cols[:, 1, 0] = cols[:, 3, 0] = unknown
+    cols[:, 0, 1] = cols[:, 1, 1] = cols[:, 3, 1] = cols[:, 2, 0] = d
+    cols[:, 2, 1] = n_var - 1
+    vals[:, 0, 0] = -1.0 / scale
+    vals[:, 1, 0] = 1.0 / scale
+    vals[:, 3, 0] = -slope
+    vals[:, 0, 1] = vals[:, 1, 1] = vals[:, 3, 1] = vals[:, 2, 1] = 1.0
+    vals[:, 2, 0] = -1.0
+    low[:, 0] = -goals / scale
+    low[:, 1] = goals / scale
+    low[:, 2] = 0.0
+    low[:, 3] = (goals - fl) / scale - slope * fl
+    keep = np.ones((n, 4), dtype=bool)
+    keep[:, 3] = chord
+    return cols[keep], vals[keep], low[keep]
+
+
+def _reference_goal_rows(unknown, goals, scale, n_int, n_var):
+    """What :func:`_goal_rows` computes, one goal at a time (its test's reference)."""
+    rows, lo = [], []
+    for j, (x, g, sc) in enumerate(zip(unknown.tolist(), goals, scale)):
+        rows.append({x: -1.0 / sc, n_int + j: 1.0})
+        lo.append(-g / sc)
+        rows.append({x: 1.0 / sc, n_int + j: 1.0})
+        lo.append(g / sc)
+        rows.append({n_int + j: -1.0, n_var - 1: 1.0})
+        lo.append(0.0)
+        fl = math.floor(g)
+        if _CHORDS and fl < g:
+            slope = (2 * fl + 1 - 2 * g) / sc
+            rows.append({x: -slope, n_int + j: 1.0})
+            lo.append((g - fl) / sc - slope * fl)
+    return rows, lo
+
+
+def _csr(rows, n_var, tail=None):
     """The CSR matrix of the rows ({column: value}) that csr_array of their
-    dense form gives: columns sorted in each row, zeros left out."""
+    dense form gives: columns sorted in each row, zeros left out; ``tail``:
+    (columns, values) of further rows of two entries each ((k, 2) arrays,
+    the columns increasing along each row), appended likewise."""
     from scipy.sparse import csr_array
 
     indptr, indices, data = [0], [], []
@@ -250,8 +292,17 @@ def _csr(rows, n_var):
                 indices.append(c)
                 data.append(r[c])
         indptr.append(len(indices))
-    return csr_array((np.array(data, dtype=float), np.array(indices, dtype=np.int32),
-                      np.array(indptr, dtype=np.int32)), shape=(len(rows), n_var))
+    indptr, indices, data = (np.array(indptr, dtype=np.int32), np.array(indices, dtype=np.int32),
+                             np.array(data, dtype=float))
+    n_rows = len(rows)
+    if tail is not None and len(tail[0]):
+        cols, vals = tail
+        keep = vals != 0
+        indices = np.concatenate([indices, cols[keep].astype(np.int32)])
+        data = np.concatenate([data, vals[keep]])
+        indptr = np.concatenate([indptr, indptr[-1] + np.cumsum(keep.sum(axis=1), dtype=np.int32)])
+        n_rows += len(cols)
+    return csr_array((data, indices, indptr), shape=(n_rows, n_var))
 
 
 def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int):
