@@ -27,6 +27,12 @@ __all__ = ["Sizing"]
 _SUM = np.add.reduce  # np.sum of a 1-D array (the same pairwise sum), without its dispatch
 
 
+def _sqrt(x: float):
+    """``np.sqrt(x)`` of a float, as a number: math.sqrt's root, correctly
+    rounded like numpy's, without a numpy scalar (numpy's nan below 0)."""
+    return math.sqrt(x) if x >= 0 else np.sqrt(x)
+
+
 def _constant_curvature(curve):
     """|κ| of a line or an arc: the number ``np.abs(curve.curvature(t))``
     gives at every t (0.0; |copysign(1 / r, sweep)|), or None for a curve
@@ -73,7 +79,7 @@ class Sizing:
         grid, ds, kappa = self._samples(curve, t0, t1)
         constant = _constant_curvature(curve)
         if constant is not None:  # ρ is one number: the same IEEE operations once, not per sample
-            w = np.sqrt(1.0 / self.size ** 2 + constant / (8.0 * self.sagitta * self.size)) * ds
+            w = _sqrt(1.0 / self.size ** 2 + constant / (8.0 * self.sagitta * self.size)) * ds
         else:
             w = self.density(kappa) * ds
         self._memo[key] = (curve, w)
@@ -85,12 +91,17 @@ class Sizing:
 
     def goal_and_least(self, curve, t0: float, t1: float) -> tuple:
         """(∫ ρ ds, fewest intervals the curvature rule allows) over ``[t0, t1]``."""
-        _, ds, kappa = self._samples(curve, t0, t1)
         goal = float(_SUM(self._weights(curve, t0, t1)))
         constant = _constant_curvature(curve)
         if constant is not None:
-            least = float(_SUM(np.sqrt(constant / (8.0 * self.sagitta * self.size)) * ds))
+            rate = _sqrt(constant / (8.0 * self.sagitta * self.size))
+            if rate == 0.0 and math.isfinite(goal) and 1.0 / self.size ** 2 > 0:
+                # a line: the sum of 0 · ds is ±0 for finite ds (which a finite
+                # goal, the sum of ρ ds with ρ > 0, guarantees): the count is 1
+                return goal, 1
+            least = float(_SUM(rate * self._samples(curve, t0, t1)[1]))
         else:
+            _, ds, kappa = self._samples(curve, t0, t1)
             least = float(_SUM(np.sqrt(kappa / (8.0 * self.sagitta * self.size)) * ds))
         return goal, max(1, int(math.ceil(least - 1e-9)))
 

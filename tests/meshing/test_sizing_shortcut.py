@@ -53,3 +53,15 @@ def test_sizing_is_the_per_sample_formula(curve):
             assert np.array_equal(np.signbit(kappa2), np.signbit(kappa))
             assert np.array_equal(sizing._weights(curve, a, b), w)
             assert np.array_equal(sizing.params(curve, a, b, n), t)
+
+
+def test_scalar_root_is_numpys():
+    from medial_cad.meshing.sizing import _sqrt
+
+    rng = np.random.default_rng(3)
+    xs = np.concatenate([rng.uniform(0, 1, 2000), 10.0 ** rng.uniform(-300, 300, 2000), [0.0, -0.0, 5e-324, np.inf]])
+    for x in xs.tolist():
+        got, want = _sqrt(x), np.sqrt(x)
+        assert np.float64(got).tobytes() == np.float64(want).tobytes()
+    with np.errstate(invalid="ignore"):
+        assert np.isnan(_sqrt(-1.0))
