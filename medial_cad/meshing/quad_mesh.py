@@ -167,6 +167,79 @@ class _Nodes:
         return self.buf[:self.n].copy()
 
 
+def _edge_node_ids(nodes, vertex_node, graph, placed) -> list:
+    """Every edge's node ids (start vertex, inner nodes, end vertex), its
+    nodes added to ``nodes`` (``vertex_node``: vertex -> node, extended)
+    as :func:`_reference_edge_node_ids` adds them (an ``add`` for each new
+    vertex, an ``add_many`` for each edge's inner nodes; a boundary edge's
+    ends then given its own curve, parameter and point, the last such
+    edge's winning): the same ids, rows and lists, with one buffer write
+    for all the rows and one array for all the ids."""
+    nan = float("nan")
+    at = nodes.n
+    rows, curves, params, flat, bounds, fixes = [], [], [], [], [0], []
+
+    def vertex(v):
+        nonlocal at
+        node = vertex_node.get(v)
+        if node is None:
+            node = vertex_node[v] = at
+            at += 1
+            rows.append(graph.vertices[v].reshape(1, 2))
+            curves.append(-1)
+            params.append(nan)
+        return node
+
+    for e, (xy, curve, param) in zip(graph.edges, placed):
+        start = vertex(e.start)
+        k = len(xy) - 2
+        inner = range(at, at + k)
+        at += k
+        rows.append(xy[1:-1])
+        cs, ts = _ints(curve), _floats(param)
+        curves.extend(cs[1:-1])
+        params.extend(ts[1:-1])
+        end = vertex(e.end)
+        flat.append(start)
+        flat.extend(inner)
+        flat.append(end)
+        bounds.append(len(flat))
+        if e.on_boundary:
+            fixes.append((start, cs[0], ts[0], xy[0]))
+            fixes.append((end, cs[-1], ts[-1], xy[-1]))
+    first = nodes._grow(at - nodes.n)
+    if rows:
+        nodes.buf[first:nodes.n] = np.concatenate(rows).reshape(-1, 2)
+    nodes.curve.extend(curves)
+    nodes.param.extend(params)
+    for node, c, t, xy in fixes:
+        nodes.curve[node], nodes.param[node] = c, t
+        nodes.buf[node] = xy
+    ids = np.array(flat, dtype=np.int64)
+    return [ids[lo:hi] for lo, hi in zip(bounds[:-1], bounds[1:])]
+
+
+def _reference_edge_node_ids(nodes, vertex_node, graph, placed) -> list:
+    """:func:`_edge_node_ids` one call per node and edge (its test's reference)."""
+    def vnode(v):
+        if v not in vertex_node:
+            vertex_node[v] = nodes.add(graph.vertices[v])
+        return vertex_node[v]
+
+    edge_ids = []
+    for e, (xy, curve, param) in zip(graph.edges, placed):
+        ids = np.empty(len(xy), dtype=np.int64)
+        ids[0] = vnode(e.start)
+        ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])
+        ids[-1] = vnode(e.end)
+        if e.on_boundary:
+            for k, at in ((0, ids[0]), (-1, ids[-1])):
+                nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
+                nodes.buf[at] = xy[k]
+        edge_ids.append(ids)
+    return edge_ids
+
+
 def _grid_quads(grids) -> np.ndarray:
     """(q, 4) int64: every grid's quads (i, j) in row-major order, corners
     ``g[i, j], g[i+1, j], g[i+1, j+1], g[i, j+1]``, written into one array
@@ -233,17 +306,8 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
             vertex_node[v] = nodes.add(graph.vertices[v])
         return vertex_node[v]
 
-    edge_ids = []
-    for e, (xy, curve, param) in zip(graph.edges, edges_nodes(boundary, graph.edges, assignment.edges, sizing)):
-        ids = np.empty(len(xy), dtype=np.int64)
-        ids[0] = vnode(e.start)
-        ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])
-        ids[-1] = vnode(e.end)
-        if e.on_boundary:
-            for k, at in ((0, ids[0]), (-1, ids[-1])):
-                nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
-                nodes.buf[at] = xy[k]
-        edge_ids.append(ids)
+    edge_ids = _edge_node_ids(nodes, vertex_node, graph,
+                              edges_nodes(boundary, graph.edges, assignment.edges, sizing))
     sub_blocks, grids, centre_nodes = [], [], {}
     pending = []  # (sides' node ids, inner ids): interpolated once all nodes are in
     for sides, tpl in zip(graph.blocks, templates):
