@@ -334,6 +334,22 @@ def edge_graph(decomposition, cuts=(), memo=None) -> EdgeGraph:
     return EdgeGraph(vertices, tuple(edges), tuple(sides_out), np.asarray(cut_vertices, dtype=np.int64))
 
 
+_EDGE_FIELDS = tuple(f.name for f in dataclasses.fields(Edge))
+
+
+def _edge(start, end, curve, t0, t1, points, split, length) -> Edge:
+    """``Edge(start, end, curve, t0, t1, points, split, length)``: the same
+    instance dict, set in one update instead of the frozen dataclass's
+    ``object.__setattr__`` per field (Edge has no ``__post_init__``, no
+    defaults and no slots; tests/meshing/test_edge_graph_shortcut.py)."""
+    edge = _NEW(Edge)
+    edge.__dict__.update(zip(_EDGE_FIELDS, (start, end, curve, t0, t1, points, split, length)))
+    return edge
+
+
+_NEW = object.__new__
+
+
 def _first_of_each(labels) -> tuple:
     """``np.unique(labels, return_index=True, return_inverse=True)[1:]``: for
     labels numbered in order of first appearance (0, then each new one the
@@ -399,8 +415,8 @@ def _make_edges(b, vertices, chains, memo) -> list:
         start, end = chain[0][2], chain[-1][3]
         if chain[0][0] == "b":
             c, t0, t1 = chain[0][1]
-            edges.append(Edge(start, end, c, t0, t1, ends[k], -1, memo[("length", c, t0, t1)]))
+            edges.append(_edge(start, end, c, t0, t1, ends[k], -1, memo[("length", c, t0, t1)]))
         else:
-            edges.append(Edge(start, end, -1, float("nan"), float("nan"), split_points[k], int(chain[0][1]),
+            edges.append(_edge(start, end, -1, float("nan"), float("nan"), split_points[k], int(chain[0][1]),
                               split_lengths[k]))
     return edges

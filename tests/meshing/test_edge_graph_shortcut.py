@@ -129,3 +129,22 @@ def test_pair_array_and_first_of_each_are_the_set_and_np_unique():
             first, inverse = sides._first_of_each(lab)
             _, want_first, want_inverse = np.unique(lab, return_index=True, return_inverse=True)
             assert _same_array(first, want_first) and _same_array(inverse, want_inverse)
+
+
+def test_edge_maker_is_the_dataclass():
+    """sides._edge builds the instance Edge(...) builds: same type, same
+    fields and instance dict (order too), still frozen."""
+    import dataclasses
+
+    pts = np.zeros((2, 2))
+    for args in [(1, 2, 3, 0.25, 0.5, pts, -1, 1.5), (4, 4, -1, float("nan"), float("nan"), pts, 7, 2.0)]:
+        got, want = sides._edge(*args), sides.Edge(*args)
+        assert type(got) is sides.Edge
+        assert list(vars(got)) == list(vars(want))
+        assert all(getattr(got, f.name) is getattr(want, f.name) for f in dataclasses.fields(sides.Edge))
+        assert got.on_boundary == want.on_boundary
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            got.start = 0
+    assert not hasattr(sides.Edge, "__post_init__") and not hasattr(sides.Edge, "__slots__")
+    assert all(f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+               for f in dataclasses.fields(sides.Edge))
