@@ -170,8 +170,8 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
                     lo.append(0.0)
                     hi.append(0.0)
                     rule_block.append(sides.block)
-    # the goal rows on whole arrays (what _reference_goal_rows builds row by
-    # row), and the matrix in the CSC form milp converts it to (once here,
+    # the goal rows on whole arrays (the same as a dict per row, built row by
+    # row, gives), and the matrix in the CSC form milp converts it to (once here,
     # not in each of its two calls: the same arrays)
     cols, vals, low = _goal_rows(unknown, goals, scale, n_int, n_var)
     a = _csr(rows, n_var, (cols, vals))
@@ -229,8 +229,8 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
 
 
 def _goal_rows(unknown, goals, scale, n_int, n_var):
-    """The rows of every goal j, those :func:`_reference_goal_rows` builds
-    one goal at a time: d_j >= ±(x − g)/scale, z >= d_j and (where g is not
+    """The rows of every goal j, the same as a dict per row built one goal at
+    a time gives (the test's reference): d_j >= ±(x − g)/scale, z >= d_j and (where g is not
     an integer) the chord through (⌊g⌋, (g − ⌊g⌋)/scale) and (⌊g⌋ + 1,
     (⌊g⌋ + 1 − g)/scale), as (n_rows, 2) columns (increasing along each row)
     and values (a 0 where :func:`_csr` leaves the entry out) and (n_rows,)
@@ -258,24 +258,6 @@ def _goal_rows(unknown, goals, scale, n_int, n_var):
     keep = np.ones((n, 4), dtype=bool)
     keep[:, 3] = chord
     return cols[keep], vals[keep], low[keep]
-
-
-def _reference_goal_rows(unknown, goals, scale, n_int, n_var):
-    """What :func:`_goal_rows` computes, one goal at a time (its test's reference)."""
-    rows, lo = [], []
-    for j, (x, g, sc) in enumerate(zip(unknown.tolist(), goals, scale)):
-        rows.append({x: -1.0 / sc, n_int + j: 1.0})
-        lo.append(-g / sc)
-        rows.append({x: 1.0 / sc, n_int + j: 1.0})
-        lo.append(g / sc)
-        rows.append({n_int + j: -1.0, n_var - 1: 1.0})
-        lo.append(0.0)
-        fl = math.floor(g)
-        if _CHORDS and fl < g:
-            slope = (2 * fl + 1 - 2 * g) / sc
-            rows.append({x: -slope, n_int + j: 1.0})
-            lo.append((g - fl) / sc - slope * fl)
-    return rows, lo
 
 
 def _csr(rows, n_var, tail=None):

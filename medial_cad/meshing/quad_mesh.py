@@ -170,7 +170,7 @@ class _Nodes:
 def _edge_node_ids(nodes, vertex_node, graph, placed) -> list:
     """Every edge's node ids (start vertex, inner nodes, end vertex), its
     nodes added to ``nodes`` (``vertex_node``: vertex -> node, extended)
-    as :func:`_reference_edge_node_ids` adds them (an ``add`` for each new
+    as adding them one by one does (the test's reference: an ``add`` for each new
     vertex, an ``add_many`` for each edge's inner nodes; a boundary edge's
     ends then given its own curve, parameter and point, the last such
     edge's winning): the same ids, rows and lists, with one buffer write
@@ -217,27 +217,6 @@ def _edge_node_ids(nodes, vertex_node, graph, placed) -> list:
         nodes.buf[node] = xy
     ids = np.array(flat, dtype=np.int64)
     return [ids[lo:hi] for lo, hi in zip(bounds[:-1], bounds[1:])]
-
-
-def _reference_edge_node_ids(nodes, vertex_node, graph, placed) -> list:
-    """:func:`_edge_node_ids` one call per node and edge (its test's reference)."""
-    def vnode(v):
-        if v not in vertex_node:
-            vertex_node[v] = nodes.add(graph.vertices[v])
-        return vertex_node[v]
-
-    edge_ids = []
-    for e, (xy, curve, param) in zip(graph.edges, placed):
-        ids = np.empty(len(xy), dtype=np.int64)
-        ids[0] = vnode(e.start)
-        ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])
-        ids[-1] = vnode(e.end)
-        if e.on_boundary:
-            for k, at in ((0, ids[0]), (-1, ids[-1])):
-                nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
-                nodes.buf[at] = xy[k]
-        edge_ids.append(ids)
-    return edge_ids
 
 
 def _grid_quads(grids) -> np.ndarray:

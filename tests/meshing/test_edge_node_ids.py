@@ -14,6 +14,27 @@ from medial_cad.meshing.templates import template_layout
 from .conftest import FACES, decomposed
 
 
+def _reference_edge_node_ids(nodes, vertex_node, graph, placed) -> list:
+    """quad_mesh._edge_node_ids one call per node and edge (the code it replaced)."""
+    def vnode(v):
+        if v not in vertex_node:
+            vertex_node[v] = nodes.add(graph.vertices[v])
+        return vertex_node[v]
+
+    edge_ids = []
+    for e, (xy, curve, param) in zip(graph.edges, placed):
+        ids = np.empty(len(xy), dtype=np.int64)
+        ids[0] = vnode(e.start)
+        ids[1:-1] = nodes.add_many(xy[1:-1], curve[1:-1], param[1:-1])
+        ids[-1] = vnode(e.end)
+        if e.on_boundary:
+            for k, at in ((0, ids[0]), (-1, ids[-1])):
+                nodes.curve[at], nodes.param[at] = int(curve[k]), float(param[k])
+                nodes.buf[at] = xy[k]
+        edge_ids.append(ids)
+    return edge_ids
+
+
 @pytest.mark.parametrize("name", sorted(FACES))
 def test_edge_node_ids_are_the_reference(name):
     result, dec = decomposed(name)
@@ -27,7 +48,7 @@ def test_edge_node_ids_are_the_reference(name):
     for scale in (1, 3):  # and more nodes per edge
         placed = edges_nodes(boundary, layout.graph.edges, counts * scale, sizing)
         got, want = [], []
-        for fn, out in ((quad_mesh._edge_node_ids, got), (quad_mesh._reference_edge_node_ids, want)):
+        for fn, out in ((quad_mesh._edge_node_ids, got), (_reference_edge_node_ids, want)):
             nodes, vertex_node = quad_mesh._Nodes(capacity=8), {}
             out.append(fn(nodes, vertex_node, layout.graph, placed))
             out.append((nodes, vertex_node))

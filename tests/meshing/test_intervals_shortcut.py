@@ -2,11 +2,30 @@
 matrix: the same arrays as the row-by-row dicts and the CSR matrix they
 replace, which milp converted to CSC itself."""
 
+import math
 import numpy as np
 import pytest
 from scipy.sparse import csc_array
 
 from medial_cad.meshing import intervals
+
+
+def _reference_goal_rows(unknown, goals, scale, n_int, n_var):
+    """What intervals._goal_rows computes, one goal at a time (a dict per row, the code it replaced)."""
+    rows, lo = [], []
+    for j, (x, g, sc) in enumerate(zip(unknown.tolist(), goals, scale)):
+        rows.append({x: -1.0 / sc, n_int + j: 1.0})
+        lo.append(-g / sc)
+        rows.append({x: 1.0 / sc, n_int + j: 1.0})
+        lo.append(g / sc)
+        rows.append({n_int + j: -1.0, n_var - 1: 1.0})
+        lo.append(0.0)
+        fl = math.floor(g)
+        if intervals._CHORDS and fl < g:
+            slope = (2 * fl + 1 - 2 * g) / sc
+            rows.append({x: -slope, n_int + j: 1.0})
+            lo.append((g - fl) / sc - slope * fl)
+    return rows, lo
 
 
 def _case(rng, n_goals, n_int, halves):
@@ -46,7 +65,7 @@ def test_goal_rows_and_csc_are_the_reference(seed, chords, monkeypatch):
     unknown, goals, scale = _case(rng, n_goals, n_int, halves=seed % 2 == 0)
     n_var = n_int + n_goals + 1
     rules = _rule_rows(rng, n_int, int(rng.integers(0, 8)))
-    ref_rows, ref_lo = intervals._reference_goal_rows(unknown, goals, scale, n_int, n_var)
+    ref_rows, ref_lo = _reference_goal_rows(unknown, goals, scale, n_int, n_var)
     reference = intervals._csr(rules + ref_rows, n_var)
     cols, vals, low = intervals._goal_rows(unknown, goals, scale, n_int, n_var)
     got = intervals._csr(rules, n_var, (cols, vals))
