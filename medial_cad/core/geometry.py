@@ -237,8 +237,28 @@ class Reversed(Curve):
         return self.base
 
 
+class _KeptEnds(Curve):
+    """Ends and end tangents computed once per curve (:meth:`Curve._kept`):
+    lines and arcs, whose corners and sample turns ask for them again and
+    again. The same values as :class:`Curve`'s, copied out."""
+
+    @property
+    def start(self):
+        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
+
+    @property
+    def end(self):
+        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
+
+    def tangent_at_start(self):
+        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
+
+    def tangent_at_end(self):
+        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
+
+
 @dataclasses.dataclass(frozen=True, eq=False)
-class Line(Curve):
+class Line(_KeptEnds):
     """Straight segment from ``p0`` (t = 0) to ``p1`` (t = 1)."""
 
     p0: np.ndarray
@@ -260,20 +280,6 @@ class Line(Curve):
 
     def second_derivative(self, t):
         return np.zeros((len(_as_t(t)), 2))
-
-    @property
-    def start(self):
-        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
-
-    @property
-    def end(self):
-        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
-
-    def tangent_at_start(self):
-        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
-
-    def tangent_at_end(self):
-        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
 
     def tangent(self, t):
         # every row of Curve.tangent's d / |d| is the same one: made once
@@ -305,7 +311,7 @@ class Line(Curve):
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class Arc(Curve):
+class Arc(_KeptEnds):
     """Circular arc: angle ``start_angle + sweep * t`` for t in [0, 1].
 
     ``sweep`` > 0 runs counter-clockwise; ``abs(sweep)`` may reach 2π (a full
@@ -338,20 +344,6 @@ class Arc(Curve):
     def second_derivative(self, t):
         a = self._angle(t)
         return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
-
-    @property
-    def start(self):
-        return self._kept("_start", lambda: self.evaluate(self.t0)[0])
-
-    @property
-    def end(self):
-        return self._kept("_end", lambda: self.evaluate(self.t1)[0])
-
-    def tangent_at_start(self):
-        return self._kept("_t_start", lambda: self.tangent(self.t0)[0])
-
-    def tangent_at_end(self):
-        return self._kept("_t_end", lambda: self.tangent(self.t1)[0])
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))
