@@ -59,33 +59,15 @@ def _horner(coef, i, col, u):
 @_inline
 def _point(t, inner, origin, coef, rational):
     """Nurbs._points for one parameter (``coef``: the point's coefficients
-    first)."""
-    i = _span(inner, t)
-    u = t - origin[i]
-    x = _horner(coef, i, 0, u)
-    y = _horner(coef, i, 1, u)
-    if rational:
-        w = _horner(coef, i, 2, u)
-        return x / w, y / w
-    return x, y
+    first): :func:`_fpoint_at` in the span holding t."""
+    return _fpoint_at(_span(inner, t), rational, t, origin, coef)
 
 
 @_inline
 def _all(t, inner, origin, every, rational):
-    """Nurbs._all for one parameter: point, first and second derivative."""
-    i = _span(inner, t)
-    u = t - origin[i]
-    if not rational:
-        return (_horner(every, i, 0, u), _horner(every, i, 1, u), _horner(every, i, 2, u),
-                _horner(every, i, 3, u), _horner(every, i, 4, u), _horner(every, i, 5, u))
-    X, Y, W = _horner(every, i, 0, u), _horner(every, i, 1, u), _horner(every, i, 2, u)
-    X1, Y1, W1 = _horner(every, i, 3, u), _horner(every, i, 4, u), _horner(every, i, 5, u)
-    X2, Y2, W2 = _horner(every, i, 6, u), _horner(every, i, 7, u), _horner(every, i, 8, u)
-    px, py = X / W, Y / W
-    ax, ay = (X1 - W1 * px) / W, (Y1 - W1 * py) / W
-    bx = (X2 - 2 * W1 * ax - W2 * px) / W
-    by = (Y2 - 2 * W1 * ay - W2 * py) / W
-    return px, py, ax, ay, bx, by
+    """Nurbs._all for one parameter: point, first and second derivative
+    (:func:`_fall_at` in the span holding t)."""
+    return _fall_at(_span(inner, t), rational, t, origin, every)
 
 
 @_jit
@@ -199,7 +181,8 @@ def _fspan_near(INNER, lo, hi, t, g):
 
 @_inline
 def _fpoint_at(o, rational, t, ORIGIN, EVERY):
-    """_point at t in span o (of the stacked spans) of a packed curve."""
+    """The point at t in span o (of a curve's spans, or of the stacked spans
+    of packed curves): Horner on that span's coefficients."""
     u = t - ORIGIN[o]
     x = _horner(EVERY, o, 0, u)
     y = _horner(EVERY, o, 1, u)
@@ -218,8 +201,8 @@ def _fpoint(lo, hi, o0, rational, t, INNER, ORIGIN, EVERY):
 
 @_inline
 def _fall_at(o, rational, t, ORIGIN, EVERY):
-    """_all at t in span o of a packed curve: point, first and second
-    derivative."""
+    """Point, first and second derivative at t in span o (of a curve's
+    spans, or of the stacked spans of packed curves)."""
     u = t - ORIGIN[o]
     if not rational:
         return (_horner(EVERY, o, 0, u), _horner(EVERY, o, 1, u), _horner(EVERY, o, 2, u),
