@@ -38,7 +38,7 @@ def load(size: int | None = None) -> None:
     # the energy kernel's vectorised corner loop gives numpy's numbers
     # (probed once); without it, neither it nor the L-BFGS built on it
     if "energy" not in _DOT:
-        from .smoothing import energy_kernel_agrees
+        from .relaxation import energy_kernel_agrees
 
         _DOT["energy"] = energy_kernel_agrees(k._corner_energy)
     polish_sweeps, corner_energy = k._polish_sweeps, (k._corner_energy if _DOT["energy"] else None)

@@ -134,7 +134,7 @@ def _corner_terms(sax, say, sbx, sby, delta2, target, weight, kappa, short, gax,
 
 @numba.njit(cache=True)
 def _corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, weight, kappa, short):
-    """The gradient of :class:`~.smoothing._Energy` (filling ``kappa``
+    """The gradient of :class:`~.relaxation._Energy` (filling ``kappa``
     and ``short`` for the value): its array expressions element by
     element (:func:`_corner_terms`, on the corners' sides gathered first),
     the gradient summed in np.bincount's order."""
@@ -204,7 +204,7 @@ def _greedy_colours(nbr, mask, nodes, colour):
 
 @numba.njit(cache=True)
 def _energy_at(x, p, free, v, nx, pv, slots, n, delta2, target, weight, kappa, short):
-    """:class:`~.smoothing._Energy` at the flat free coordinates ``x``:
+    """:class:`~.relaxation._Energy` at the flat free coordinates ``x``:
     (value, gradient), as ``_Energy.__call__`` with the kernel above. ``p``
     is a working copy of the base points: its free rows are overwritten
     with ``x``, its fixed ones never change (``_Energy.points``)."""
@@ -218,7 +218,7 @@ def _energy_at(x, p, free, v, nx, pv, slots, n, delta2, target, weight, kappa, s
 @numba.njit(cache=True)
 def _lbfgs_energy(x, base, free, v, nx, pv, slots, n, delta2, target, weight, iterations, first_step,
                   memory, tol):
-    """:func:`~.smoothing._lbfgs` on :class:`~.smoothing._Energy`, step for
+    """:func:`~.relaxation._lbfgs` on :class:`~.relaxation._Energy`, step for
     step: the history a ring of the newest ``memory`` pairs, every dot
     product np.dot's (the BLAS numpy's own np.dot calls, checked by
     :func:`dot_agrees` before this kernel is used)."""

@@ -21,7 +21,8 @@ from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .node_placement import edges_nodes
 from .sizing import Sizing
-from .smoothing import corner_jacobians, polish, relax, untangle
+from .relaxation import relax
+from .smoothing import corner_jacobians, polish, untangle
 from .templates import TemplateKind, template_layout
 from .tfi import transfinite
 
@@ -251,7 +252,7 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
         along that curve (honoured exactly, or
         :class:`~.errors.IntervalAssignmentError`)
     smoothing : int — smoothing effort n: 2n plain Laplacian sweeps and n + 10
-        relaxation iterations (:func:`~.smoothing.relax`), untangling of any
+        relaxation iterations (:func:`~.relaxation.relax`), untangling of any
         fold left, then the polish of the worst corners (:func:`~.smoothing.polish`);
         0: the plain transfinite interpolation, for inspection: not checked
         for folds even in strict mode

@@ -12,14 +12,14 @@ import pytest
 numba = pytest.importorskip("numba")
 
 from medial_cad.meshing import _numba_kernels as K  # noqa: E402
-from medial_cad.meshing import smoothing  # noqa: E402
+from medial_cad.meshing import relaxation, smoothing  # noqa: E402
 
 from .conftest import meshed  # noqa: E402
 
 
 @numba.njit(cache=False)
 def _reference_corner_energy(p, v, nx, pv, slot_v, slot_nx, slot_pv, n, delta2, target, weight, kappa, short):
-    """The gradient of :class:`~.smoothing._Energy` (filling ``kappa``
+    """The gradient of :class:`~.relaxation._Energy` (filling ``kappa``
     and ``short`` for the value): its array expressions element by
     element, the gradient summed in np.bincount's order."""
     m = len(v)
@@ -86,7 +86,7 @@ def _cases():
         for jitter in (0.0, 0.3, 3.0):  # 3.0 folds many corners
             moved = unit.copy()
             moved[free] += jitter * rng.normal(size=(int(free.sum()), 2)) * 0.05
-            yield smoothing._Energy(moved, quads, free, 0.9, 100.0), moved
+            yield relaxation._Energy(moved, quads, free, 0.9, 100.0), moved
     # random corners: zero-length sides, collinear ones, huge and tiny ones
     n = 60
     pts = rng.normal(size=(n, 2)) * 10 ** rng.uniform(-150, 150, (n, 1))
@@ -94,7 +94,7 @@ def _cases():
     pts[7] = 2 * pts[6] - pts[8]
     quads = rng.integers(0, n, (80, 4))
     free = rng.random(n) < 0.7
-    yield smoothing._Energy(pts, quads, free, 0.9, 100.0), pts
+    yield relaxation._Energy(pts, quads, free, 0.9, 100.0), pts
 
 
 def _run(fn, energy, p, delta2=None):
@@ -121,20 +121,20 @@ def test_corner_energy_is_the_one_loop_kernel():
 
 def test_zero_divisor_raises_as_before():
     p = np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0]])  # a straight corner: c = 0
-    energy = smoothing._Energy(p, np.array([[0, 1, 2, 3]]), np.ones(4, dtype=bool), 0.9, 100.0)
+    energy = relaxation._Energy(p, np.array([[0, 1, 2, 3]]), np.ones(4, dtype=bool), 0.9, 100.0)
     assert _run(_reference_corner_energy, energy, p, 0.0) == "ZeroDivisionError"
     assert _run(K._corner_energy, energy, p, 0.0) == "ZeroDivisionError"
 
 
 def test_energy_probe_accepts_the_kernel_and_rejects_a_wrong_one():
-    assert smoothing.energy_kernel_agrees(K._corner_energy)
+    assert relaxation.energy_kernel_agrees(K._corner_energy)
 
     def off_by_one_ulp(*args):
         grad = K._corner_energy(*args)
         grad[0] = np.nextafter(grad[0], np.inf)
         return grad
 
-    assert not smoothing.energy_kernel_agrees(off_by_one_ulp)
+    assert not relaxation.energy_kernel_agrees(off_by_one_ulp)
 
 
 # the polish kernels as they were (one _quality call per direction)

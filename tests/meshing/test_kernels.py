@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from medial_cad.core import jit
-from medial_cad.meshing.smoothing import polish, relax
+from medial_cad.meshing.relaxation import relax
+from medial_cad.meshing.smoothing import polish
 
 from .conftest import meshed
 
@@ -47,7 +48,7 @@ def test_compiled_lbfgs_takes_the_numpy_steps(monkeypatch):
     """The whole L-BFGS loop compiled (used where numba's np.dot is numpy's,
     as the probe finds here) lands on the numpy loop's points bit for bit,
     from a jittered grid that needs many steps and line-search cuts."""
-    from medial_cad.meshing import _kernels, smoothing
+    from medial_cad.meshing import _kernels, relaxation
 
     jit.enabled(True, min_size=0)
     try:
@@ -72,7 +73,7 @@ def test_compiled_lbfgs_takes_the_numpy_steps(monkeypatch):
         plain = relax(points, quads, ~border, iterations=40, warm=0)
         assert calls and np.array_equal(compiled, plain)
         assert not np.array_equal(plain, points)  # it moved
-        energy = smoothing._Energy(points, quads, ~border, 0.9, 100.0)
+        energy = relaxation._Energy(points, quads, ~border, 0.9, 100.0)
         start = points[~border].ravel()
         floor = len(energy.v)  # κ >= 1 at every corner counted, 1 on a square one
         assert energy(start)[0] > 1.5 * floor and energy(plain[~border].ravel())[0] < 1.01 * floor

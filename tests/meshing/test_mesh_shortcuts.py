@@ -11,7 +11,7 @@ import pytest
 from medial_cad.core import shapes
 from medial_cad.core.fastnum import linspace, row_norms
 from medial_cad.core.geometry import Arc, Line
-from medial_cad.meshing import _arrays, node_placement, quad_mesh, sides, smoothing
+from medial_cad.meshing import _arrays, node_placement, quad_mesh, relaxation, sides, smoothing
 
 from .conftest import meshed
 
@@ -39,7 +39,7 @@ def test_free_rows_are_the_sparse_adjacency_rows():
         adj = smoothing._adjacency(n, quads)
         degree = np.maximum(np.asarray(adj.sum(axis=1)).ravel(), 1)[:, None][rows]
         sub = adj[rows]
-        indptr, indices, deg = smoothing._free_rows(n, quads, rows)
+        indptr, indices, deg = relaxation._free_rows(n, quads, rows)
         assert _bits(indptr) == _bits(sub.indptr.astype(np.int64))
         assert _bits(indices) == _bits(sub.indices.astype(np.int64))
         assert _bits(deg) == _bits(degree[:, 0].astype(float))
@@ -179,8 +179,8 @@ def test_relax_and_polish_kernels_are_numpys(name):
 
     mesh = meshed(name, smoothing=0)[2]
     points, quads, movable = mesh.points, mesh.quads, mesh.node_curve < 0
-    relaxed = run(True, smoothing.relax, points, quads, movable, 40, 60)
-    assert _bits(relaxed) == _bits(run(False, smoothing.relax, points, quads, movable, 40, 60))
+    relaxed = run(True, relaxation.relax, points, quads, movable, 40, 60)
+    assert _bits(relaxed) == _bits(run(False, relaxation.relax, points, quads, movable, 40, 60))
     polished = run(True, smoothing.polish, relaxed, quads, movable)
     assert _bits(polished) == _bits(run(False, smoothing.polish, relaxed, quads, movable))
 

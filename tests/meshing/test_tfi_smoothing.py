@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from medial_cad.meshing.smoothing import corner_jacobians, polish, relax, smooth
+from medial_cad.meshing.relaxation import relax
+from medial_cad.meshing.smoothing import corner_jacobians, polish, smooth
 from medial_cad.meshing.tfi import transfinite
 
 
