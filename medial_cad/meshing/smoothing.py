@@ -2,8 +2,8 @@
 (:func:`.relaxation.relax`): a polish of the worst corners, and the repairs
 and measures both use.
 
-:func:`polish` raises the worst corners after the relaxation raises the worst corners themselves: each node of a
-quad below a level (the mesh's worst plus a margin) moves where the worst
+:func:`polish` raises the worst corners themselves once the relaxation
+has run: each node of a quad below a level (the mesh's worst plus a margin) moves where the worst
 scaled Jacobian of the corners it shapes is best — a small pattern search,
 vectorised over all nodes of one colour (no two sharing a quad) — and
 moves only when that worst corner improves, so the mesh's minimum never
