@@ -3,8 +3,9 @@
 and measures both use.
 
 :func:`polish` raises the worst corners themselves once the relaxation
-has run: each node of a quad below a level (the mesh's worst plus a margin) moves where the worst
-scaled Jacobian of the corners it shapes is best — a small pattern search,
+has run: each node of a quad below a level (the mesh's worst plus a
+margin) moves where the worst scaled Jacobian of the corners it shapes is
+best — a small pattern search,
 vectorised over all nodes of one colour (no two sharing a quad) — and
 moves only when that worst corner improves, so the mesh's minimum never
 drops and nothing folds. The rounds repeat with the level raised until the
