@@ -1,6 +1,6 @@
-"""Numba kernels of the decomposition's geometry (see :mod:`.jit`), each
-imported by its caller only when :func:`.jit.kernels` says the kernels are
-in use:
+"""Numba kernels of the decomposition's geometry, in the namespace
+:func:`.jit.kernels` gives (its callers use them only once the kernels are
+in use):
 
 * :func:`arc_weights`, the sampling weights of a piece of a circular arc
   for :func:`.block_pieces._sample_piece`, only where numba's cos, sin and

@@ -99,20 +99,19 @@ def _diff(a: np.ndarray) -> np.ndarray:
 
 
 def _arc_kernel():
-    """The compiled arc weights (:mod:`._kernels_pieces`) where the kernels
-    are already in use (a piece's 513 samples never load numba) and numba's
-    cos, sin and atan2 are numpy's here; else None."""
-    if jit.kernels(513) is None:
-        return None
-    if not _ARC_KERNEL:  # imported once (an import statement costs a lookup a call)
-        from ._kernels_ellipse import trig_matches_numpy
-        from ._kernels_pieces import arc_weights
-
-        _ARC_KERNEL.append(arc_weights if trig_matches_numpy() else None)
-    return _ARC_KERNEL[0]
+    """The compiled arc weights (:func:`._kernels_pieces.arc_weights`) where
+    the kernels are already in use (a piece's 513 samples never load numba)
+    and numba's cos, sin and atan2 are numpy's here; else None."""
+    k = jit.kernels(513)
+    return k.arc_weights if k is not None and _trig_is_numpys() else None
 
 
-_ARC_KERNEL: list = []
+@functools.lru_cache(maxsize=None)
+def _trig_is_numpys() -> bool:
+    """:func:`._kernels_ellipse.trig_matches_numpy` (imported once numba is in)."""
+    from ._kernels_ellipse import trig_matches_numpy
+
+    return trig_matches_numpy()
 
 
 def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:

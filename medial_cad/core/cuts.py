@@ -95,21 +95,6 @@ def _side_of(crv, origin, normal):
     return side
 
 
-def _crossings_kernel(size):
-    """:func:`._kernels_pieces.chord_crossings` once the kernels are in use
-    (a ray's few thousand samples never load numba), else None."""
-    if jit.kernels(size) is None:
-        return None
-    if not _CROSSINGS:  # imported once (an import statement costs a lookup a call)
-        from ._kernels_pieces import chord_crossings
-
-        _CROSSINGS.append(chord_crossings)
-    return _CROSSINGS[0]
-
-
-_CROSSINGS: list = []
-
-
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass)."""
@@ -123,9 +108,9 @@ def _boundary_hit(boundary, origin, direction):
     rel = pts - origin
     side = rel @ normal
     along = rel @ direction
-    kernel = _crossings_kernel(len(side))
-    if kernel is not None:  # the same, in one pass
-        k, approx = kernel(side, along, _same_curve(boundary))
+    compiled = jit.kernels(len(side))  # in use already: a ray's few thousand samples never load numba
+    if compiled is not None:  # the same, in one pass
+        k, approx = compiled.chord_crossings(side, along, _same_curve(boundary))
     else:
         # sign changes between consecutive samples of one curve, ahead of the origin
         sign = np.sign(side)
