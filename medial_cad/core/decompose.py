@@ -45,7 +45,7 @@ import math
 import numpy as np
 
 from .block_pieces import face_area
-from .blocks import DecompositionError, Split, blocks_from_splits
+from .blocks import DecompositionError, Split, _node_key, blocks_from_splits
 from .crossfield import CrossAngles
 from .graphs import components
 from .isolate import _new_blocks_balanced, _perpendicular_hit, convexify, isolate, with_cut
@@ -120,9 +120,9 @@ def _concave_splits(sing, splits):
                 if hit is None:
                     continue
                 p, end, where, _ = hit
-                trial = with_cut(splits, Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end,
-                                               "concave"), where)
-                if _keeps_balance(sing, splits, trial):
+                cut = Split(np.array([v, p]), (int(b.curve[s]), float(b.param[s])), end, "concave")
+                trial = with_cut(splits, cut, where)
+                if _keeps_balance(sing, splits, trial, cut, where):
                     splits[:] = trial
                     break
             continue
@@ -133,20 +133,83 @@ def _concave_splits(sing, splits):
         for _, _, choice in options:
             split, where = choice if isinstance(choice, tuple) else (choice, None)
             made.append(with_cut(splits, split, where))
-            if _keeps_balance(sing, splits, made[-1]):
+            if _keeps_balance(sing, splits, made[-1], split, where):
                 break
         else:
             made = made[:1]
         splits[:] = made[-1]
 
 
-def _keeps_balance(sing, before, after) -> bool:
+def _keeps_balance(sing, before, after, cut=None, where=None) -> bool:
+    """Whether the blocks the splits ``after`` make that ``before`` did not
+    all balance (``after`` is ``before`` with ``cut`` added, ending at
+    ``where`` as :func:`.isolate.with_cut` takes it). A cut that joins two
+    separate parts of the graph (a loop, with the splits already joined to
+    it, to another) makes no new block: its block keeps its region, one
+    hole fewer, so there is nothing to balance and no block to build."""
     b = sing.medial_axis.boundary
+    if cut is not None and _joins_parts(b, before, cut, where):
+        return False
     try:
         new = blocks_from_splits(b, after, sing)
     except DecompositionError:
         return False
     return _new_blocks_balanced(blocks_from_splits(b, before, sing), new, sing, set())
+
+
+def _parts(b, splits):
+    """(label of each loop, label of each split, the splits at each inner
+    node by its key): the connected parts of the
+    graph :mod:`.blocks` makes of the boundary loops and the splits (a split
+    joins the loops its ends are on, and the splits it shares a node with:
+    an inner point, or an end on another split's inner point, by the
+    graph's own node keys); None where such an end lies on no other split
+    (the graph cannot be built)."""
+    tol = 1e-9 * b.diagonal
+    joins, owners, loose = [], {}, []
+    for i, sp in enumerate(splits):
+        last = len(sp.points) - 1
+        for k, xy in enumerate(sp.points):
+            end = sp.start if k == 0 else sp.end if k == last else None
+            if end is not None:
+                joins.append((b.n_loops + i, int(b.curve_loop[end[0]])))
+                continue
+            key = _node_key(xy, None, tol)
+            owners.setdefault(key, set()).add(i)
+            if k in (0, last):
+                loose.append(key)
+    if any(len(owners[key]) < 2 for key in loose):
+        return None
+    for members in owners.values():
+        lead, *rest = sorted(members)
+        joins += [(b.n_loops + lead, b.n_loops + j) for j in rest]
+    label = components(b.n_loops + len(splits), joins)
+    return label[:b.n_loops], label[b.n_loops:], owners
+
+
+def _joins_parts(b, splits, cut, where) -> bool:
+    """Whether ``cut`` only joins parts of :func:`_parts` that were apart:
+    each of its ends (on a loop, or on split ``where[1]``) and each inner
+    point it shares with a split meets another part. A path added to a
+    planar graph makes as many new faces as it has such meetings beyond
+    the parts they touch: none here."""
+    parts = _parts(b, splits)
+    if parts is None:
+        return False
+    loops, of_split, owners = parts
+    host = where[1] if where is not None and where[0] in ("split", "node") else None
+    met = []
+    for end, at in ((cut.start, None), (cut.end, host)):
+        if end is not None:
+            met.append(loops[int(b.curve_loop[end[0]])])
+        elif at is not None:
+            met.append(of_split[at])
+        else:
+            return False
+    tol = 1e-9 * b.diagonal
+    for xy in cut.points[1:-1]:
+        met += [of_split[j] for j in sorted(owners.get(_node_key(xy, None, tol), ()))]
+    return len(set(met)) == len(met)
 
 
 def _ring_cuts(sing, splits, cuts=4):
