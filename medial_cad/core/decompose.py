@@ -159,12 +159,11 @@ def _keeps_balance(sing, before, after, cut=None, where=None) -> bool:
 
 def _parts(b, splits):
     """(label of each loop, label of each split, the splits at each inner
-    node by its key): the connected parts of the
-    graph :mod:`.blocks` makes of the boundary loops and the splits (a split
-    joins the loops its ends are on, and the splits it shares a node with:
-    an inner point, or an end on another split's inner point, by the
-    graph's own node keys); None where such an end lies on no other split
-    (the graph cannot be built)."""
+    node by its key): the connected parts of the graph :mod:`.blocks` makes
+    of the boundary loops and the splits (a split joins the loops its ends
+    are on, and the splits it shares a node with: an inner point, or an end
+    on another split's inner point, by the graph's own node keys); None
+    where such an end lies on no other split (the graph cannot be built)."""
     tol = 1e-9 * b.diagonal
     joins, owners, loose = [], {}, []
     for i, sp in enumerate(splits):
