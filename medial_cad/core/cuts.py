@@ -4,6 +4,7 @@ cut from crossing or crowding earlier splits."""
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 
@@ -95,20 +96,108 @@ def _side_of(crv, origin, normal):
     return side
 
 
+def _ray_curves(boundary):
+    """Per curve for :func:`._kernels_rays.ray_root`: (kinds, table), the
+    kind (0 a line, 1 an arc, -1 any other curve) as a list, and an array
+    of rows (kind, x0, y0, dx, dy, 0) for a line (its p0 and p1 − p0),
+    (kind, cx, cy, r, start angle, sweep) for an arc; cached per boundary."""
+    memo = _memo(boundary)
+    if "ray_curves" not in memo:
+        rows = []
+        for crv in boundary.curves:
+            if type(crv) is Line:
+                rows.append([0.0, *crv.p0.tolist(), *(crv.p1 - crv.p0).tolist(), 0.0])
+            elif type(crv) is Arc:
+                rows.append([1.0, *crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep])
+            else:
+                rows.append([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        memo["ray_curves"] = ([int(r[0]) for r in rows], np.array(rows, dtype=float).reshape(-1, 6))
+    return memo["ray_curves"]
+
+
+@functools.lru_cache(maxsize=None)
+def _arc_trig_is_numpys() -> bool:
+    """Whether numba's cos and sin are numpy's on one-point arrays here
+    (:func:`._kernels_ellipse.trig_matches_numpy`, and numpy's the same on
+    one point as on many): an arc's side in the ray kernel needs both."""
+    from ._kernels_ellipse import trig_matches_numpy
+    from .closest_rows import _ufuncs_row_independent
+
+    return trig_matches_numpy() and _ufuncs_row_independent()
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
-    None; cached per boundary (step 2 shoots the same rays pass after pass)."""
+    None; cached per boundary (step 2 shoots the same rays pass after pass).
+    With the kernels in use (and the probes of :mod:`._kernels_rays` holding)
+    the samples are scanned, and the roots on lines and arcs found, compiled."""
     cache = _memo(boundary).setdefault("ray_hits", {})
     key = origin.tobytes() + direction.tobytes()
     if key in cache:
         return cache[key]
+    curve, param, pts = _curve_samples(boundary)
+    compiled = jit.kernels(len(pts))  # in use already: a ray's few thousand samples never load numba
+    modes = compiled.dot_modes() if compiled is not None else None
+    if modes is not None and min(modes[0], modes[1 if len(pts) == 1 else 2]) >= 0:
+        best = _compiled_hit(compiled, modes, boundary, origin, direction)
+    else:
+        best = _numpy_hit(compiled, boundary, origin, direction)
+    if len(cache) > 100_000:
+        cache.clear()
+    cache[key] = best
+    return best
+
+
+def _compiled_hit(compiled, modes, boundary, origin, direction):
+    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_scan` and, on lines
+    and arcs, :func:`._kernels_rays.ray_root` (``modes``: their dot products'
+    rounding, :func:`._kernels_rays.dot_modes`)."""
+    curve, param, pts = _curve_samples(boundary)
+    (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
+    tol = 1e-9 * boundary.diagonal
+    side, k, approx, order, unique = compiled.ray_scan(pts, ox, oy, dx, dy, _same_curve(boundary),
+                                                       modes[1 if len(pts) == 1 else 2], tol)
+    if not unique:  # equal estimates: their order is the sort's
+        order = np.argsort(np.where(approx > -tol, approx, np.inf))[:4]
+    kinds, table = _ray_curves(boundary)
+    arcs = None
+    best, normal = None, None
+    for o in order.tolist():
+        if best is not None and approx[o] > best[0] + 1e-2 * boundary.diagonal:
+            break  # chords are within the sampling sagitta of the curve: no nearer hit
+        j = int(k[o])
+        ci = int(curve[j])
+        lo, hi = param[j], param[j + 1]
+        xtol = 1e-13 * max(1.0, abs(hi - lo))
+        kind = kinds[ci]
+        if kind == 1 and arcs is None:
+            arcs = _arc_trig_is_numpys()
+        if kind == 0 or kind == 1 and arcs:
+            t, px, py, dist = compiled.ray_root(table, ci, ox, oy, dx, dy, lo, hi, side[j], side[j + 1], xtol,
+                                                modes[0])
+            t, p = np.float64(t), np.array([px, py])
+        else:
+            if normal is None:
+                normal = np.array([-direction[1], direction[0]])
+            crv = boundary.curves[ci]
+            t = _root(_side_of(crv, origin, normal), lo, hi, side[j], side[j + 1], xtol)
+            p = crv.evaluate(t)[0]
+            dist = float((p - origin) @ direction)
+        if dist > tol and (best is None or dist < best[0]):
+            best = (dist, p, ci, t)
+    return best
+
+
+def _numpy_hit(compiled, boundary, origin, direction):
+    """The first hit of the ray with a boundary curve by numpy (with
+    :func:`._kernels_pieces.chord_crossings` where ``compiled``): the chords
+    of the samples it crosses, the nearest four refined in order."""
     best = None
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
     rel = pts - origin
     side = rel @ normal
     along = rel @ direction
-    compiled = jit.kernels(len(side))  # in use already: a ray's few thousand samples never load numba
     if compiled is not None:  # the same, in one pass
         k, approx = compiled.chord_crossings(side, along, _same_curve(boundary))
     else:
@@ -131,9 +220,6 @@ def _boundary_hit(boundary, origin, direction):
         dist = float((p - origin) @ direction)
         if dist > tol and (best is None or dist < best[0]):
             best = (dist, p, int(curve[j]), t)
-    if len(cache) > 100_000:
-        cache.clear()
-    cache[key] = best
     return best
 
 
@@ -165,12 +251,14 @@ _COLUMNS: dict = {}
 
 
 def _segment_rows(splits):
-    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, owning split,
-    segment index) of :func:`_segments`, remembered like it."""
+    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, the same as
+    an (n, 4) array, owning split, segment index) of :func:`_segments`,
+    remembered like it."""
     def make(sps):
         a, b, owner, segment = _segments(sps)
         d2 = b - a
-        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), owner, segment
+        rows = np.column_stack([a, d2])
+        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), rows, owner, segment
 
     return _per_split_set(_COLUMNS, splits, make)
 
@@ -179,13 +267,23 @@ def _split_hit(origin, direction, splits, far, tol):
     """First hit of the segment origin → origin + far·direction with a split:
     (t, point, split index, segment index) or None. The crossing test runs
     on plain floats, segment by segment (a few dozen: numpy's per-call cost
-    was most of it), with the arithmetic numpy did element by element."""
+    was most of it), with the arithmetic numpy did element by element;
+    compiled (:func:`._kernels_rays.split_scan`) where the kernels are in use
+    and the probe of the distances' dot product holds."""
     if not splits:
         return None
-    rows, owner, segment = _segment_rows(splits)
+    rows, table, owner, segment = _segment_rows(splits)
     d1 = far * direction
     d1x, d1y = float(d1[0]), float(d1[1])
     ox, oy = float(origin[0]), float(origin[1])
+    compiled = jit.kernels(len(rows))
+    modes = compiled.dot_modes() if compiled is not None else None
+    if modes is not None and min(modes[1], modes[2]) >= 0:
+        dx, dy = direction.tolist()
+        dist, hx, hy, i = compiled.split_scan(table, ox, oy, d1x, d1y, dx, dy, tol, modes[1], modes[2])
+        if i < 0:
+            return None
+        return dist, np.array([hx, hy]), int(owner[i]), int(segment[i])
     ok, ts = [], []
     for k, (ax, ay, d2x, d2y) in enumerate(rows):
         den = d1x * d2y - d1y * d2x
