@@ -7,8 +7,12 @@
   and the nearest four of them in order;
 * :func:`ray_root`, the regula falsi of :func:`.cuts._root` on a line or
   an arc, with the side function :func:`.cuts._side_of` makes for it;
+* :func:`ray_cast`, the two for a whole ray, where every chord it refines
+  is on a line or an arc and the order of the nearest is the sort's;
 * :func:`split_scan`, the crossing of a ray's segment with the splits'
-  segments for :func:`.cuts._split_hit`.
+  segments for :func:`.cuts._split_hit`;
+* :func:`nearest`, a ray's end's distance to the nearest corner for
+  :func:`.step2._ray_end`.
 
 Each does, element by element and in the same order, the operations of
 the numpy code it stands in for. Two kinds of them need a probe, and the
@@ -34,7 +38,7 @@ from numba.extending import intrinsic
 
 from ._kernels_pieces import chord_crossings
 
-__all__ = ["ray_scan", "ray_root", "split_scan", "dot_modes"]
+__all__ = ["ray_scan", "ray_root", "ray_cast", "split_scan", "nearest", "dot_modes"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -65,17 +69,20 @@ def _dot2(ax, ay, vx, vy, mode):
 
 
 @_jit
-def _rows(rel, vx, vy, mode):
+def _rows(rel, v, mode):
+    """Row i of ``rel`` dotted with row i of ``v`` (one row of ``v``: with it)."""
     out = np.empty(len(rel))
     for i in range(len(rel)):
-        out[i] = _dot2(rel[i, 0], rel[i, 1], vx, vy, mode)
+        j = i if len(v) > 1 else 0
+        out[i] = _dot2(rel[i, 0], rel[i, 1], v[j, 0], v[j, 1], mode)
     return out
 
 
-def _mode_of(numpy_dots, kernel_dots) -> int:
-    """The first mode whose kernel dots equal numpy's on every probe, or -1."""
+def _mode_of(cases) -> int:
+    """The first mode whose kernel dots equal numpy's ``want`` in every one
+    of ``cases`` (rel, v, want), or -1."""
     for mode in (PLAIN, FUSE_X, FUSE_Y):
-        if all(np.array_equal(kernel_dots(*args, mode), want) for args, want in numpy_dots):
+        if all(np.array_equal(_rows(rel, v, mode), want) for rel, v, want in cases):
             return mode
     return -1
 
@@ -88,27 +95,15 @@ def dot_modes() -> tuple[int, int, int]:
     sizes (BLAS kernels change their blocking with the size); -1 where none
     of the three gives numpy's bits."""
     rng = np.random.default_rng(29)
-
-    def operands(n):
-        rel = rng.standard_normal((n, 2)) * 10.0 ** rng.uniform(-4, 4, (n, 1))
-        return rel, rng.standard_normal(2) * 10.0 ** rng.uniform(-3, 3)
-
-    vectors = []
-    for _ in range(400):
-        a, v = operands(1)
-        vectors.append(((a[0], v), np.array([a[0] @ v])))
-    one, many = [], []
-    for n in [1] * 300 + list(range(2, 66)) + [127, 128, 129, 258, 387, 774, 1161, 1548, 3001, 10000]:
-        rel, v = operands(n)
-        (one if n == 1 else many).append(((rel, v), rel @ v))
-
-    def vector_dots(a, v, mode):
-        return np.array([_dot2(a[0], a[1], v[0], v[1], mode)])
-
-    def row_dots(rel, v, mode):
-        return _rows(rel, v[0], v[1], mode)
-
-    return _mode_of(vectors, vector_dots), _mode_of(one, row_dots), _mode_of(many, row_dots)
+    a = rng.standard_normal((400, 2)) * 10.0 ** rng.uniform(-4, 4, (400, 1))
+    b = rng.standard_normal((400, 2)) * 10.0 ** rng.uniform(-3, 3, (400, 1))
+    vectors = [(a, b, np.array([x @ y for x, y in zip(a, b)]))]
+    one = [(a, b, np.array([x[None, :] @ y for x, y in zip(a, b)]).reshape(-1))]
+    sizes = list(range(2, 66)) + [127, 128, 129, 258, 387, 774, 1161, 1548, 3001]
+    pool = rng.standard_normal((sum(sizes), 2)) * 10.0 ** rng.uniform(-4, 4, (sum(sizes), 1))
+    starts = np.cumsum([0] + sizes)  # slices at many offsets: BLAS may treat alignments apart
+    many = [(pool[s:s + n], b[i:i + 1], pool[s:s + n] @ b[i]) for i, (s, n) in enumerate(zip(starts, sizes))]
+    return _mode_of(vectors), _mode_of(one), _mode_of(many)
 
 
 @_jit
@@ -207,6 +202,37 @@ def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode):
 
 
 @_jit
+def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, modes):
+    """(done, dist, x, y, curve, t): :func:`.cuts._boundary_hit`'s first hit
+    of the ray from (ox, oy) along the unit (dx, dy), the nearest four chord
+    crossings of :func:`ray_scan` refined in order by :func:`ray_root`
+    until one is ``reach`` nearer than the next estimate; curve −1 for no
+    hit. done is False (and nothing found) where the sort would order
+    equal estimates, or a chord to refine is on a curve ``table`` does not
+    hold (nor on an arc unless ``arcs``): the caller does it instead.
+    ``modes``: :func:`dot_modes`."""
+    side, k, approx, order, unique = ray_scan(pts, ox, oy, dx, dy, same, modes[1] if len(pts) == 1 else modes[2],
+                                              tol)
+    found, bd, bx, by, bc, bt = False, 0.0, 0.0, 0.0, -1, 0.0
+    if not unique:
+        return False, bd, bx, by, bc, bt
+    for o in order:
+        if found and approx[o] > bd + reach:
+            break  # chords are within the sampling sagitta of the curve: no nearer hit
+        j = k[o]
+        ci = curve[j]
+        kind = table[ci, 0]
+        if kind < 0 or kind == 1 and not arcs:
+            return False, 0.0, 0.0, 0.0, -1, 0.0
+        span = abs(param[j + 1] - param[j])
+        t, x, y, dist = ray_root(table, ci, ox, oy, dx, dy, param[j], param[j + 1], side[j], side[j + 1],
+                                 1e-13 * (span if span > 1.0 else 1.0), modes[0])
+        if dist > tol and (not found or dist < bd):
+            found, bd, bx, by, bc, bt = True, dist, x, y, ci, t
+    return True, bd, bx, by, bc, bt
+
+
+@_jit
 def split_scan(rows, ox, oy, d1x, d1y, dx, dy, tol, mode_one, mode_many):
     """(dist, x, y, row) of the first crossing of the segment from (ox, oy)
     by (d1x, d1y) with the segments ``rows`` (a_x, a_y, (b − a)_x,
@@ -240,3 +266,18 @@ def split_scan(rows, ox, oy, d1x, d1y, dx, dy, tol, mode_one, mode_many):
         if d > tol and (best < 0 or d < bd):
             best, bd, bx, by = ok[j], d, hx, hy
     return bd, bx, by, best
+
+
+@_jit
+def nearest(points, px, py):
+    """``row_norms(points − (px, py)).min()``: √(dx² + dy²) per row (numpy's
+    norm along an axis of two), the least (NaN if any is NaN)."""
+    best = np.inf
+    for i in range(len(points)):
+        dx, dy = points[i, 0] - px, points[i, 1] - py
+        d = math.sqrt(dx * dx + dy * dy)
+        if d != d:
+            return d
+        if d < best:
+            best = d
+    return best

@@ -126,6 +126,15 @@ def _arc_trig_is_numpys() -> bool:
     return trig_matches_numpy() and _ufuncs_row_independent()
 
 
+def _arcs_compiled(boundary) -> bool:
+    """Whether the ray kernels may take the boundary's arcs: it has none, or
+    the trigonometry probes hold."""
+    memo = _memo(boundary)
+    if "ray_arcs" not in memo:
+        memo["ray_arcs"] = 1 not in _ray_curves(boundary)[0] or _arc_trig_is_numpys()
+    return memo["ray_arcs"]
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass).
@@ -149,29 +158,35 @@ def _boundary_hit(boundary, origin, direction):
 
 
 def _compiled_hit(compiled, modes, boundary, origin, direction):
-    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_scan` and, on lines
-    and arcs, :func:`._kernels_rays.ray_root` (``modes``: their dot products'
-    rounding, :func:`._kernels_rays.dot_modes`)."""
-    curve, param, pts = _curve_samples(boundary)
+    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_cast`, or where that
+    leaves the ray to Python, by :func:`._kernels_rays.ray_scan` and, on
+    lines and arcs, :func:`._kernels_rays.ray_root` (``modes``: their dot
+    products' rounding, :func:`._kernels_rays.dot_modes`)."""
+    memo = _memo(boundary)
+    if "ray_kernel_args" not in memo:  # what every ray hands the kernel, in one look-up
+        curve, param, pts = _curve_samples(boundary)
+        memo["ray_kernel_args"] = (pts, curve, param, _same_curve(boundary), _ray_curves(boundary)[1],
+                                   1e-9 * boundary.diagonal, 1e-2 * boundary.diagonal, _arcs_compiled(boundary))
+    pts, curve, param, same, table, tol, reach, arcs = memo["ray_kernel_args"]
     (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
-    tol = 1e-9 * boundary.diagonal
-    side, k, approx, order, unique = compiled.ray_scan(pts, ox, oy, dx, dy, _same_curve(boundary),
-                                                       modes[1 if len(pts) == 1 else 2], tol)
+    done, dist, px, py, ci, t = compiled.ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs,
+                                                  modes)
+    if done:  # the whole ray in the kernel
+        return None if ci < 0 else (dist, np.array([px, py]), ci, np.float64(t))
+    kinds = _ray_curves(boundary)[0]
+    side, k, approx, order, unique = compiled.ray_scan(pts, ox, oy, dx, dy, same, modes[1 if len(pts) == 1 else 2],
+                                                       tol)
     if not unique:  # equal estimates: their order is the sort's
         order = np.argsort(np.where(approx > -tol, approx, np.inf))[:4]
-    kinds, table = _ray_curves(boundary)
-    arcs = None
     best, normal = None, None
     for o in order.tolist():
-        if best is not None and approx[o] > best[0] + 1e-2 * boundary.diagonal:
+        if best is not None and approx[o] > best[0] + reach:
             break  # chords are within the sampling sagitta of the curve: no nearer hit
         j = int(k[o])
         ci = int(curve[j])
         lo, hi = param[j], param[j + 1]
         xtol = 1e-13 * max(1.0, abs(hi - lo))
         kind = kinds[ci]
-        if kind == 1 and arcs is None:
-            arcs = _arc_trig_is_numpys()
         if kind == 0 or kind == 1 and arcs:
             t, px, py, dist = compiled.ray_root(table, ci, ox, oy, dx, dy, lo, hi, side[j], side[j + 1], xtol,
                                                 modes[0])
@@ -273,17 +288,17 @@ def _split_hit(origin, direction, splits, far, tol):
     if not splits:
         return None
     rows, table, owner, segment = _segment_rows(splits)
-    d1 = far * direction
-    d1x, d1y = float(d1[0]), float(d1[1])
-    ox, oy = float(origin[0]), float(origin[1])
     compiled = jit.kernels(len(rows))
     modes = compiled.dot_modes() if compiled is not None else None
     if modes is not None and min(modes[1], modes[2]) >= 0:
-        dx, dy = direction.tolist()
-        dist, hx, hy, i = compiled.split_scan(table, ox, oy, d1x, d1y, dx, dy, tol, modes[1], modes[2])
+        (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
+        dist, hx, hy, i = compiled.split_scan(table, ox, oy, far * dx, far * dy, dx, dy, tol, modes[1], modes[2])
         if i < 0:
             return None
         return dist, np.array([hx, hy]), int(owner[i]), int(segment[i])
+    d1 = far * direction
+    d1x, d1y = float(d1[0]), float(d1[1])
+    ox, oy = float(origin[0]), float(origin[1])
     ok, ts = [], []
     for k, (ax, ay, d2x, d2y) in enumerate(rows):
         den = d1x * d2y - d1y * d2x

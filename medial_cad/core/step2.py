@@ -11,6 +11,7 @@ import weakref
 
 import numpy as np
 
+from . import jit
 from .blocks import Split
 from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
 from .singularities import Host
@@ -52,7 +53,7 @@ def _ray_end(b, origin, d, splits):
         return None
     dist, p, where = hit
     if where[0] == "boundary":
-        if len(b.corners) and row_norms(b.corners.position - p).min() <= 1e-3 * dist:
+        if len(b.corners) and _nearest(b.corners.position, p) <= 1e-3 * dist:
             return dist, None
         tangent = _tangent(b, where[1], where[2])
         end = (where[1], where[2])
@@ -70,6 +71,15 @@ def _ray_end(b, origin, d, splits):
         end = None
     deviation = math.asin(min(1.0, abs(float(tangent @ d))))
     return dist, (p, end, where, deviation)
+
+
+def _nearest(points, p):
+    """``row_norms(points - p).min()`` of the (non-empty) ``points``, by
+    :func:`._kernels_rays.nearest` where the kernels are in use."""
+    compiled = jit.kernels(len(points))
+    if compiled is None:
+        return row_norms(points - p).min()
+    return compiled.nearest(points, p[0], p[1])
 
 
 _TANGENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()

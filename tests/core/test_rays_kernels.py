@@ -115,6 +115,7 @@ def test_boundary_hits_are_the_numpy_ones(kernels):
             ties += not kernels.ray_scan(pts, *origin.tolist(), *d.tolist(), _same_curve(b), modes[2],
                                          1e-9 * b.diagonal)[4]
     assert hits > 500 and ties > 20, (hits, ties)  # the sort's order for equal estimates is used too
+    assert any(-1 in cuts._ray_curves(b)[0] for b in _boundaries())  # and roots on other curves
 
 
 def test_ray_scan_is_numpys(kernels):
@@ -181,6 +182,8 @@ def test_boundary_hit_fallbacks(kernels, monkeypatch):
     def check():
         for (b, o, d), w in zip(cases, want):
             _memo(b).pop("ray_hits", None)
+            _memo(b).pop("ray_arcs", None)
+            _memo(b).pop("ray_kernel_args", None)
             assert _same(cuts._boundary_hit(b, o, d), w)
 
     with monkeypatch.context() as m:
@@ -206,7 +209,7 @@ def test_dot_modes_hold_on_other_operands(kernels):
         for _ in range(3):
             rel = rng.standard_normal((n, 2)) * 10.0 ** rng.uniform(-5, 5, (n, 1))
             v = rng.standard_normal(2)
-            assert np.array_equal(_rows(rel, v[0], v[1], one if n == 1 else many), rel @ v)
+            assert np.array_equal(_rows(rel, v[None, :], one if n == 1 else many), rel @ v)
             assert all(_dot2(a[0], a[1], v[0], v[1], vector) == float(a @ v) for a in rel)
 
 
@@ -274,5 +277,25 @@ def test_split_hits_are_the_float_loops(kernels, path, monkeypatch):
                 assert type(got[0]) is float and got[0] == want[0] and got[1].tobytes() == want[1].tobytes()
                 assert got[2:] == want[2:]
         assert seen > 200
+    finally:
+        jit.enabled(True)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_nearest_corner_is_row_norms_min(kernels, compiled):
+    from medial_cad.core.fastnum import row_norms
+    from medial_cad.core.step2 import _nearest
+
+    rng = np.random.default_rng(67)
+    jit.enabled(compiled)
+    try:
+        for n in (1, 2, 3, 8, 40):
+            for _ in range(200):
+                pts = rng.standard_normal((n, 2)) * 10.0 ** rng.uniform(-6, 6, (n, 1))
+                p = rng.standard_normal(2) * 10.0 ** rng.uniform(-6, 6)
+                if rng.random() < 0.1:
+                    pts[rng.integers(n)] = rng.choice([np.nan, np.inf, 0.0])
+                got, want = _nearest(pts, p), row_norms(pts - p).min()
+                assert np.array_equal(np.float64(got), want, equal_nan=True)
     finally:
         jit.enabled(True)
