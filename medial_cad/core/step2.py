@@ -209,6 +209,16 @@ class _Paths:
         return intervals, inner
 
 
+def _balance(q, ends) -> np.float64:
+    """| |q − a| − |q − b| | / (|q − a| + |q − b|) for the point ``q`` and
+    ``ends`` (a_x, a_y, b_x, b_y), the lengths as np.linalg.norm gives them:
+    on floats, the operations numpy's scalars did."""
+    (qx, qy), (ax, ay, bx, by) = q.tolist(), ends
+    da = _length(qx - ax, qy - ay)
+    db = _length(qx - bx, qy - by)
+    return np.float64(abs(da - db) / max(da + db, 1e-300))
+
+
 def _rank(kind, deviation, balance, stretch=0.0):
     """Lower is better: the kind first, then the deviation from straight (or
     from π/2) with a quarter weight on imbalance between the two clusters
@@ -219,6 +229,30 @@ def _rank(kind, deviation, balance, stretch=0.0):
         # Python's round to an integer), without its per-call array set-up
         return kind, np.float64(round(float(x) * 1e6) / 1e6)
     return kind, round(x, 6)
+
+
+def _clear_points(lines, e, ei, lo, hi, margin, lasting):
+    """(idx, clear): the path points step 2 tries on edge ``e`` (number ei)
+    between its points lo and hi (at most 24, evenly spread) and
+    :func:`.cuts.clear_mask` ``(lines, e, idx, margin)`` of them. What does
+    not depend on the splits (which points are inner ones whose radii do
+    not collapse, and their pairs of medial radii as LineStrings) is
+    remembered in ``lasting``."""
+    import shapely
+
+    key = ("path points", ei, lo, hi)
+    if key not in lasting:
+        idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
+        inner = clear_mask(None, e, idx)
+        j = idx[inner]
+        cuts = shapely.linestrings(np.stack([e.left.points[j], e.points[j], e.right.points[j]], axis=1)) \
+            if len(j) else None
+        lasting[key] = (idx, inner, cuts, e.radius[j])
+    idx, inner, cuts, radius = lasting[key]
+    clear = inner.copy()
+    if lines is not None and clear.any():
+        clear[clear] = shapely.distance(cuts, lines) >= margin * radius
+    return idx, clear
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
@@ -240,14 +274,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
     own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
 
-    pax, pay, pbx, pby = (float(v) for v in (*pa, *pb))
-
-    def balance(q):
-        # |q − pa|, |q − pb| as np.linalg.norm gives them, on floats
-        qx, qy = float(q[0]), float(q[1])
-        da = np.float64(_length(qx - pax, qy - pay))
-        db = np.float64(_length(qx - pbx, qy - pby))
-        return abs(da - db) / max(da + db, 1e-300)
+    ends = (*pa.tolist(), *pb.tolist())
 
     # the second, loose pass lets cuts come closer to singularities and splits
     near, margin, limit = (0.1, 0.05, math.radians(35)) if loose else (0.3, 0.1, _PERPENDICULAR)
@@ -271,7 +298,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
 
     def balance_at(where, q):
         if where not in lasting:
-            lasting[where] = balance(q)
+            lasting[where] = _balance(q, ends)
         return lasting[where]
 
     def rays(q, directions, r, bal):
@@ -315,8 +342,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             continue
         key = ("usable", id(blk), ei, lo, hi, loose)
         if key not in memo:
-            idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
-            usable = clear_mask(lines, e, idx, margin=margin)
+            idx, usable = _clear_points(lines, e, ei, lo, hi, margin, lasting)
             if len(own):  # far from the block's singularities
                 gap = row_norms(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
                 usable &= gap >= near * e.radius[idx]
@@ -347,7 +373,10 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
         q, r = np.asarray(vert.position, float), float(vert.radius)
-        if not far_from_singularities(q, r) or not blk.polygon.contains(shapely.Point(*q)):
+        key = ("junction", id(blk), v, loose)
+        if key not in memo:
+            memo[key] = far_from_singularities(q, r) and blk.polygon.contains(shapely.Point(*q))
+        if not memo[key]:
             continue
         if with_rays and ("spokes", "vertex", v) not in lasting:
             touching = []
