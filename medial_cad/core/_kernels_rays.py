@@ -5,10 +5,11 @@
   :func:`.cuts._boundary_hit`: the samples' signed distances to the ray's
   line and along it, the chord crossings (:func:`._kernels_pieces.chord_crossings`)
   and the nearest four of them in order;
-* :func:`ray_root`, the regula falsi of :func:`.cuts._root` on a line or
-  an arc, with the side function :func:`.cuts._side_of` makes for it;
+* :func:`ray_root`, the regula falsi of :func:`.cuts._root` on a line, an
+  arc or a NURBS curve (packed as :mod:`._kernels_nurbs` takes them), with
+  the side function :func:`.cuts._side_of` makes for it;
 * :func:`ray_cast`, the two for a whole ray, where every chord it refines
-  is on a line or an arc and the order of the nearest is the sort's;
+  is on one of those and the order of the nearest is the sort's;
 * :func:`split_scan`, the crossing of a ray's segment with the splits'
   segments for :func:`.cuts._split_hit`;
 * :func:`nearest`, a ray's end's distance to the nearest corner for
@@ -36,6 +37,7 @@ import numpy as np
 from numba.core import types
 from numba.extending import intrinsic
 
+from ._kernels_nurbs import _feval
 from ._kernels_pieces import chord_crossings
 
 __all__ = ["ray_scan", "ray_root", "ray_cast", "split_scan", "nearest", "dot_modes"]
@@ -146,15 +148,19 @@ def ray_scan(pts, ox, oy, dx, dy, same, mode, tol):
 
 
 @_jit
-def _side(c, u, ox, oy, nx, ny, mode):
-    """(side, x, y): the point at u of a line (c: 0, x0, y0, dx, dy) or an
-    arc (c: 1, cx, cy, r, start angle, sweep), as their evaluate makes it,
-    and its signed distance (point − origin) · normal."""
+def _side(c, u, ox, oy, nx, ny, mode, NI, NF, INNER, ORIGIN, EVERY):
+    """(side, x, y): the point at u of a line (c: 0, x0, y0, dx, dy), an
+    arc (c: 1, cx, cy, r, start angle, sweep) or a packed NURBS curve (c: 2,
+    its number m in NI, NF, INNER, ORIGIN, EVERY, :mod:`._kernels_nurbs`'s
+    layout), as their evaluate makes it, and its signed distance
+    (point − origin) · normal."""
     if c[0] == 0:
         x, y = c[1] + u * c[3], c[2] + u * c[4]
-    else:
+    elif c[0] == 1:
         a = c[4] + c[5] * u
         x, y = c[1] + c[3] * math.cos(a), c[2] + c[3] * math.sin(a)
+    else:
+        x, y = _feval(int(c[1]), u, NI, NF, INNER, ORIGIN, EVERY)
     return _dot2(x - ox, y - oy, nx, ny, mode), x, y
 
 
@@ -165,10 +171,10 @@ def _sign(x):
 
 
 @_jit
-def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode):
+def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode, NI, NF, INNER, ORIGIN, EVERY):
     """(t, x, y, dist): :func:`.cuts._root` in [lo, hi] of the side function
-    of the line or arc ``table[curve]`` for the ray from (ox, oy) along the
-    unit (dx, dy) (see :func:`_side`; normal (−dy, dx)), the same Illinois
+    of the curve ``table[curve]`` for the ray from (ox, oy) along the unit
+    (dx, dy) (see :func:`_side`; normal (−dy, dx)), the same Illinois
     steps, the point at t and its distance (point − origin) · direction
     (``mode``: the vector dot's rounding)."""
     c = table[curve]
@@ -182,7 +188,7 @@ def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode):
         x = lo
         for _ in range(100):
             x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-            fx = _side(c, x, ox, oy, nx, ny, mode)[0]
+            fx = _side(c, x, ox, oy, nx, ny, mode, NI, NF, INNER, ORIGIN, EVERY)[0]
             if fx == 0 or abs(hi - lo) < xtol:
                 break
             if _sign(fx) == _sign(f_lo):
@@ -197,12 +203,12 @@ def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode):
                 side = 1
             if abs(fx) < 1e-15 * (1.0 + abs(x)):
                 break
-    _, px, py = _side(c, x, ox, oy, nx, ny, mode)
+    _, px, py = _side(c, x, ox, oy, nx, ny, mode, NI, NF, INNER, ORIGIN, EVERY)
     return x, px, py, _dot2(px - ox, py - oy, dx, dy, mode)
 
 
 @_jit
-def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, modes):
+def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, modes, NI, NF, INNER, ORIGIN, EVERY):
     """(done, dist, x, y, curve, t): :func:`.cuts._boundary_hit`'s first hit
     of the ray from (ox, oy) along the unit (dx, dy), the nearest four chord
     crossings of :func:`ray_scan` refined in order by :func:`ray_root`
@@ -210,7 +216,7 @@ def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, m
     hit. done is False (and nothing found) where the sort would order
     equal estimates, or a chord to refine is on a curve ``table`` does not
     hold (nor on an arc unless ``arcs``): the caller does it instead.
-    ``modes``: :func:`dot_modes`."""
+    ``modes``: :func:`dot_modes`; NI … EVERY: the packed NURBS curves."""
     side, k, approx, order, unique = ray_scan(pts, ox, oy, dx, dy, same, modes[1] if len(pts) == 1 else modes[2],
                                               tol)
     found, bd, bx, by, bc, bt = False, 0.0, 0.0, 0.0, -1, 0.0
@@ -226,7 +232,7 @@ def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, m
             return False, 0.0, 0.0, 0.0, -1, 0.0
         span = abs(param[j + 1] - param[j])
         t, x, y, dist = ray_root(table, ci, ox, oy, dx, dy, param[j], param[j + 1], side[j], side[j + 1],
-                                 1e-13 * (span if span > 1.0 else 1.0), modes[0])
+                                 1e-13 * (span if span > 1.0 else 1.0), modes[0], NI, NF, INNER, ORIGIN, EVERY)
         if dist > tol and (not found or dist < bd):
             found, bd, bx, by, bc, bt = True, dist, x, y, ci, t
     return True, bd, bx, by, bc, bt

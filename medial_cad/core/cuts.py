@@ -96,22 +96,34 @@ def _side_of(crv, origin, normal):
     return side
 
 
+_NO_NURBS = (np.zeros((0, 9), dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 1, 1)))
+
+
 def _ray_curves(boundary):
-    """Per curve for :func:`._kernels_rays.ray_root`: (kinds, table), the
-    kind (0 a line, 1 an arc, -1 any other curve) as a list, and an array
-    of rows (kind, x0, y0, dx, dy, 0) for a line (its p0 and p1 − p0),
-    (kind, cx, cy, r, start angle, sweep) for an arc; cached per boundary."""
+    """Per curve for :func:`._kernels_rays.ray_root`: (kinds, table, nurbs),
+    the kind (0 a line, 1 an arc, 2 a NURBS curve in ``nurbs``, -1 any
+    other curve) as a list, an array of rows (kind, x0, y0, dx, dy, 0) for a
+    line (its p0 and p1 − p0), (kind, cx, cy, r, start angle, sweep) for an
+    arc, (kind, m, 0, 0, 0, 0) for the packed NURBS curve m, and the packed
+    NURBS curves (NI, NF, INNER, ORIGIN, EVERY of the boundary's
+    ``curve_table.nurbs_packed``, empty where it has none); cached per
+    boundary."""
     memo = _memo(boundary)
     if "ray_curves" not in memo:
+        packed = boundary.curve_table.nurbs_packed
+        nurbs_of = packed[0].tolist() if packed is not None else [-1] * len(boundary.curves)
         rows = []
-        for crv in boundary.curves:
+        for crv, m in zip(boundary.curves, nurbs_of):
             if type(crv) is Line:
                 rows.append([0.0, *crv.p0.tolist(), *(crv.p1 - crv.p0).tolist(), 0.0])
             elif type(crv) is Arc:
                 rows.append([1.0, *crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep])
+            elif m >= 0:
+                rows.append([2.0, float(m), 0.0, 0.0, 0.0, 0.0])
             else:
                 rows.append([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-        memo["ray_curves"] = ([int(r[0]) for r in rows], np.array(rows, dtype=float).reshape(-1, 6))
+        memo["ray_curves"] = ([int(r[0]) for r in rows], np.array(rows, dtype=float).reshape(-1, 6),
+                              packed[1:] if packed is not None else _NO_NURBS)
     return memo["ray_curves"]
 
 
@@ -165,12 +177,13 @@ def _compiled_hit(compiled, modes, boundary, origin, direction):
     memo = _memo(boundary)
     if "ray_kernel_args" not in memo:  # what every ray hands the kernel, in one look-up
         curve, param, pts = _curve_samples(boundary)
-        memo["ray_kernel_args"] = (pts, curve, param, _same_curve(boundary), _ray_curves(boundary)[1],
-                                   1e-9 * boundary.diagonal, 1e-2 * boundary.diagonal, _arcs_compiled(boundary))
-    pts, curve, param, same, table, tol, reach, arcs = memo["ray_kernel_args"]
+        _, table, nurbs = _ray_curves(boundary)
+        memo["ray_kernel_args"] = (pts, curve, param, _same_curve(boundary), table, 1e-9 * boundary.diagonal,
+                                   1e-2 * boundary.diagonal, _arcs_compiled(boundary), nurbs)
+    pts, curve, param, same, table, tol, reach, arcs, nurbs = memo["ray_kernel_args"]
     (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
     done, dist, px, py, ci, t = compiled.ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs,
-                                                  modes)
+                                                  modes, *nurbs)
     if done:  # the whole ray in the kernel
         return None if ci < 0 else (dist, np.array([px, py]), ci, np.float64(t))
     kinds = _ray_curves(boundary)[0]
@@ -187,9 +200,9 @@ def _compiled_hit(compiled, modes, boundary, origin, direction):
         lo, hi = param[j], param[j + 1]
         xtol = 1e-13 * max(1.0, abs(hi - lo))
         kind = kinds[ci]
-        if kind == 0 or kind == 1 and arcs:
+        if kind == 0 or kind == 2 or kind == 1 and arcs:
             t, px, py, dist = compiled.ray_root(table, ci, ox, oy, dx, dy, lo, hi, side[j], side[j + 1], xtol,
-                                                modes[0])
+                                                modes[0], *nurbs)
             t, p = np.float64(t), np.array([px, py])
         else:
             if normal is None:

@@ -136,36 +136,36 @@ def test_ray_scan_is_numpys(kernels):
 
 
 def test_ray_roots_are_root_of_side_of(kernels):
+    from medial_cad.core.curve_table import CurveTable
     from medial_cad.core.geometry import Arc, Line
 
     rng = np.random.default_rng(47)
-    curves = [c for b in _boundaries() for c in b.curves if type(c) in (Line, Arc)]
-    curves += [Line(np.array([0.0, 0.0]), np.array([1e-9, 3.0])), Arc(np.array([1e3, -2.0]), 1e-4, 1.0, -6.0)]
-    kinds, table = cuts._ray_curves(type("B", (), {"curves": curves})())
+    extra = [Line(np.array([0.0, 0.0]), np.array([1e-9, 3.0])), Arc(np.array([1e3, -2.0]), 1e-4, 1.0, -6.0)]
+    fake = type("B", (), {"curves": extra, "curve_table": CurveTable(extra)})()
     mode = kernels.dot_modes()[0]
-    checked = 0
-    for ci, crv in enumerate(curves):
-        if kinds[ci] == 1 and not cuts._arc_trig_is_numpys():
-            continue
-        for _ in range(20):
-            origin = crv.evaluate(rng.uniform(0, 1))[0] + rng.normal(size=2) * 0.1
-            a = rng.uniform(-math.pi, math.pi)
-            d = np.array([math.cos(a), math.sin(a)])
-            normal = np.array([-d[1], d[0]])
-            side = _side_of(crv, origin, normal)
-            lo, hi = np.sort(rng.uniform(0, 1, 2))
-            lo, hi = np.float64(lo), np.float64(hi)
-            f_lo, f_hi = np.float64(side(lo)), np.float64(side(hi))
-            for f_a, f_b in ((f_lo, f_hi), (np.float64(0.0), f_hi), (f_lo, np.float64(-0.0))):
-                xtol = 1e-13 * max(1.0, abs(hi - lo))
-                want = _root(side, lo, hi, f_a, f_b, xtol)
-                t, px, py, dist = kernels.ray_root(table, ci, *origin.tolist(), *d.tolist(), lo, hi, f_a, f_b, xtol,
-                                                   mode)
-                p = crv.evaluate(want)[0]
-                assert np.float64(t) == want and np.array([px, py]).tobytes() == p.tobytes()
-                assert dist == float((p - origin) @ d)
-                checked += 1
-    assert checked > 1000
+    checked = {0: 0, 1: 0, 2: 0}
+    for b in _boundaries() + [fake]:
+        kinds, table, nurbs = cuts._ray_curves(b)
+        for ci, crv in enumerate(b.curves):
+            if kinds[ci] < 0 or kinds[ci] == 1 and not cuts._arc_trig_is_numpys():
+                continue
+            for _ in range(80 if kinds[ci] == 2 else 8):
+                origin = crv.evaluate(rng.uniform(crv.t0, crv.t1))[0] + rng.normal(size=2) * 0.1
+                a = rng.uniform(-math.pi, math.pi)
+                d = np.array([math.cos(a), math.sin(a)])
+                side = _side_of(crv, origin, np.array([-d[1], d[0]]))
+                lo, hi = (np.float64(x) for x in np.sort(rng.uniform(crv.t0, crv.t1, 2)))
+                f_lo, f_hi = np.float64(side(lo)), np.float64(side(hi))
+                for f_a, f_b in ((f_lo, f_hi), (np.float64(0.0), f_hi), (f_lo, np.float64(-0.0))):
+                    xtol = 1e-13 * max(1.0, abs(hi - lo))
+                    want = _root(side, lo, hi, f_a, f_b, xtol)
+                    t, px, py, dist = kernels.ray_root(table, ci, *origin.tolist(), *d.tolist(), lo, hi, f_a, f_b,
+                                                       xtol, mode, *nurbs)
+                    p = crv.evaluate(want)[0]
+                    assert np.float64(t) == want and np.array([px, py]).tobytes() == p.tobytes()
+                    assert dist == float((p - origin) @ d)
+                    checked[kinds[ci]] += 1
+    assert min(checked.values()) > 100, checked  # lines, arcs and NURBS curves
 
 
 def test_boundary_hit_fallbacks(kernels, monkeypatch):
