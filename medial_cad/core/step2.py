@@ -20,16 +20,18 @@ from .fastnum import norm_is_sqrt, row_norms
 _PERPENDICULAR = math.radians(20)
 
 
-def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None):
+def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None, key=None):
     """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
     if it first meets a boundary curve (away from corners) or a split within
     ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None.
     ``memo``: a dict of the rays already cast against these same ``splits``
-    (what they meet, whatever ``past`` and ``limit``)."""
+    (what they meet, whatever ``past`` and ``limit``), by ``key`` (the bytes
+    of origin and d as float arrays; made here unless given)."""
     if memo is None:
         hit, seen = _ray_end(b, origin, d, splits), None
     else:
-        key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
+        if key is None:
+            key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
         if key not in memo:
             memo[key] = _ray_end(b, origin, d, splits)
         hit = memo[key]
@@ -285,14 +287,16 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     out, pending = [], []
 
     def spokes(where, q, touching):
-        """(touching point, unit direction to q, curve, param), remembered."""
+        """(touching point p, unit direction d to q, curve, param, |q − p|, the
+        bytes of p and d: the ray's key), remembered."""
         if where not in lasting:
             kept = []
             for p, curve, param in touching:
                 d = q - p
                 n = _length(d[0], d[1])  # np.linalg.norm(q - p), on floats
                 if n > 1e-9 * b.diagonal:
-                    kept.append((p, d / n, curve, param))
+                    u = d / n
+                    kept.append((p, u, curve, param, n, (p.tobytes(), u.tobytes())))
             lasting[where] = kept
         return lasting[where]
 
@@ -304,19 +308,20 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     def rays(q, directions, r, bal):
         if not with_rays:
             return
-        bound = _rank(0, 0.0, bal)  # no ray ranks better: deviation and stretch add to it
-        for p, d, curve, param in directions:
-            pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
+        bound = lasting.get(("bound", bal))  # (a function of the balance alone)
+        if bound is None:
+            bound = lasting["bound", bal] = _rank(0, 0.0, bal)  # no ray ranks better: deviation and stretch add
+        for p, d, curve, param, n, key in directions:
+            pending.append((bound, len(out) + len(pending), functools.partial(ray, r, bal, p, d, curve, param, n, key)))
 
-    def ray(q, r, bal, p, d, curve, param):
+    def ray(r, bal, p, d, curve, param, n, key):
         """The rank of the ray's cut and a function that finishes it (see
         :func:`in_order`: its check against the splits waits until tried)."""
-        hit = _perpendicular_hit(b, p, d, splits, past=_length(q[0] - p[0], q[1] - p[1]) + near * r, limit=limit,
-                                 memo=rays_cast)
+        hit = _perpendicular_hit(b, p, d, splits, past=n + near * r, limit=limit, memo=rays_cast, key=key)
         if hit is None:
             return None
         point, end, where, dev = hit
-        key = ("line", p.tobytes(), d.tobytes())
+        key = ("line", *key)
         if key not in memo:  # the cut's length, and its distances to the splits once needed
             memo[key] = [_line_length(p, point), None]
         rank = _rank(0, dev, bal, memo[key][0] / (2 * r) - 1)

@@ -1,6 +1,6 @@
 """step2's remembered pieces of the candidate search give what the code
 they replace gave, bit for bit: the balance of a path point and the path
-points clear of the splits (cuts.clear_mask)."""
+points clear of the splits (cuts.clear_mask), the length a spoke keeps."""
 
 import numpy as np
 
@@ -53,3 +53,13 @@ def test_path_points_clear_of_splits_are_clear_masks():
                         assert np.array_equal(clear, clear_mask(lines, e, idx, margin=margin))
                         checked += 1
     assert checked > 500
+
+
+def test_spoke_length_is_the_rays_past():
+    """A spoke keeps |q − p| from q − p as an array; the ray measured it
+    from the coordinates one by one: the same subtractions."""
+    rng = np.random.default_rng(73)
+    for _ in range(20000):
+        q, p = (rng.standard_normal(2) * 10.0 ** rng.uniform(-4, 4) for _ in range(2))
+        d = q - p
+        assert _length(d[0], d[1]) == _length(q[0] - p[0], q[1] - p[1])
