@@ -279,14 +279,11 @@ _COLUMNS: dict = {}
 
 
 def _segment_rows(splits):
-    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, the same as
-    an (n, 4) array, owning split, segment index) of :func:`_segments`,
-    remembered like it."""
+    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as an (n, 4) array,
+    owning split, segment index) of :func:`_segments`, remembered like it."""
     def make(sps):
         a, b, owner, segment = _segments(sps)
-        d2 = b - a
-        rows = np.column_stack([a, d2])
-        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), rows, owner, segment
+        return np.column_stack([a, b - a]), owner, segment
 
     return _per_split_set(_COLUMNS, splits, make)
 
@@ -300,8 +297,8 @@ def _split_hit(origin, direction, splits, far, tol):
     and the probe of the distances' dot product holds."""
     if not splits:
         return None
-    rows, table, owner, segment = _segment_rows(splits)
-    compiled = jit.kernels(len(rows))
+    table, owner, segment = _segment_rows(splits)
+    compiled = jit.kernels(len(table))
     modes = compiled.dot_modes() if compiled is not None else None
     if modes is not None and min(modes[1], modes[2]) >= 0:
         (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
@@ -313,7 +310,7 @@ def _split_hit(origin, direction, splits, far, tol):
     d1x, d1y = float(d1[0]), float(d1[1])
     ox, oy = float(origin[0]), float(origin[1])
     ok, ts = [], []
-    for k, (ax, ay, d2x, d2y) in enumerate(rows):
+    for k, (ax, ay, d2x, d2y) in enumerate(table.tolist()):
         den = d1x * d2y - d1y * d2x
         if not abs(den) >= 1e-300:  # parallel segments: no hit
             continue
