@@ -101,7 +101,7 @@ def dot_modes() -> tuple[int, int, int]:
     b = rng.standard_normal((400, 2)) * 10.0 ** rng.uniform(-3, 3, (400, 1))
     vectors = [(a, b, np.array([x @ y for x, y in zip(a, b)]))]
     one = [(a, b, np.array([x[None, :] @ y for x, y in zip(a, b)]).reshape(-1))]
-    sizes = list(range(2, 66)) + [127, 128, 129, 258, 387, 774, 1161, 1548, 3001]
+    sizes = list(range(2, 66)) + [127, 128, 129, 258, 387, 774, 1161, 1548, 3001, 20000]  # (BLAS may thread the last)
     pool = rng.standard_normal((sum(sizes), 2)) * 10.0 ** rng.uniform(-4, 4, (sum(sizes), 1))
     starts = np.cumsum([0] + sizes)  # slices at many offsets: BLAS may treat alignments apart
     many = [(pool[s:s + n], b[i:i + 1], pool[s:s + n] @ b[i]) for i, (s, n) in enumerate(zip(starts, sizes))]
