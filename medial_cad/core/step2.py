@@ -15,7 +15,7 @@ from . import jit
 from .blocks import Split
 from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
 from .singularities import Host
-from .fastnum import norm_is_sqrt, row_norms
+from .fastnum import linspace, norm_is_sqrt, row_norms
 
 _PERPENDICULAR = math.radians(20)
 
@@ -233,6 +233,13 @@ def _rank(kind, deviation, balance, stretch=0.0):
     return kind, round(x, 6)
 
 
+def _path_grid(lo, hi) -> np.ndarray:
+    """``np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))``:
+    the rounded grid never decreases, so its unique values are where it changes."""
+    grid = np.round(linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)
+    return grid[np.concatenate([[True], grid[1:] != grid[:-1]])]
+
+
 def _clear_points(lines, e, ei, lo, hi, margin, lasting):
     """(idx, clear): the path points step 2 tries on edge ``e`` (number ei)
     between its points lo and hi (at most 24, evenly spread) and
@@ -244,7 +251,7 @@ def _clear_points(lines, e, ei, lo, hi, margin, lasting):
 
     key = ("path points", ei, lo, hi)
     if key not in lasting:
-        idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
+        idx = _path_grid(lo, hi)
         inner = clear_mask(None, e, idx)
         j = idx[inner]
         cuts = shapely.linestrings(np.stack([e.left.points[j], e.points[j], e.right.points[j]], axis=1)) \

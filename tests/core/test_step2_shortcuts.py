@@ -9,7 +9,7 @@ from medial_cad.core.cuts import clear_mask, split_lines
 from medial_cad.core.decompose import decompose
 from medial_cad.core.medial import medial_axis
 from medial_cad.core.singularities import locate_singularities
-from medial_cad.core.step2 import _balance, _clear_points, _length
+from medial_cad.core.step2 import _balance, _clear_points, _length, _path_grid
 
 
 def _reference_balance(q, pa, pb):
@@ -63,3 +63,12 @@ def test_spoke_length_is_the_rays_past():
         q, p = (rng.standard_normal(2) * 10.0 ** rng.uniform(-4, 4) for _ in range(2))
         d = q - p
         assert _length(d[0], d[1]) == _length(q[0] - p[0], q[1] - p[1])
+
+
+
+def test_path_grid_is_numpys_unique():
+    for lo in range(0, 40):
+        for hi in range(lo, 120):
+            want = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
+            got = _path_grid(lo, hi)
+            assert got.dtype == want.dtype and np.array_equal(got, want)
