@@ -1,15 +1,15 @@
 """Numba kernels of step 2's straight rays, in the namespace
 :func:`.jit.kernels` gives (see :mod:`.cuts`):
 
-* :func:`ray_scan`, a ray against the boundary samples for
-  :func:`.cuts._boundary_hit`: the samples' signed distances to the ray's
-  line and along it, the chord crossings (:func:`._kernels_pieces.chord_crossings`)
-  and the nearest four of them in order;
-* :func:`ray_root`, the regula falsi of :func:`.cuts._root` on a line, an
-  arc or a NURBS curve (packed as :mod:`._kernels_nurbs` takes them), with
-  the side function :func:`.cuts._side_of` makes for it;
-* :func:`ray_cast`, the two for a whole ray, where every chord it refines
-  is on one of those and the order of the nearest is the sort's;
+* :func:`ray_cast`, :func:`.cuts._boundary_hit`'s first hit of a ray with
+  the boundary, made of :func:`ray_scan` (the samples' signed distances to
+  the ray's line and along it, the chord crossings of
+  :func:`._kernels_pieces.chord_crossings` and the nearest four of them in
+  order) and :func:`ray_root` (the regula falsi of :func:`.cuts._root` on a
+  line, an arc or a NURBS curve packed as :mod:`._kernels_nurbs` takes
+  them, with the side function :func:`.cuts._side_of` makes for it); it
+  leaves to numpy the rays where equal estimates make the order the sort's
+  or a chord to refine is on another curve;
 * :func:`split_scan`, the crossing of a ray's segment with the splits'
   segments for :func:`.cuts._split_hit`;
 * :func:`nearest`, a ray's end's distance to the nearest corner for

@@ -100,31 +100,25 @@ _NO_NURBS = (np.zeros((0, 9), dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np
 
 
 def _ray_curves(boundary):
-    """Per curve for :func:`._kernels_rays.ray_root`: (kinds, table, nurbs),
-    the kind (0 a line, 1 an arc, 2 a NURBS curve in ``nurbs``, -1 any
-    other curve) as a list, an array of rows (kind, x0, y0, dx, dy, 0) for a
-    line (its p0 and p1 − p0), (kind, cx, cy, r, start angle, sweep) for an
-    arc, (kind, m, 0, 0, 0, 0) for the packed NURBS curve m, and the packed
-    NURBS curves (NI, NF, INNER, ORIGIN, EVERY of the boundary's
-    ``curve_table.nurbs_packed``, empty where it has none); cached per
-    boundary."""
-    memo = _memo(boundary)
-    if "ray_curves" not in memo:
-        packed = boundary.curve_table.nurbs_packed
-        nurbs_of = packed[0].tolist() if packed is not None else [-1] * len(boundary.curves)
-        rows = []
-        for crv, m in zip(boundary.curves, nurbs_of):
-            if type(crv) is Line:
-                rows.append([0.0, *crv.p0.tolist(), *(crv.p1 - crv.p0).tolist(), 0.0])
-            elif type(crv) is Arc:
-                rows.append([1.0, *crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep])
-            elif m >= 0:
-                rows.append([2.0, float(m), 0.0, 0.0, 0.0, 0.0])
-            else:
-                rows.append([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-        memo["ray_curves"] = ([int(r[0]) for r in rows], np.array(rows, dtype=float).reshape(-1, 6),
-                              packed[1:] if packed is not None else _NO_NURBS)
-    return memo["ray_curves"]
+    """(table, nurbs) for :func:`._kernels_rays.ray_cast`: per curve a row
+    (0, x0, y0, dx, dy, 0) for a line (its p0 and p1 − p0), (1, cx, cy, r,
+    start angle, sweep) for an arc, (2, m, 0, 0, 0, 0) for the packed NURBS
+    curve m, (-1, 0, …) for any other curve; and the packed NURBS curves
+    (NI, NF, INNER, ORIGIN, EVERY of the boundary's
+    ``curve_table.nurbs_packed``, empty where it has none)."""
+    packed = boundary.curve_table.nurbs_packed
+    nurbs_of = packed[0].tolist() if packed is not None else [-1] * len(boundary.curves)
+    rows = []
+    for crv, m in zip(boundary.curves, nurbs_of):
+        if type(crv) is Line:
+            rows.append([0.0, *crv.p0.tolist(), *(crv.p1 - crv.p0).tolist(), 0.0])
+        elif type(crv) is Arc:
+            rows.append([1.0, *crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep])
+        elif m >= 0:
+            rows.append([2.0, float(m), 0.0, 0.0, 0.0, 0.0])
+        else:
+            rows.append([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    return np.array(rows, dtype=float).reshape(-1, 6), packed[1:] if packed is not None else _NO_NURBS
 
 
 @functools.lru_cache(maxsize=None)
@@ -138,20 +132,12 @@ def _arc_trig_is_numpys() -> bool:
     return trig_matches_numpy() and _ufuncs_row_independent()
 
 
-def _arcs_compiled(boundary) -> bool:
-    """Whether the ray kernels may take the boundary's arcs: it has none, or
-    the trigonometry probes hold."""
-    memo = _memo(boundary)
-    if "ray_arcs" not in memo:
-        memo["ray_arcs"] = 1 not in _ray_curves(boundary)[0] or _arc_trig_is_numpys()
-    return memo["ray_arcs"]
-
-
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
     None; cached per boundary (step 2 shoots the same rays pass after pass).
     With the kernels in use (and the probes of :mod:`._kernels_rays` holding)
-    the samples are scanned, and the roots on lines and arcs found, compiled."""
+    the samples are scanned, and the roots on lines, arcs and NURBS curves
+    found, compiled."""
     cache = _memo(boundary).setdefault("ray_hits", {})
     key = origin.tobytes() + direction.tobytes()
     if key in cache:
@@ -170,50 +156,24 @@ def _boundary_hit(boundary, origin, direction):
 
 
 def _compiled_hit(compiled, modes, boundary, origin, direction):
-    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_cast`, or where that
-    leaves the ray to Python, by :func:`._kernels_rays.ray_scan` and, on
-    lines and arcs, :func:`._kernels_rays.ray_root` (``modes``: their dot
-    products' rounding, :func:`._kernels_rays.dot_modes`)."""
+    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_cast` (``modes``: its
+    dot products' rounding, :func:`._kernels_rays.dot_modes`), or by numpy
+    where the kernel leaves the ray to it (equal chord estimates, a chord to
+    refine on a curve the kernel does not evaluate)."""
     memo = _memo(boundary)
     if "ray_kernel_args" not in memo:  # what every ray hands the kernel, in one look-up
         curve, param, pts = _curve_samples(boundary)
-        _, table, nurbs = _ray_curves(boundary)
+        table, nurbs = _ray_curves(boundary)
+        arcs = not (table[:, 0] == 1).any() or _arc_trig_is_numpys()
         memo["ray_kernel_args"] = (pts, curve, param, _same_curve(boundary), table, 1e-9 * boundary.diagonal,
-                                   1e-2 * boundary.diagonal, _arcs_compiled(boundary), nurbs)
+                                   1e-2 * boundary.diagonal, arcs, nurbs)
     pts, curve, param, same, table, tol, reach, arcs, nurbs = memo["ray_kernel_args"]
     (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
     done, dist, px, py, ci, t = compiled.ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs,
                                                   modes, *nurbs)
-    if done:  # the whole ray in the kernel
-        return None if ci < 0 else (dist, np.array([px, py]), ci, np.float64(t))
-    kinds = _ray_curves(boundary)[0]
-    side, k, approx, order, unique = compiled.ray_scan(pts, ox, oy, dx, dy, same, modes[1 if len(pts) == 1 else 2],
-                                                       tol)
-    if not unique:  # equal estimates: their order is the sort's
-        order = np.argsort(np.where(approx > -tol, approx, np.inf))[:4]
-    best, normal = None, None
-    for o in order.tolist():
-        if best is not None and approx[o] > best[0] + reach:
-            break  # chords are within the sampling sagitta of the curve: no nearer hit
-        j = int(k[o])
-        ci = int(curve[j])
-        lo, hi = param[j], param[j + 1]
-        xtol = 1e-13 * max(1.0, abs(hi - lo))
-        kind = kinds[ci]
-        if kind == 0 or kind == 2 or kind == 1 and arcs:
-            t, px, py, dist = compiled.ray_root(table, ci, ox, oy, dx, dy, lo, hi, side[j], side[j + 1], xtol,
-                                                modes[0], *nurbs)
-            t, p = np.float64(t), np.array([px, py])
-        else:
-            if normal is None:
-                normal = np.array([-direction[1], direction[0]])
-            crv = boundary.curves[ci]
-            t = _root(_side_of(crv, origin, normal), lo, hi, side[j], side[j + 1], xtol)
-            p = crv.evaluate(t)[0]
-            dist = float((p - origin) @ direction)
-        if dist > tol and (best is None or dist < best[0]):
-            best = (dist, p, ci, t)
-    return best
+    if not done:
+        return _numpy_hit(compiled, boundary, origin, direction)
+    return None if ci < 0 else (dist, np.array([px, py]), ci, np.float64(t))
 
 
 def _numpy_hit(compiled, boundary, origin, direction):

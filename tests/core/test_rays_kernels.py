@@ -115,7 +115,7 @@ def test_boundary_hits_are_the_numpy_ones(kernels):
             ties += not kernels.ray_scan(pts, *origin.tolist(), *d.tolist(), _same_curve(b), modes[2],
                                          1e-9 * b.diagonal)[4]
     assert hits > 500 and ties > 20, (hits, ties)  # the sort's order for equal estimates is used too
-    assert any(-1 in cuts._ray_curves(b)[0] for b in _boundaries())  # and roots on other curves
+    assert any((cuts._ray_curves(b)[0][:, 0] == -1).any() for b in _boundaries())  # and rays left to numpy
 
 
 def test_ray_scan_is_numpys(kernels):
@@ -145,7 +145,8 @@ def test_ray_roots_are_root_of_side_of(kernels):
     mode = kernels.dot_modes()[0]
     checked = {0: 0, 1: 0, 2: 0}
     for b in _boundaries() + [fake]:
-        kinds, table, nurbs = cuts._ray_curves(b)
+        table, nurbs = cuts._ray_curves(b)
+        kinds = table[:, 0].astype(int).tolist()
         for ci, crv in enumerate(b.curves):
             if kinds[ci] < 0 or kinds[ci] == 1 and not cuts._arc_trig_is_numpys():
                 continue
@@ -182,7 +183,6 @@ def test_boundary_hit_fallbacks(kernels, monkeypatch):
     def check():
         for (b, o, d), w in zip(cases, want):
             _memo(b).pop("ray_hits", None)
-            _memo(b).pop("ray_arcs", None)
             _memo(b).pop("ray_kernel_args", None)
             assert _same(cuts._boundary_hit(b, o, d), w)
 
