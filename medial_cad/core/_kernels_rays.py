@@ -117,7 +117,7 @@ def ray_scan(pts, ox, oy, dx, dy, same, mode, tol):
     approx (:func:`chord_crossings`), and the positions in k of the (up to)
     four smallest of approx where approx > −tol (else ∞), in order. unique
     is False where equal values among the five smallest leave that order to
-    the sort (the caller then sorts as before)."""
+    the sort (np.argsort's, which :func:`ray_cast` leaves to numpy)."""
     n = len(pts)
     nx, ny = -dy, dx
     side = np.empty(n)

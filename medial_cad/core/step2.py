@@ -312,7 +312,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             lasting[where] = _balance(q, ends)
         return lasting[where]
 
-    def rays(q, directions, r, bal):
+    def rays(directions, r, bal):
         if not with_rays:
             return
         bound = lasting.get(("bound", bal))  # (a function of the balance alone)
@@ -380,7 +380,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 directions = lasting[where] if where in lasting else spokes(
                     where, q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
                                (e.right.points[i], e.right.curve[i], e.right.param[i])])
-                rays(q, directions, r, balance_at(("balance", pair, ei, i), q))
+                rays(directions, r, balance_at(("balance", pair, ei, i), q))
             n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
@@ -399,5 +399,5 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                                      (e.right.points[j], e.right.curve[j], e.right.param[j])]
             spokes(("spokes", "vertex", v), q, touching)
         if with_rays:
-            rays(q, lasting["spokes", "vertex", v], r, balance_at(("balance", pair, "vertex", v), q))
+            rays(lasting["spokes", "vertex", v], r, balance_at(("balance", pair, "vertex", v), q))
     return out, pending
