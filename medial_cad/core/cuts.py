@@ -17,19 +17,21 @@ from .closest_rows import closest_among_many
 from .crossfield import QUARTER
 from .geometry import Arc, Line
 from .switches import medial_point
-from .fastnum import row_norms
+from .fastnum import grid, row_norms
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
 
 
 def _curve_samples(boundary):
-    """(curve index, param, point) of 129 samples per curve, cached per boundary."""
+    """(curve index, param, point) of 129 samples per curve (the parameters
+    ``np.linspace(t0, t1, 129)``, by :func:`.fastnum.grid`), cached per
+    boundary."""
     memo = _memo(boundary)
     if "curve_samples" not in memo:
         cs, ts, ps = [], [], []
         for ci, crv in enumerate(boundary.curves):
-            t = np.linspace(crv.t0, crv.t1, 129)
+            t = grid(crv.t0, crv.t1, 129)
             cs.append(np.full(len(t), ci))
             ts.append(t)
             ps.append(crv.evaluate(t))

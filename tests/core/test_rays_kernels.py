@@ -299,3 +299,15 @@ def test_nearest_corner_is_row_norms_min(kernels, compiled):
                 assert np.array_equal(np.float64(got), want, equal_nan=True)
     finally:
         jit.enabled(True)
+
+
+def test_curve_samples_are_linspace_samples():
+    from medial_cad.core.block_pieces import _memo
+
+    for b in _boundaries():
+        _memo(b).pop("curve_samples", None)
+        curve, param, pts = _curve_samples(b)
+        ts = [np.linspace(crv.t0, crv.t1, 129) for crv in b.curves]
+        assert np.array_equal(curve, np.concatenate([np.full(129, ci) for ci in range(len(b.curves))]))
+        assert np.concatenate(ts).tobytes() == param.tobytes()
+        assert np.concatenate([crv.evaluate(t) for crv, t in zip(b.curves, ts)]).tobytes() == pts.tobytes()
