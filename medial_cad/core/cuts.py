@@ -4,6 +4,7 @@ cut from crossing or crowding earlier splits."""
 
 from __future__ import annotations
 
+import functools
 import math
 import weakref
 
@@ -16,19 +17,21 @@ from .closest_rows import closest_among_many
 from .crossfield import QUARTER
 from .geometry import Arc, Line
 from .switches import medial_point
-from .fastnum import row_norms
+from .fastnum import grid, row_norms
 
 __all__ = ["ray_hit", "segment_hit", "wedge", "arms", "foot_directions", "medial_pair", "crosses_any", "clear_of",
            "clear_mask", "split_lines", "split_shapes", "cut_at", "sample_cut", "straightest_cut"]
 
 
 def _curve_samples(boundary):
-    """(curve index, param, point) of 129 samples per curve, cached per boundary."""
+    """(curve index, param, point) of 129 samples per curve (the parameters
+    ``np.linspace(t0, t1, 129)``, by :func:`.fastnum.grid`), cached per
+    boundary."""
     memo = _memo(boundary)
     if "curve_samples" not in memo:
         cs, ts, ps = [], [], []
         for ci, crv in enumerate(boundary.curves):
-            t = np.linspace(crv.t0, crv.t1, 129)
+            t = grid(crv.t0, crv.t1, 129)
             cs.append(np.full(len(t), ci))
             ts.append(t)
             ps.append(crv.evaluate(t))
@@ -95,20 +98,96 @@ def _side_of(crv, origin, normal):
     return side
 
 
+_NO_NURBS = (np.zeros((0, 9), dtype=np.int64), np.zeros((0, 3)), np.zeros(0), np.zeros(0), np.zeros((0, 1, 1)))
+
+
+def _ray_curves(boundary):
+    """(table, nurbs) for :func:`._kernels_rays.ray_cast`: per curve a row
+    (0, x0, y0, dx, dy, 0) for a line (its p0 and p1 − p0), (1, cx, cy, r,
+    start angle, sweep) for an arc, (2, m, 0, 0, 0, 0) for the packed NURBS
+    curve m, (-1, 0, …) for any other curve; and the packed NURBS curves
+    (NI, NF, INNER, ORIGIN, EVERY of the boundary's
+    ``curve_table.nurbs_packed``, empty where it has none)."""
+    packed = boundary.curve_table.nurbs_packed
+    nurbs_of = packed[0].tolist() if packed is not None else [-1] * len(boundary.curves)
+    rows = []
+    for crv, m in zip(boundary.curves, nurbs_of):
+        if type(crv) is Line:
+            rows.append([0.0, *crv.p0.tolist(), *(crv.p1 - crv.p0).tolist(), 0.0])
+        elif type(crv) is Arc:
+            rows.append([1.0, *crv.centre.tolist(), crv.radius, crv.start_angle, crv.sweep])
+        elif m >= 0:
+            rows.append([2.0, float(m), 0.0, 0.0, 0.0, 0.0])
+        else:
+            rows.append([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    return np.array(rows, dtype=float).reshape(-1, 6), packed[1:] if packed is not None else _NO_NURBS
+
+
+@functools.lru_cache(maxsize=None)
+def _arc_trig_is_numpys() -> bool:
+    """Whether numba's cos and sin are numpy's on one-point arrays here
+    (:func:`._kernels_ellipse.trig_matches_numpy`, and numpy's the same on
+    one point as on many): an arc's side in the ray kernel needs both."""
+    from ._kernels_ellipse import trig_matches_numpy
+    from .closest_rows import _ufuncs_row_independent
+
+    return trig_matches_numpy() and _ufuncs_row_independent()
+
+
 def _boundary_hit(boundary, origin, direction):
     """First hit of the ray with a boundary curve, (t, point, curve, param) or
-    None; cached per boundary (step 2 shoots the same rays pass after pass)."""
+    None; cached per boundary (step 2 shoots the same rays pass after pass).
+    With the kernels in use (and the probes of :mod:`._kernels_rays` holding)
+    the samples are scanned, and the roots on lines, arcs and NURBS curves
+    found, compiled."""
     cache = _memo(boundary).setdefault("ray_hits", {})
     key = origin.tobytes() + direction.tobytes()
     if key in cache:
         return cache[key]
+    curve, param, pts = _curve_samples(boundary)
+    compiled = jit.kernels(len(pts))  # in use already: a ray's few thousand samples never load numba
+    modes = compiled.dot_modes() if compiled is not None else None
+    if modes is not None and min(modes[0], modes[1 if len(pts) == 1 else 2]) >= 0:
+        best = _compiled_hit(compiled, modes, boundary, origin, direction)
+    else:
+        best = _numpy_hit(compiled, boundary, origin, direction)
+    if len(cache) > 100_000:
+        cache.clear()
+    cache[key] = best
+    return best
+
+
+def _compiled_hit(compiled, modes, boundary, origin, direction):
+    """:func:`_numpy_hit` by :func:`._kernels_rays.ray_cast` (``modes``: its
+    dot products' rounding, :func:`._kernels_rays.dot_modes`), or by numpy
+    where the kernel leaves the ray to it (equal chord estimates, a chord to
+    refine on a curve the kernel does not evaluate)."""
+    memo = _memo(boundary)
+    if "ray_kernel_args" not in memo:  # what every ray hands the kernel, in one look-up
+        curve, param, pts = _curve_samples(boundary)
+        table, nurbs = _ray_curves(boundary)
+        arcs = not (table[:, 0] == 1).any() or _arc_trig_is_numpys()
+        memo["ray_kernel_args"] = (pts, curve, param, _same_curve(boundary), table, 1e-9 * boundary.diagonal,
+                                   1e-2 * boundary.diagonal, arcs, nurbs)
+    pts, curve, param, same, table, tol, reach, arcs, nurbs = memo["ray_kernel_args"]
+    (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
+    done, dist, px, py, ci, t = compiled.ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs,
+                                                  modes, *nurbs)
+    if not done:
+        return _numpy_hit(compiled, boundary, origin, direction)
+    return None if ci < 0 else (dist, np.array([px, py]), ci, np.float64(t))
+
+
+def _numpy_hit(compiled, boundary, origin, direction):
+    """The first hit of the ray with a boundary curve by numpy (with
+    :func:`._kernels_pieces.chord_crossings` where ``compiled``): the chords
+    of the samples it crosses, the nearest four refined in order."""
     best = None
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
     rel = pts - origin
     side = rel @ normal
     along = rel @ direction
-    compiled = jit.kernels(len(side))  # in use already: a ray's few thousand samples never load numba
     if compiled is not None:  # the same, in one pass
         k, approx = compiled.chord_crossings(side, along, _same_curve(boundary))
     else:
@@ -131,9 +210,6 @@ def _boundary_hit(boundary, origin, direction):
         dist = float((p - origin) @ direction)
         if dist > tol and (best is None or dist < best[0]):
             best = (dist, p, int(curve[j]), t)
-    if len(cache) > 100_000:
-        cache.clear()
-    cache[key] = best
     return best
 
 
@@ -165,12 +241,11 @@ _COLUMNS: dict = {}
 
 
 def _segment_rows(splits):
-    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as floats, owning split,
-    segment index) of :func:`_segments`, remembered like it."""
+    """(per segment (a_x, a_y, (b − a)_x, (b − a)_y) as an (n, 4) array,
+    owning split, segment index) of :func:`_segments`, remembered like it."""
     def make(sps):
         a, b, owner, segment = _segments(sps)
-        d2 = b - a
-        return list(zip(a[:, 0].tolist(), a[:, 1].tolist(), d2[:, 0].tolist(), d2[:, 1].tolist())), owner, segment
+        return np.column_stack([a, b - a]), owner, segment
 
     return _per_split_set(_COLUMNS, splits, make)
 
@@ -179,15 +254,25 @@ def _split_hit(origin, direction, splits, far, tol):
     """First hit of the segment origin → origin + far·direction with a split:
     (t, point, split index, segment index) or None. The crossing test runs
     on plain floats, segment by segment (a few dozen: numpy's per-call cost
-    was most of it), with the arithmetic numpy did element by element."""
+    was most of it), with the arithmetic numpy did element by element;
+    compiled (:func:`._kernels_rays.split_scan`) where the kernels are in use
+    and the probe of the distances' dot product holds."""
     if not splits:
         return None
-    rows, owner, segment = _segment_rows(splits)
+    table, owner, segment = _segment_rows(splits)
+    compiled = jit.kernels(len(table))
+    modes = compiled.dot_modes() if compiled is not None else None
+    if modes is not None and min(modes[1], modes[2]) >= 0:
+        (ox, oy), (dx, dy) = origin.tolist(), direction.tolist()
+        dist, hx, hy, i = compiled.split_scan(table, ox, oy, far * dx, far * dy, dx, dy, tol, modes[1], modes[2])
+        if i < 0:
+            return None
+        return dist, np.array([hx, hy]), int(owner[i]), int(segment[i])
     d1 = far * direction
     d1x, d1y = float(d1[0]), float(d1[1])
     ox, oy = float(origin[0]), float(origin[1])
     ok, ts = [], []
-    for k, (ax, ay, d2x, d2y) in enumerate(rows):
+    for k, (ax, ay, d2x, d2y) in enumerate(table.tolist()):
         den = d1x * d2y - d1y * d2x
         if not abs(den) >= 1e-300:  # parallel segments: no hit
             continue

@@ -11,24 +11,27 @@ import weakref
 
 import numpy as np
 
+from . import jit
 from .blocks import Split
 from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
 from .singularities import Host
-from .fastnum import norm_is_sqrt, row_norms
+from .fastnum import linspace, norm_is_sqrt, row_norms
 
 _PERPENDICULAR = math.radians(20)
 
 
-def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None):
+def _perpendicular_hit(b, origin, d, splits, past=0.0, limit=_PERPENDICULAR, memo=None, key=None):
     """A straight ray from ``origin`` along ``d``: (point, end, where, deviation)
     if it first meets a boundary curve (away from corners) or a split within
     ``limit`` (20°) of perpendicular, beyond the distance ``past``; else None.
     ``memo``: a dict of the rays already cast against these same ``splits``
-    (what they meet, whatever ``past`` and ``limit``)."""
+    (what they meet, whatever ``past`` and ``limit``), by ``key`` (the bytes
+    of origin and d as float arrays; made here unless given)."""
     if memo is None:
         hit, seen = _ray_end(b, origin, d, splits), None
     else:
-        key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
+        if key is None:
+            key = (np.asarray(origin, float).tobytes(), np.asarray(d, float).tobytes())
         if key not in memo:
             memo[key] = _ray_end(b, origin, d, splits)
         hit = memo[key]
@@ -52,7 +55,7 @@ def _ray_end(b, origin, d, splits):
         return None
     dist, p, where = hit
     if where[0] == "boundary":
-        if len(b.corners) and row_norms(b.corners.position - p).min() <= 1e-3 * dist:
+        if len(b.corners) and _nearest(b.corners.position, p) <= 1e-3 * dist:
             return dist, None
         tangent = _tangent(b, where[1], where[2])
         end = (where[1], where[2])
@@ -70,6 +73,15 @@ def _ray_end(b, origin, d, splits):
         end = None
     deviation = math.asin(min(1.0, abs(float(tangent @ d))))
     return dist, (p, end, where, deviation)
+
+
+def _nearest(points, p):
+    """``row_norms(points - p).min()`` of the (non-empty) ``points``, by
+    :func:`._kernels_rays.nearest` where the kernels are in use."""
+    compiled = jit.kernels(len(points))
+    if compiled is None:
+        return row_norms(points - p).min()
+    return compiled.nearest(points, p[0], p[1])
 
 
 _TANGENTS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -199,6 +211,16 @@ class _Paths:
         return intervals, inner
 
 
+def _balance(q, ends) -> np.float64:
+    """| |q − a| − |q − b| | / (|q − a| + |q − b|) for the point ``q`` and
+    ``ends`` (a_x, a_y, b_x, b_y), the lengths as np.linalg.norm gives them:
+    on floats, the operations numpy's scalars did."""
+    (qx, qy), (ax, ay, bx, by) = q.tolist(), ends
+    da = _length(qx - ax, qy - ay)
+    db = _length(qx - bx, qy - by)
+    return np.float64(abs(da - db) / max(da + db, 1e-300))
+
+
 def _rank(kind, deviation, balance, stretch=0.0):
     """Lower is better: the kind first, then the deviation from straight (or
     from π/2) with a quarter weight on imbalance between the two clusters
@@ -209,6 +231,37 @@ def _rank(kind, deviation, balance, stretch=0.0):
         # Python's round to an integer), without its per-call array set-up
         return kind, np.float64(round(float(x) * 1e6) / 1e6)
     return kind, round(x, 6)
+
+
+def _path_grid(lo, hi) -> np.ndarray:
+    """``np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))``:
+    the rounded grid never decreases, so its unique values are where it changes."""
+    grid = np.round(linspace(lo, hi, min(hi - lo + 1, 24))).astype(int)
+    return grid[np.concatenate([[True], grid[1:] != grid[:-1]])]
+
+
+def _clear_points(lines, e, ei, lo, hi, margin, lasting):
+    """(idx, clear): the path points step 2 tries on edge ``e`` (number ei)
+    between its points lo and hi (at most 24, evenly spread) and
+    :func:`.cuts.clear_mask` ``(lines, e, idx, margin)`` of them. What does
+    not depend on the splits (which points are inner ones whose radii do
+    not collapse, and their pairs of medial radii as LineStrings) is
+    remembered in ``lasting``."""
+    import shapely
+
+    key = ("path points", ei, lo, hi)
+    if key not in lasting:
+        idx = _path_grid(lo, hi)
+        inner = clear_mask(None, e, idx)
+        j = idx[inner]
+        cuts = shapely.linestrings(np.stack([e.left.points[j], e.points[j], e.right.points[j]], axis=1)) \
+            if len(j) else None
+        lasting[key] = (idx, inner, cuts, e.radius[j])
+    idx, inner, cuts, radius = lasting[key]
+    clear = inner.copy()
+    if lines is not None and clear.any():
+        clear[clear] = shapely.distance(cuts, lines) >= margin * radius
+    return idx, clear
 
 
 def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner, loose=False, with_rays=True,
@@ -230,14 +283,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     pa, pb = sing.positions[pair[0]], sing.positions[pair[1]]
     own = sing.positions[blk.singularities] if len(blk.singularities) else np.zeros((0, 2))
 
-    pax, pay, pbx, pby = (float(v) for v in (*pa, *pb))
-
-    def balance(q):
-        # |q − pa|, |q − pb| as np.linalg.norm gives them, on floats
-        qx, qy = float(q[0]), float(q[1])
-        da = np.float64(_length(qx - pax, qy - pay))
-        db = np.float64(_length(qx - pbx, qy - pby))
-        return abs(da - db) / max(da + db, 1e-300)
+    ends = (*pa.tolist(), *pb.tolist())
 
     # the second, loose pass lets cuts come closer to singularities and splits
     near, margin, limit = (0.1, 0.05, math.radians(35)) if loose else (0.3, 0.1, _PERPENDICULAR)
@@ -248,38 +294,41 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
     out, pending = [], []
 
     def spokes(where, q, touching):
-        """(touching point, unit direction to q, curve, param), remembered."""
+        """(touching point p, unit direction d to q, curve, param, |q − p|, the
+        bytes of p and d: the ray's key), remembered."""
         if where not in lasting:
             kept = []
             for p, curve, param in touching:
                 d = q - p
                 n = _length(d[0], d[1])  # np.linalg.norm(q - p), on floats
                 if n > 1e-9 * b.diagonal:
-                    kept.append((p, d / n, curve, param))
+                    u = d / n
+                    kept.append((p, u, curve, param, n, (p.tobytes(), u.tobytes())))
             lasting[where] = kept
         return lasting[where]
 
     def balance_at(where, q):
         if where not in lasting:
-            lasting[where] = balance(q)
+            lasting[where] = _balance(q, ends)
         return lasting[where]
 
-    def rays(q, directions, r, bal):
+    def rays(directions, r, bal):
         if not with_rays:
             return
-        bound = _rank(0, 0.0, bal)  # no ray ranks better: deviation and stretch add to it
-        for p, d, curve, param in directions:
-            pending.append((bound, len(out) + len(pending), functools.partial(ray, q, r, bal, p, d, curve, param)))
+        bound = lasting.get(("bound", bal))  # (a function of the balance alone)
+        if bound is None:
+            bound = lasting["bound", bal] = _rank(0, 0.0, bal)  # no ray ranks better: deviation and stretch add
+        for p, d, curve, param, n, key in directions:
+            pending.append((bound, len(out) + len(pending), functools.partial(ray, r, bal, p, d, curve, param, n, key)))
 
-    def ray(q, r, bal, p, d, curve, param):
+    def ray(r, bal, p, d, curve, param, n, key):
         """The rank of the ray's cut and a function that finishes it (see
         :func:`in_order`: its check against the splits waits until tried)."""
-        hit = _perpendicular_hit(b, p, d, splits, past=_length(q[0] - p[0], q[1] - p[1]) + near * r, limit=limit,
-                                 memo=rays_cast)
+        hit = _perpendicular_hit(b, p, d, splits, past=n + near * r, limit=limit, memo=rays_cast, key=key)
         if hit is None:
             return None
         point, end, where, dev = hit
-        key = ("line", p.tobytes(), d.tobytes())
+        key = ("line", *key)
         if key not in memo:  # the cut's length, and its distances to the splits once needed
             memo[key] = [_line_length(p, point), None]
         rank = _rank(0, dev, bal, memo[key][0] / (2 * r) - 1)
@@ -305,8 +354,7 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
             continue
         key = ("usable", id(blk), ei, lo, hi, loose)
         if key not in memo:
-            idx = np.unique(np.round(np.linspace(lo, hi, min(hi - lo + 1, 24))).astype(int))
-            usable = clear_mask(lines, e, idx, margin=margin)
+            idx, usable = _clear_points(lines, e, ei, lo, hi, margin, lasting)
             if len(own):  # far from the block's singularities
                 gap = row_norms(e.points[idx][:, None, :] - own[None, :, :], axis=2).min(axis=1)
                 usable &= gap >= near * e.radius[idx]
@@ -332,12 +380,15 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                 directions = lasting[where] if where in lasting else spokes(
                     where, q, [(e.left.points[i], e.left.curve[i], e.left.param[i]),
                                (e.right.points[i], e.right.curve[i], e.right.param[i])])
-                rays(q, directions, r, balance_at(("balance", pair, ei, i), q))
+                rays(directions, r, balance_at(("balance", pair, ei, i), q))
             n_rays += 1
     for v in inner:  # junctions on the path: straight rays along their spokes
         vert = axis.vertices[v]
         q, r = np.asarray(vert.position, float), float(vert.radius)
-        if not far_from_singularities(q, r) or not blk.polygon.contains(shapely.Point(*q)):
+        key = ("junction", id(blk), v, loose)
+        if key not in memo:
+            memo[key] = far_from_singularities(q, r) and blk.polygon.contains(shapely.Point(*q))
+        if not memo[key]:
             continue
         if with_rays and ("spokes", "vertex", v) not in lasting:
             touching = []
@@ -348,5 +399,5 @@ def _step2_candidates(b, cross, axis, sing, splits, blk, pair, intervals, inner,
                                      (e.right.points[j], e.right.curve[j], e.right.param[j])]
             spokes(("spokes", "vertex", v), q, touching)
         if with_rays:
-            rays(q, lasting["spokes", "vertex", v], r, balance_at(("balance", pair, "vertex", v), q))
+            rays(lasting["spokes", "vertex", v], r, balance_at(("balance", pair, "vertex", v), q))
     return out, pending
