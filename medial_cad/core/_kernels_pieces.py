@@ -6,7 +6,7 @@ in use):
   for :func:`.block_pieces._sample_piece`, only where numba's cos, sin and
   atan2 are numpy's bit for bit (:func:`._kernels_ellipse.trig_matches_numpy`);
 * :func:`chord_crossings`, where a ray crosses the chords of the boundary
-  samples, for :func:`.cuts._boundary_hit` (plain arithmetic: no probe).
+  samples, for :func:`.rays._boundary_hit` (plain arithmetic: no probe).
 
 The arc kernel does, element by element and in the same order, what the numpy
 code there does to the 513 grid parameters: the angle, one cosine and sine,

@@ -1,17 +1,17 @@
 """Numba kernels of step 2's straight rays, in the namespace
 :func:`.jit.kernels` gives (see :mod:`.cuts`):
 
-* :func:`ray_cast`, :func:`.cuts._boundary_hit`'s first hit of a ray with
+* :func:`ray_cast`, :func:`.rays._boundary_hit`'s first hit of a ray with
   the boundary, made of :func:`ray_scan` (the samples' signed distances to
   the ray's line and along it, the chord crossings of
   :func:`._kernels_pieces.chord_crossings` and the nearest four of them in
-  order) and :func:`ray_root` (the regula falsi of :func:`.cuts._root` on a
+  order) and :func:`ray_root` (the regula falsi of :func:`.rays._root` on a
   line, an arc or a NURBS curve packed as :mod:`._kernels_nurbs` takes
-  them, with the side function :func:`.cuts._side_of` makes for it); it
+  them, with the side function :func:`.rays._side_of` makes for it); it
   leaves to numpy the rays where equal estimates make the order the sort's
   or a chord to refine is on another curve;
 * :func:`split_scan`, the crossing of a ray's segment with the splits'
-  segments for :func:`.cuts._split_hit`;
+  segments for :func:`.rays._split_hit`;
 * :func:`nearest`, a ray's end's distance to the nearest corner for
   :func:`.step2._ray_end`.
 
@@ -172,7 +172,7 @@ def _sign(x):
 
 @_jit
 def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode, NI, NF, INNER, ORIGIN, EVERY):
-    """(t, x, y, dist): :func:`.cuts._root` in [lo, hi] of the side function
+    """(t, x, y, dist): :func:`.rays._root` in [lo, hi] of the side function
     of the curve ``table[curve]`` for the ray from (ox, oy) along the unit
     (dx, dy) (see :func:`_side`; normal (−dy, dx)), the same Illinois
     steps, the point at t and its distance (point − origin) · direction
@@ -209,7 +209,7 @@ def ray_root(table, curve, ox, oy, dx, dy, lo, hi, f_lo, f_hi, xtol, mode, NI, N
 
 @_jit
 def ray_cast(pts, curve, param, same, table, ox, oy, dx, dy, tol, reach, arcs, modes, NI, NF, INNER, ORIGIN, EVERY):
-    """(done, dist, x, y, curve, t): :func:`.cuts._boundary_hit`'s first hit
+    """(done, dist, x, y, curve, t): :func:`.rays._boundary_hit`'s first hit
     of the ray from (ox, oy) along the unit (dx, dy), the nearest four chord
     crossings of :func:`ray_scan` refined in order by :func:`ray_root`
     until one is ``reach`` nearer than the next estimate; curve −1 for no
@@ -243,7 +243,7 @@ def split_scan(rows, ox, oy, d1x, d1y, dx, dy, tol, mode_one, mode_many):
     """(dist, x, y, row) of the first crossing of the segment from (ox, oy)
     by (d1x, d1y) with the segments ``rows`` (a_x, a_y, (b − a)_x,
     (b − a)_y) beyond ``tol`` along the unit (dx, dy), or row −1: the
-    crossing test of :func:`.cuts._split_hit`, then its hits ``origin +
+    crossing test of :func:`.rays._split_hit`, then its hits ``origin +
     t·d1``, their distances ``(hits − origin) @ direction`` (BLAS's
     rounding for one row or several) and the first of the nearest."""
     n = len(rows)

@@ -13,7 +13,8 @@ import numpy as np
 
 from . import jit
 from .blocks import Split
-from .cuts import clear_mask, ray_hit, sample_cut, split_shapes
+from .cuts import clear_mask, sample_cut, split_shapes
+from .rays import ray_hit
 from .singularities import Host
 from .fastnum import linspace, norm_is_sqrt, row_norms
 

@@ -3,7 +3,7 @@
 import numpy as np
 
 from medial_cad.core import shapes
-from medial_cad.core.cuts import _side_of
+from medial_cad.core.rays import _side_of
 
 
 def test_side_of_is_evaluate_dot_normal():

@@ -7,7 +7,8 @@ import numpy as np
 
 from medial_cad import Options, partition
 from medial_cad.core import shapes
-from medial_cad.core.cuts import _segments, _split_hit, clear_of
+from medial_cad.core.cuts import clear_of
+from medial_cad.core.rays import _segments, _split_hit
 from medial_cad.core.decompose import _straightest_clear, decompose
 from medial_cad.core.step2 import _length, _rank
 

@@ -1,6 +1,6 @@
 """The decomposition's kernels against the numpy code they stand in for,
 bit for bit: the arc weights of block_pieces._sample_piece (where the
-kernel is used at all) and the chord crossings of cuts._boundary_hit."""
+kernel is used at all) and the chord crossings of rays._boundary_hit."""
 
 import math
 
@@ -63,7 +63,7 @@ def _numpy_crossings(side, along, same):
 
 def test_chord_crossings_are_numpys():
     from medial_cad.core._kernels_pieces import chord_crossings
-    from medial_cad.core.cuts import _curve_samples, _same_curve
+    from medial_cad.core.rays import _curve_samples, _same_curve
 
     rng = np.random.default_rng(29)
     cases = []

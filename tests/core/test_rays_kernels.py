@@ -1,5 +1,5 @@
 """Step 2's ray kernels (medial_cad.core._kernels_rays) and the paths of
-cuts._boundary_hit and cuts._split_hit that use them give what the numpy
+rays._boundary_hit and rays._split_hit that use them give what the numpy
 code they replace gave, bit for bit; and so do the fallbacks (kernels off,
 probes failing)."""
 
@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from medial_cad.core import cuts, jit, shapes
+from medial_cad.core import jit, rays, shapes
 from medial_cad.core.blocks import Split
-from medial_cad.core.cuts import _curve_samples, _root, _same_curve, _side_of
+from medial_cad.core.rays import _curve_samples, _root, _same_curve, _side_of
 from tests.robustness import strategies as S
 
 pytest.importorskip("numba")
@@ -29,7 +29,7 @@ def kernels():
 
 
 def _reference_hit(boundary, origin, direction):
-    """cuts._boundary_hit as it was before the kernels (numpy only, uncached)."""
+    """rays._boundary_hit as it was before the kernels (numpy only, uncached)."""
     best = None
     normal = np.array([-direction[1], direction[0]])
     curve, param, pts = _curve_samples(boundary)
@@ -108,14 +108,14 @@ def test_boundary_hits_are_the_numpy_ones(kernels):
     for b in _boundaries():
         modes = kernels.dot_modes()
         for origin, d in _rays(rng, b, 60):
-            got = cuts._compiled_hit(kernels, modes, b, origin, d)
+            got = rays._compiled_hit(kernels, modes, b, origin, d)
             assert _same(got, _reference_hit(b, origin, d))
             hits += got is not None
             _, _, pts = _curve_samples(b)
             ties += not kernels.ray_scan(pts, *origin.tolist(), *d.tolist(), _same_curve(b), modes[2],
                                          1e-9 * b.diagonal)[4]
     assert hits > 500 and ties > 20, (hits, ties)  # the sort's order for equal estimates is used too
-    assert any((cuts._ray_curves(b)[0][:, 0] == -1).any() for b in _boundaries())  # and rays left to numpy
+    assert any((rays._ray_curves(b)[0][:, 0] == -1).any() for b in _boundaries())  # and rays left to numpy
 
 
 def test_ray_scan_is_numpys(kernels):
@@ -145,10 +145,10 @@ def test_ray_roots_are_root_of_side_of(kernels):
     mode = kernels.dot_modes()[0]
     checked = {0: 0, 1: 0, 2: 0}
     for b in _boundaries() + [fake]:
-        table, nurbs = cuts._ray_curves(b)
+        table, nurbs = rays._ray_curves(b)
         kinds = table[:, 0].astype(int).tolist()
         for ci, crv in enumerate(b.curves):
-            if kinds[ci] < 0 or kinds[ci] == 1 and not cuts._arc_trig_is_numpys():
+            if kinds[ci] < 0 or kinds[ci] == 1 and not rays._arc_trig_is_numpys():
                 continue
             for _ in range(80 if kinds[ci] == 2 else 8):
                 origin = crv.evaluate(rng.uniform(crv.t0, crv.t1))[0] + rng.normal(size=2) * 0.1
@@ -184,10 +184,10 @@ def test_boundary_hit_fallbacks(kernels, monkeypatch):
         for (b, o, d), w in zip(cases, want):
             _memo(b).pop("ray_hits", None)
             _memo(b).pop("ray_kernel_args", None)
-            assert _same(cuts._boundary_hit(b, o, d), w)
+            assert _same(rays._boundary_hit(b, o, d), w)
 
     with monkeypatch.context() as m:
-        m.setattr(cuts, "_arc_trig_is_numpys", lambda: False)
+        m.setattr(rays, "_arc_trig_is_numpys", lambda: False)
         check()
     with monkeypatch.context() as m:
         m.setattr(kernels, "dot_modes", lambda: (-1, 0, 0))
@@ -214,8 +214,8 @@ def test_dot_modes_hold_on_other_operands(kernels):
 
 
 def _reference_split_hit(origin, direction, splits, far, tol):
-    """cuts._split_hit's float loop, as it was before the kernel."""
-    from medial_cad.core.cuts import _segments
+    """rays._split_hit's float loop, as it was before the kernel."""
+    from medial_cad.core.rays import _segments
 
     a, b, owner, segment = _segments(splits)
     d2 = b - a
@@ -269,7 +269,7 @@ def test_split_hits_are_the_float_loops(kernels, path, monkeypatch):
                 origin = rng.uniform(-1, 1, 2)
                 a = rng.uniform(0, 2 * math.pi)
             d = np.array([math.cos(a), math.sin(a)])
-            got = cuts._split_hit(origin, d, splits, 8.0, 1e-9)
+            got = rays._split_hit(origin, d, splits, 8.0, 1e-9)
             want = _reference_split_hit(origin, d, splits, 8.0, 1e-9)
             assert (got is None) == (want is None)
             if got is not None:
