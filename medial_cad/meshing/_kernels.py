@@ -14,16 +14,17 @@ second — they are None and the numpy code runs.
 from __future__ import annotations
 
 __all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours", "lbfgs_energy", "transfinite",
-           "corner_jacobians"]
+           "transfinite_into", "corner_jacobians"]
 
-polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = corner_jacobians = None
+polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = transfinite_into = corner_jacobians = None
 LBFGS_MAX = 0  # the longest coordinate vector lbfgs_energy takes
 _DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 
 
 def load(size: int | None = None) -> None:
     """Bind the kernels, or unbind them, for a mesh of ``size`` nodes."""
-    global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours, lbfgs_energy, transfinite, corner_jacobians, LBFGS_MAX
+    global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours, lbfgs_energy, transfinite, transfinite_into
+    global corner_jacobians, LBFGS_MAX
     from ..core import jit
 
     k = None
@@ -33,7 +34,7 @@ def load(size: int | None = None) -> None:
         except ImportError:  # pragma: no cover - numba is optional
             k = None
     if k is None:
-        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = corner_jacobians = None
+        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = transfinite_into = corner_jacobians = None
         return
     # the energy kernel's vectorised corner loop gives numpy's numbers
     # (probed once); without it, neither it nor the L-BFGS built on it
@@ -43,7 +44,7 @@ def load(size: int | None = None) -> None:
         _DOT["energy"] = energy_kernel_agrees(k._corner_energy)
     polish_sweeps, corner_energy = k._polish_sweeps, (k._corner_energy if _DOT["energy"] else None)
     laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
-    transfinite, corner_jacobians = k._transfinite, k._corner_jacobians
+    transfinite, transfinite_into, corner_jacobians = k._transfinite, k._transfinite_into, k._corner_jacobians
     # the whole L-BFGS loop compiled: its dot products are np.dot's in both,
     # the same numbers only where both BLAS libraries agree (probed)
     if "agrees" not in _DOT:

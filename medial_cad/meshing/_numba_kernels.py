@@ -376,6 +376,29 @@ def _transfinite(bottom, right, top, left):
 
 
 @numba.njit(cache=True, error_model="numpy")
+def _transfinite_into(buf, sides, bounds, inner):
+    """:func:`_transfinite` of every sub-block k, its interior written into
+    ``buf`` (n, 2) row-major from row ``inner[k]`` on: its bottom, right,
+    top and left node ids are ``sides[bounds[4k]:bounds[4k + 1]]`` and the
+    next three runs, read from ``buf``. A sub-block reads only side nodes,
+    never another one's interior, so one after the other in this order is
+    the numbers one call each gives."""
+    for k in range(len(inner)):
+        at = bounds[4 * k]
+        bottom = buf[sides[at:bounds[4 * k + 1]]]
+        right = buf[sides[bounds[4 * k + 1]:bounds[4 * k + 2]]]
+        top = buf[sides[bounds[4 * k + 2]:bounds[4 * k + 3]]]
+        left = buf[sides[bounds[4 * k + 3]:bounds[4 * k + 4]]]
+        grid = _transfinite(bottom, right, top, left)
+        row = inner[k]
+        for i in range(1, grid.shape[0] - 1):
+            for j in range(1, grid.shape[1] - 1):
+                buf[row, 0] = grid[i, j, 0]
+                buf[row, 1] = grid[i, j, 1]
+                row += 1
+
+
+@numba.njit(cache=True, error_model="numpy")
 def _corner_jacobians(points, quads):
     """smoothing.corner_jacobians, corner by corner in the same order."""
     out = np.empty((quads.shape[0], 4))

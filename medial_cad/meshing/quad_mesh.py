@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from . import _kernels
-from ..core.fastnum import linspace
+from ..core.fastnum import grid
 from .errors import MeshingError
 from .intervals import IntervalAssignment, assign_intervals
 from .node_placement import edges_nodes
@@ -238,6 +238,81 @@ def _grid_quads(grids) -> np.ndarray:
     return out
 
 
+def _sub_blocks(graph, templates, assignment, nodes, vertex_node, edge_ids) -> tuple:
+    """``(sub_blocks, grids, centre_nodes, pending)``: every block's
+    structured sub-blocks, their node grids, the midpoint templates' centre
+    nodes, and per sub-block ``((bottom, right, top, left), inner)``, its
+    sides' node ids and the ids reserved for its interior, which
+    :func:`_interpolate` places. New nodes (a corner not on an edge yet, a
+    centre, a spoke's inner nodes, the interiors) join ``nodes`` in block
+    order; ``edge_ids``: each edge's node ids, as a list."""
+    sub_blocks, grids, centre_nodes = [], [], {}
+    pending = []
+
+    def vnode(v):
+        if v not in vertex_node:
+            vertex_node[v] = nodes.add(graph.vertices[v])
+        return vertex_node[v]
+
+    for sides, tpl in zip(graph.blocks, templates):
+        chains = []
+        for corner, side in zip(sides.corners.tolist(), sides.sides):
+            ids = [vnode(corner)]
+            for e, forward in side:
+                run = edge_ids[e]
+                ids.extend(run[1:] if forward else run[-2::-1])  # the run, reversed when walked backwards
+            chains.append(ids)
+        if tpl.kind is TemplateKind.GRID:
+            c0, c1, c2, c3 = (np.array(ids, dtype=np.int64) for ids in chains)
+            parts = [(0, c0, c1, c2[::-1], c3[::-1])]
+        else:
+            m, s = tpl.m, assignment.spokes[sides.block].tolist()
+            centre = nodes.add(tpl.centre)
+            centre_nodes[centre] = tpl.singularities
+            c = np.asarray(tpl.centre, float)
+            spokes = []
+            for i in range(m):
+                mid = chains[i][s[(i - 1) % m]]
+                a = nodes.buf[mid].copy()
+                inner = nodes.add_many(a + grid(0.0, 1.0, s[i] + 1)[1:-1, None] * (c - a))
+                spokes.append(np.array([mid, *inner.tolist(), centre], dtype=np.int64))
+            chains = [np.array(ids, dtype=np.int64) for ids in chains]
+            parts = []
+            for i in range(m):
+                prev = (i - 1) % m
+                parts.append((i, chains[i][: s[prev] + 1], spokes[i], spokes[prev],
+                              chains[prev][s[(i - 2) % m]:][::-1]))
+        for part, bottom, right, top, left in parts:
+            if len(bottom) != len(top) or len(left) != len(right):
+                raise MeshingError(f"block {sides.block}: opposite sides of sub-block {part} have "
+                                   f"{len(bottom) - 1}/{len(top) - 1} and {len(left) - 1}/{len(right) - 1} intervals")
+            ids = np.empty((len(bottom), len(left)), dtype=np.int64)
+            ids[:, 0], ids[:, -1], ids[0, :], ids[-1, :] = bottom, top, left, right
+            inner = nodes.reserve((ids.shape[0] - 2) * (ids.shape[1] - 2))
+            ids[1:-1, 1:-1] = inner.reshape(ids.shape[0] - 2, ids.shape[1] - 2)
+            pending.append(((bottom, right, top, left), inner))
+            sub_blocks.append(SubBlock(sides.block, part, ids))
+            grids.append(ids)
+    return sub_blocks, grids, centre_nodes, pending
+
+
+def _interpolate(nodes, pending) -> None:
+    """The interior nodes of every sub-block of ``pending`` (:func:`_sub_blocks`)
+    placed by :func:`~.tfi.transfinite` of its sides: one compiled call for
+    them all where the kernel is bound (the same numbers)."""
+    if _kernels.transfinite_into is not None and pending:
+        runs = [side for sides, _ in pending for side in sides]
+        bounds = np.zeros(len(runs) + 1, dtype=np.int64)
+        np.cumsum([len(run) for run in runs], out=bounds[1:])
+        inner = np.array([ids[0] if len(ids) else 0 for _, ids in pending], dtype=np.int64)
+        _kernels.transfinite_into(nodes.buf, np.concatenate(runs), bounds, inner)
+        return
+    for (bottom, right, top, left), inner in pending:
+        grid_xy = transfinite(nodes.xy(bottom), nodes.xy(right), nodes.xy(top), nodes.xy(left))
+        if len(inner):  # reserve's ids are one run: nodes.buf[inner] = …
+            nodes.buf[inner[0]:inner[-1] + 1] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
+
+
 def mesh_decomposition(decomposition, size: float | None = None, counts: dict | None = None,
                        smoothing: int = 30, sagitta: float = DEFAULT_SAGITTA) -> QuadMesh:
     """The quad mesh of a decomposition.
@@ -280,60 +355,15 @@ def mesh_decomposition(decomposition, size: float | None = None, counts: dict | 
     assignment = assign_intervals(boundary, graph, templates, float(size), counts, sizing)
     nodes = _Nodes()
     vertex_node = {}
-
-    def vnode(v):
-        if v not in vertex_node:
-            vertex_node[v] = nodes.add(graph.vertices[v])
-        return vertex_node[v]
-
     edge_ids = _edge_node_ids(nodes, vertex_node, graph,
                               edges_nodes(boundary, graph.edges, assignment.edges, sizing))
-    sub_blocks, grids, centre_nodes = [], [], {}
-    pending = []  # (sides' node ids, inner ids): interpolated once all nodes are in
-    for sides, tpl in zip(graph.blocks, templates):
-        chains = []
-        for side in sides.sides:
-            ids = [vnode(sides.corners[len(chains)])]
-            for e, forward in side:
-                run = edge_ids[e] if forward else edge_ids[e][::-1]
-                ids.extend(run[1:].tolist())
-            chains.append(np.asarray(ids, dtype=np.int64))
-        if tpl.kind is TemplateKind.GRID:
-            parts = [(0, chains[0], chains[1], chains[2][::-1], chains[3][::-1])]
-        else:
-            m, s = tpl.m, assignment.spokes[sides.block]
-            centre = nodes.add(tpl.centre)
-            centre_nodes[centre] = tpl.singularities
-            mids = [chains[i][s[(i - 1) % m]] for i in range(m)]
-            spokes = []
-            for i in range(m):
-                a, c = nodes.buf[mids[i]].copy(), np.asarray(tpl.centre, float)
-                inner = a + linspace(0, 1, int(s[i]) + 1)[1:-1, None] * (c - a)
-                spokes.append(np.concatenate([[mids[i]], nodes.add_many(inner), [centre]]).astype(np.int64))
-            parts = []
-            for i in range(m):
-                prev = (i - 1) % m
-                parts.append((i, chains[i][: s[prev] + 1], spokes[i], spokes[prev],
-                              chains[prev][s[(i - 2) % m]:][::-1]))
-        for part, bottom, right, top, left in parts:
-            if len(bottom) != len(top) or len(left) != len(right):
-                raise MeshingError(f"block {sides.block}: opposite sides of sub-block {part} have "
-                                   f"{len(bottom) - 1}/{len(top) - 1} and {len(left) - 1}/{len(right) - 1} intervals")
-            ids = np.empty((len(bottom), len(left)), dtype=np.int64)
-            ids[:, 0], ids[:, -1], ids[0, :], ids[-1, :] = bottom, top, left, right
-            inner = nodes.reserve((ids.shape[0] - 2) * (ids.shape[1] - 2))
-            ids[1:-1, 1:-1] = inner.reshape(ids.shape[0] - 2, ids.shape[1] - 2)
-            pending.append(((bottom, right, top, left), inner))
-            sub_blocks.append(SubBlock(sides.block, part, ids))
-            grids.append(ids)
+    sub_blocks, grids, centre_nodes, pending = _sub_blocks(graph, templates, assignment, nodes, vertex_node,
+                                                           [ids.tolist() for ids in edge_ids])
     # the interpolation reads only side nodes (edges, spokes, centres), never
     # another sub-block's inner ones, so it can wait until the node count,
     # which decides whether the compiled kernel is worth loading, is known
     _kernels.load(nodes.n)
-    for (bottom, right, top, left), inner in pending:
-        grid_xy = transfinite(nodes.xy(bottom), nodes.xy(right), nodes.xy(top), nodes.xy(left))
-        if len(inner):  # reserve's ids are one run: nodes.buf[inner] = …
-            nodes.buf[inner[0]:inner[-1] + 1] = grid_xy[1:-1, 1:-1].reshape(-1, 2)
+    _interpolate(nodes, pending)
     points = nodes.points
     quads = _grid_quads(grids)
     node_curve = np.asarray(nodes.curve, dtype=np.int64)
