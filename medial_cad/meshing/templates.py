@@ -26,6 +26,7 @@ from __future__ import annotations
 import bisect
 import dataclasses
 import enum
+import math
 
 import numpy as np
 
@@ -204,14 +205,35 @@ def side_halves(graph, sides, template) -> list:
     ``(edge, forward)`` runs V_i → M_i and M_i → V_(i+1) of the edge graph
     (built with the template's spoke ends as cuts)."""
     out = []
-    for side, end in zip(sides.sides, template.spoke_ends):
-        starts = [graph.edges[e].start if fw else graph.edges[e].end for e, fw in side]
-        d = row_norms(graph.vertices[starts] - end)
-        k = int(np.argmin(d))
-        if k == 0 or d[k] > 1e-6 * max(graph.edges[side[0][0]].length, 1e-300):
+    edges = graph.edges
+    for side, end in zip(sides.sides, template.spoke_ends.tolist()):
+        starts = [edges[e].start if fw else edges[e].end for e, fw in side]
+        d = _distances(np.take(graph.vertices, starts, axis=0).tolist(), end)
+        k = _argmin(d)
+        if k == 0 or d[k] > 1e-6 * max(edges[side[0][0]].length, 1e-300):
             raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")
         out.append((side[:k], side[k:]))
     return out
+
+
+def _distances(points, end) -> list:
+    """``row_norms(np.array(points) - end).tolist()`` for 2-D points (lists):
+    each row's √(dx² + dy²), the same IEEE operations (numpy's sum of a
+    row's two squares is their one addition; math.sqrt rounds correctly)."""
+    ex, ey = end
+    return [math.sqrt((x - ex) * (x - ex) + (y - ey) * (y - ey)) for x, y in points]
+
+
+def _argmin(values) -> int:
+    """``int(np.argmin(values))`` of a non-empty list of floats: the first
+    smallest, or the first nan when there is one."""
+    best = 0
+    for k, v in enumerate(values):
+        if v != v:
+            return k
+        if v < values[best]:
+            best = k
+    return best
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
