@@ -116,17 +116,26 @@ def _mean_position(positions, rows) -> np.ndarray:
     return np.mean(positions[list(rows)], axis=0)
 
 
-def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:
+def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02,
+                     memo: dict | None = None) -> tuple:
     """M_i for every midpoint template: the point of side i closest to the
     centre, at least ``keep_off`` of the side's length from its corners, and
     moved onto an existing vertex of the side within ``snap`` of its length.
 
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
-    the new vertices for :func:`~.sides.edge_graph` (``cuts``).
+    the new vertices for :func:`~.sides.edge_graph` (``cuts``). The points
+    of the cuts on boundary curves are evaluated together at the end
+    (:func:`~.sides._curve_points`: those on one line or arc in one call,
+    each the point its own ``evaluate`` gives) into ``memo``, the curve
+    points of :func:`~.sides.edge_graph` (a fresh dict when not given), so
+    the graph cut there finds them.
     """
     from .node_placement import edge_samples, polyline_arc_length
+    from .sides import _curve_points
 
-    out, cuts = [], []
+    memo = {} if memo is None else memo
+    out, cuts, placed = [], [], []
+    on_curves = []  # (template's ends, index there, index in cuts, (curve, t)) of each boundary cut
     # every side edge of a midpoint template sampled once (an edge two blocks
     # share too), all in one call
     needed = list(dict.fromkeys(e for sides, tpl in zip(graph.blocks, templates)
@@ -184,8 +193,9 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                     grid = linspace(edge.t0, edge.t1, 129)
                     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
                 t = float(np.interp(local * cum[-1], cum, grid))
-                point = crv.evaluate(t)[0]
-                cuts.append(("b", edge.curve, t, point))
+                on_curves.append((ends, len(ends), len(cuts), (edge.curve, t)))
+                cuts.append(("b", edge.curve, t, None))
+                point = None  # evaluated below
             else:
                 if e in arc_table:  # edge_samples' own arc-length table of the polyline
                     cum = arc_table[e][1]
@@ -195,8 +205,15 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                                   np.interp(local * cum[-1], cum, edge.points[:, 1])])
                 cuts.append(("s", edge.split, float("nan"), point))
             ends.append(point)
-        out.append(Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
-                            np.asarray(ends, float)))  # dataclasses.replace(tpl, spoke_ends=…)
+        placed.append((len(out), tpl, ends))
+        out.append(None)  # the template, once its ends are all there
+    _curve_points(boundary, [key for _, _, _, key in on_curves], memo)
+    for ends, at, k, key in on_curves:
+        ends[at] = memo[key]
+        cuts[k] = cuts[k][:3] + (memo[key],)
+    for i, tpl, ends in placed:
+        out[i] = Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
+                          np.asarray(ends, float))  # dataclasses.replace(tpl, spoke_ends=…)
     return tuple(out), cuts
 
 
@@ -289,7 +306,7 @@ def template_layout(decomposition) -> Layout:
     boundary = decomposition.singularities.medial_axis.boundary
     memo = {}  # curve points and lengths, for the second graph
     graph = edge_graph(decomposition, memo=memo)
-    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
+    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph), memo=memo)
     if cuts:
         graph = edge_graph(decomposition, cuts, memo)
     return Layout(graph, templates)

@@ -56,6 +56,17 @@ def _check(dec):
         assert a[:2] == b[:2] and _same_float(a[2], b[2]) and _same_array(a[3], b[3])
     # a fresh memo and the first graph's one give the same second graph
     assert_same_graph(sides.edge_graph(dec, cuts, memo), reference_sides.edge_graph(dec, cuts, ref_memo))
+    # and so does the first graph's memo with the spoke ends' points in it
+    # (place_spoke_ends(…, memo=…), as template_layout calls it)
+    memo = {}
+    graph = sides.edge_graph(dec, memo=memo)
+    again, cuts_again = place_spoke_ends(boundary, graph, choose_templates(dec, graph), memo=memo)
+    assert len(cuts_again) == len(want_cuts)
+    for a, b in zip(cuts_again, want_cuts):
+        assert a[:2] == b[:2] and _same_float(a[2], b[2]) and _same_array(a[3], b[3])
+    assert all(_same_array(a.spoke_ends, b.spoke_ends) for a, b in zip(again, want_templates)
+               if b.spoke_ends is not None)
+    assert_same_graph(sides.edge_graph(dec, cuts_again, memo), reference_sides.edge_graph(dec, cuts))
     assert_same_graph(sides.edge_graph(dec, cuts), reference_sides.edge_graph(dec, cuts))
     return len(cuts)
 
