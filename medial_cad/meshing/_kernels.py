@@ -1,8 +1,9 @@
 """Optional compiled kernels for :mod:`.smoothing` and :mod:`.tfi` (numba).
 
-Each kernel (in :mod:`._numba_kernels`) does the same floating-point
-operations in the same order as the numpy code it stands in for, so the
-results are bit-identical. :func:`load`, called before each use, binds them
+Each kernel (in :mod:`._numba_kernels`; the smoothing's integer set-up in
+:mod:`._numba_setup`) does the same floating-point operations in the same
+order as the numpy code it stands in for, so the results are
+bit-identical. :func:`load`, called before each use, binds them
 under the policy of stages 1–2 (:mod:`medial_cad.core.jit`): when numba is
 in use there (imported by a call on ``jit.MIN_SIZE`` points or more, or
 switched on with ``jit.enabled(True)``), or for a mesh of that many nodes;
@@ -14,9 +15,10 @@ second — they are None and the numpy code runs.
 from __future__ import annotations
 
 __all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours", "lbfgs_energy", "transfinite",
-           "transfinite_into", "corner_jacobians"]
+           "transfinite_into", "corner_jacobians", "incidence", "colour_runs", "free_rows"]
 
-polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = transfinite_into = corner_jacobians = None
+polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = None
+transfinite_into = corner_jacobians = incidence = colour_runs = free_rows = None
 LBFGS_MAX = 0  # the longest coordinate vector lbfgs_energy takes
 _DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 
@@ -24,17 +26,19 @@ _DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 def load(size: int | None = None) -> None:
     """Bind the kernels, or unbind them, for a mesh of ``size`` nodes."""
     global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours, lbfgs_energy, transfinite, transfinite_into
-    global corner_jacobians, LBFGS_MAX
+    global corner_jacobians, incidence, colour_runs, free_rows, LBFGS_MAX
     from ..core import jit
 
     k = None
     if jit.kernels(size) is not None:
         try:
             from . import _numba_kernels as k
+            from . import _numba_setup as setup
         except ImportError:  # pragma: no cover - numba is optional
             k = None
     if k is None:
-        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = transfinite_into = corner_jacobians = None
+        polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = None
+        transfinite_into = corner_jacobians = incidence = colour_runs = free_rows = None
         return
     # the energy kernel's vectorised corner loop gives numpy's numbers
     # (probed once); without it, neither it nor the L-BFGS built on it
@@ -45,6 +49,7 @@ def load(size: int | None = None) -> None:
     polish_sweeps, corner_energy = k._polish_sweeps, (k._corner_energy if _DOT["energy"] else None)
     laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
     transfinite, transfinite_into, corner_jacobians = k._transfinite, k._transfinite_into, k._corner_jacobians
+    incidence, colour_runs, free_rows = setup._incidence, setup._colour_runs, setup._free_rows
     # the whole L-BFGS loop compiled: its dot products are np.dot's in both,
     # the same numbers only where both BLAS libraries agree (probed)
     if "agrees" not in _DOT:

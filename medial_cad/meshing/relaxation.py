@@ -18,7 +18,7 @@ import numpy as np
 from . import _kernels
 from ._arrays import median
 from ._arrays import rows as _rows
-from .smoothing import _NEXT, _PREV, _adjacency, _normalised, corner_jacobians
+from .smoothing import _NEXT, _PREV, _adjacency, _indexable, _normalised, corner_jacobians
 
 __all__ = ["relax"]
 
@@ -197,8 +197,11 @@ def _free_rows(n: int, quads: np.ndarray, rows: np.ndarray) -> tuple:
     the rows' ``max(adj.sum(axis=1), 1)`` are, without building the sparse
     matrix. ``tocsr`` leaves the COO matrix canonical (each row's neighbours
     once, ascending), which is the order of the sorted unique keys
-    ``row · n + column``; the sums of ones are neighbour counts."""
+    ``row · n + column``; the sums of ones are neighbour counts. Compiled
+    where the kernels are bound (the same arrays)."""
     q = np.asarray(quads, dtype=np.int64)
+    if _kernels.free_rows is not None and _indexable(n, q):
+        return _kernels.free_rows(n, q, np.asarray(rows, dtype=np.int64))
     a, b = q.ravel(), np.roll(q, -1, axis=1).ravel()
     keys = np.sort(np.concatenate([a * n + b, b * n + a]))
     first = np.ones(len(keys), dtype=bool)  # np.unique's values: each key's first copy in sorted order

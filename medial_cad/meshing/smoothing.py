@@ -159,8 +159,11 @@ _AROUND = np.array([[3, 2, 1], [0, 3, 2], [1, 0, 3], [2, 1, 0]])  # corner j: (j
 def _incidence(n: int, quads: np.ndarray):
     """Per node, padded to the largest valence: the other three nodes of each
     incident quad as (prev, opposite, next) in the quad's CCW order, and a
-    mask. Padding slots hold the node itself."""
+    mask. Padding slots hold the node itself. Compiled where the kernels
+    are bound (the same arrays)."""
     q = np.asarray(quads)
+    if _kernels.incidence is not None and _indexable(n, q):
+        return _kernels.incidence(n, q, _AROUND)
     nodes = q.ravel()
     order = _stable_order(nodes)
     counts = np.bincount(nodes, minlength=n)
@@ -175,6 +178,13 @@ def _incidence(n: int, quads: np.ndarray):
     mask = np.zeros((n, width), dtype=bool)
     mask[rows, slot] = True
     return nbr, mask
+
+
+def _indexable(n: int, quads: np.ndarray) -> bool:
+    """Whether ``quads`` suits the compiled set-up (:mod:`._numba_setup`):
+    (q, 4) C-ordered int64 node ids in [0, n), which it indexes unchecked."""
+    return (quads.dtype == np.int64 and quads.ndim == 2 and quads.shape[1] == 4 and quads.flags.c_contiguous
+            and (not len(quads) or (int(quads.min()) >= 0 and int(quads.max()) < n)))
 
 
 def _sine(ax, ay, bx, by):
@@ -219,7 +229,10 @@ def _colour_runs(nbr, mask, nodes) -> tuple:
     """``(order, starts)``: the groups of :func:`_colours` end to end and
     where each begins (``np.concatenate(groups)``, ``[0, cumsum(sizes)]``),
     from one stable sort by colour (a greedy colouring uses every colour up
-    to its largest, so no group is empty)."""
+    to its largest, so no group is empty); compiled with the colouring where
+    the kernels are bound (the same arrays)."""
+    if _kernels.colour_runs is not None:
+        return _kernels.colour_runs(nbr, mask, np.asarray(nodes, dtype=np.int64))
     colour = _colouring(nbr, mask, nodes)[nodes]
     order = nodes[_stable_order(colour)]
     starts = np.zeros(int(colour.max()) + 2 if len(nodes) else 1, dtype=np.int64)

@@ -1,0 +1,112 @@
+"""The integer set-up of the smoothing compiled (numba; loaded by
+:mod:`._kernels` with :mod:`._numba_kernels`): the same arrays as the numpy
+code in :mod:`.smoothing` and :mod:`.relaxation` they stand in for, built
+by counting in one pass instead of sorting. No floating-point arithmetic
+but a count's conversion to float, so nothing can round otherwise."""
+
+import numba
+import numpy as np
+
+from ._numba_kernels import _greedy_colours
+
+
+@numba.njit(cache=True)
+def _incidence(n, quads, around):
+    """:func:`~.smoothing._incidence`: per node, the (prev, opposite, next)
+    nodes of each incident quad in the order of the quads' rows (the stable
+    sort's order of the flat corners), padded with the node itself, and the
+    mask of the real slots."""
+    counts = np.zeros(n, dtype=np.int64)
+    for q in range(quads.shape[0]):
+        for j in range(4):
+            counts[quads[q, j]] += 1
+    width = 0
+    for v in range(n):
+        width = max(width, counts[v])
+    nbr = np.empty((n, width, 3), dtype=np.int64)
+    for v in range(n):
+        for s in range(width):
+            for c in range(3):
+                nbr[v, s, c] = v
+    mask = np.zeros((n, width), dtype=np.bool_)
+    fill = np.zeros(n, dtype=np.int64)
+    for q in range(quads.shape[0]):
+        for j in range(4):
+            v = quads[q, j]
+            s = fill[v]
+            fill[v] = s + 1
+            for c in range(3):
+                nbr[v, s, c] = quads[q, around[j, c]]
+            mask[v, s] = True
+    return nbr, mask
+
+
+@numba.njit(cache=True)
+def _colour_runs(nbr, mask, nodes):
+    """:func:`~.smoothing._colour_runs`: the greedy colouring of ``nodes``,
+    then the nodes grouped by colour in their own order (a counting sort,
+    stable as the sort it replaces) and where each group starts."""
+    colour = np.full(nbr.shape[0], -1, dtype=np.int64)
+    _greedy_colours(nbr, mask, nodes, colour)
+    if len(nodes) == 0:
+        return nodes.copy(), np.zeros(1, dtype=np.int64)
+    top = 0
+    for v in nodes:
+        top = max(top, colour[v])
+    starts = np.zeros(top + 2, dtype=np.int64)
+    for v in nodes:
+        starts[colour[v] + 1] += 1
+    for c in range(top + 1):
+        starts[c + 1] += starts[c]
+    fill = starts[:-1].copy()
+    order = np.empty(len(nodes), dtype=np.int64)
+    for v in nodes:
+        c = colour[v]
+        order[fill[c]] = v
+        fill[c] += 1
+    return order, starts
+
+
+@numba.njit(cache=True)
+def _free_rows(n, quads, rows):
+    """:func:`~.relaxation._free_rows`: each node's distinct neighbours along
+    the quads' edges, ascending (the order of the sorted keys row · n +
+    column, the canonical CSR order), gathered per node and sorted there by
+    insertion (a node has a handful), for the rows ``rows`` (ascending)."""
+    k = quads.shape[0]
+    start = np.zeros(n + 1, dtype=np.int64)
+    for q in range(k):
+        for j in range(4):
+            start[quads[q, j] + 1] += 2  # each corner's node: its next and its previous node
+    for v in range(n):
+        start[v + 1] += start[v]
+    fill = start[:-1].copy()
+    nbr = np.empty(8 * k, dtype=np.int64)
+    for q in range(k):
+        for j in range(4):
+            a, b = quads[q, j], quads[q, (j + 1) % 4]
+            nbr[fill[a]] = b
+            fill[a] += 1
+            nbr[fill[b]] = a
+            fill[b] += 1
+    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    degree = np.empty(len(rows))
+    indices = np.empty(8 * k, dtype=np.int64)
+    m = 0
+    for i in range(len(rows)):
+        lo, hi = start[rows[i]], start[rows[i] + 1]
+        for x in range(lo + 1, hi):  # insertion sort of the node's neighbours
+            value, y = nbr[x], x
+            while y > lo and nbr[y - 1] > value:
+                nbr[y] = nbr[y - 1]
+                y -= 1
+            nbr[y] = value
+        count = 0
+        for x in range(lo, hi):
+            if x == lo or nbr[x] != nbr[x - 1]:
+                indices[m] = nbr[x]
+                m += 1
+                count += 1
+        indptr[i + 1] = indptr[i] + count
+        degree[i] = float(max(count, 1))
+    return indptr, indices[:m].copy(), degree
