@@ -269,13 +269,17 @@ def _sub_blocks(graph, templates, assignment, nodes, vertex_node, edge_ids) -> t
             m, s = tpl.m, assignment.spokes[sides.block].tolist()
             centre = nodes.add(tpl.centre)
             centre_nodes[centre] = tpl.singularities
-            c = np.asarray(tpl.centre, float)
-            spokes = []
-            for i in range(m):
-                mid = chains[i][s[(i - 1) % m]]
-                a = nodes.buf[mid].copy()
-                inner = nodes.add_many(a + grid(0.0, 1.0, s[i] + 1)[1:-1, None] * (c - a))
-                spokes.append(np.array([mid, *inner.tolist(), centre], dtype=np.int64))
+            # spoke i from M_i to the centre, its inner nodes at the fractions
+            # of linspace(0, 1, s_i + 1): every spoke's a + f (c − a) rows in
+            # one array, added in spoke order (one add_many per spoke's ids)
+            mids = [chains[i][s[(i - 1) % m]] for i in range(m)]
+            a = np.repeat(np.take(nodes.buf, mids, axis=0), [k - 1 for k in s], axis=0)
+            f = np.concatenate([grid(0.0, 1.0, k + 1)[1:-1] for k in s])
+            inner = nodes.add_many(a + f[:, None] * (np.asarray(tpl.centre, float) - a)).tolist()
+            spokes, at = [], 0
+            for mid, k in zip(mids, s):
+                spokes.append(np.array([mid, *inner[at:at + k - 1], centre], dtype=np.int64))
+                at += k - 1
             chains = [np.array(ids, dtype=np.int64) for ids in chains]
             parts = []
             for i in range(m):
@@ -286,9 +290,14 @@ def _sub_blocks(graph, templates, assignment, nodes, vertex_node, edge_ids) -> t
             if len(bottom) != len(top) or len(left) != len(right):
                 raise MeshingError(f"block {sides.block}: opposite sides of sub-block {part} have "
                                    f"{len(bottom) - 1}/{len(top) - 1} and {len(left) - 1}/{len(right) - 1} intervals")
+        # the block's interiors reserved together: one run, each part's its next piece
+        reserved = nodes.reserve(sum((len(p[1]) - 2) * (len(p[4]) - 2) for p in parts))
+        at = 0
+        for part, bottom, right, top, left in parts:
             ids = np.empty((len(bottom), len(left)), dtype=np.int64)
             ids[:, 0], ids[:, -1], ids[0, :], ids[-1, :] = bottom, top, left, right
-            inner = nodes.reserve((ids.shape[0] - 2) * (ids.shape[1] - 2))
+            inner = reserved[at:at + (ids.shape[0] - 2) * (ids.shape[1] - 2)]
+            at += len(inner)
             ids[1:-1, 1:-1] = inner.reshape(ids.shape[0] - 2, ids.shape[1] - 2)
             pending.append(((bottom, right, top, left), inner))
             sub_blocks.append(SubBlock(sides.block, part, ids))
