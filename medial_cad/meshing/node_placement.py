@@ -9,7 +9,7 @@ import numpy as np
 
 from ..core.fastnum import linspace, row_norms
 from ..core.geometry import Arc, Line
-from ._arrays import trig_is_elementwise
+from ._arrays import interp, trig_is_elementwise
 from .errors import MeshingError
 
 __all__ = ["edge_nodes", "polyline_arc_length", "edge_samples", "edges_nodes", "side_polyline"]
@@ -55,8 +55,8 @@ def _polyline_nodes(points, fraction, cum=None) -> np.ndarray:
     cum = polyline_arc_length(points) if cum is None else cum
     s = fraction * cum[-1]
     xy = np.empty((len(s), 2))  # np.column_stack of the two interpolations
-    xy[:, 0] = np.interp(s, cum, points[:, 0])
-    xy[:, 1] = np.interp(s, cum, points[:, 1])
+    xy[:, 0] = interp(s, cum, points[:, 0])
+    xy[:, 1] = interp(s, cum, points[:, 1])
     xy[0], xy[-1] = points[0], points[-1]
     return xy
 
@@ -77,7 +77,7 @@ def _arc_length_params(crv, t0, t1, fraction) -> tuple:
     grid = linspace(t0, t1, 129)
     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
     goal = fraction * cum[-1]
-    t = np.interp(goal, cum, grid)
+    t = interp(goal, cum, grid)
     for _ in range(3):  # Newton on s(t) = goal, exact arc length
         inner = t[1:-1]
         s = crv.length_between(np.full(len(inner), t0), inner)
@@ -132,7 +132,7 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
         ds = crv.length_between(grid[:, :-1].ravel(), grid[:, 1:].ravel()).reshape(m, 128)
         cum = np.concatenate([np.zeros((m, 1)), np.cumsum(ds, axis=1)], axis=1)
         goal = fraction[None, :] * cum[:, -1:]
-        t = np.stack([np.interp(goal[i], cum[i], grid[i]) for i in range(m)])
+        t = np.stack([interp(goal[i], cum[i], grid[i]) for i in range(m)])
         lo, hi, inner_goal = np.repeat(t0, n - 1), np.repeat(t1, n - 1), goal[:, 1:-1].ravel()
         for _ in range(3):  # edge_nodes' Newton steps
             inner = t[:, 1:-1].ravel()

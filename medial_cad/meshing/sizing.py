@@ -21,6 +21,7 @@ import numpy as np
 
 from ..core.geometry import Arc, Line
 from ..core.fastnum import linspace
+from ._arrays import interp
 
 __all__ = ["Sizing"]
 
@@ -112,6 +113,6 @@ class Sizing:
         cum = np.empty(len(w) + 1)  # np.concatenate([[0.0], np.cumsum(w)])
         cum[0] = 0.0
         np.cumsum(w, out=cum[1:])
-        t = np.interp(linspace(0.0, cum[-1], n + 1), cum, grid)
+        t = interp(linspace(0.0, cum[-1], n + 1), cum, grid)
         t[0], t[-1] = t0, t1
         return t

@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from ..core.fastnum import linspace, linspace_at, norm_is_sqrt, row_norms
+from ._arrays import interp
 from .errors import MeshingError
 
 __all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
@@ -192,7 +193,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                 else:
                     grid = linspace(edge.t0, edge.t1, 129)
                     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
-                t = float(np.interp(local * cum[-1], cum, grid))
+                t = float(interp(local * cum[-1], cum, grid))
                 on_curves.append((ends, len(ends), len(cuts), (edge.curve, t)))
                 cuts.append(("b", edge.curve, t, None))
                 point = None  # evaluated below
@@ -201,8 +202,8 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                     cum = arc_table[e][1]
                 else:
                     cum = polyline_arc_length(edge.points)
-                point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
-                                  np.interp(local * cum[-1], cum, edge.points[:, 1])])
+                point = np.array([interp(local * cum[-1], cum, edge.points[:, 0]),
+                                  interp(local * cum[-1], cum, edge.points[:, 1])])
                 cuts.append(("s", edge.split, float("nan"), point))
             ends.append(point)
         placed.append((len(out), tpl, ends))

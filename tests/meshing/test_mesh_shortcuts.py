@@ -1,7 +1,8 @@
 """The meshing stage's shortcuts give the numbers of the code they replace,
 bit for bit: the Laplacian's adjacency rows without scipy's sparse matrix,
 the median, a line's speeds, the polyline and arc-length node placement,
-edge_samples' arc-length tables and the node lists' conversions."""
+edge_samples' arc-length tables, the node lists' conversions and np.interp's
+compiled routine called directly."""
 
 import warnings
 
@@ -286,3 +287,25 @@ def test_any_below_is_numpys_any():
             corners[rng.integers(0, len(corners)), rng.integers(0, 4)] = np.nan
         level = float(rng.uniform(-1, 1))
         assert _bits(_arrays.any_below(corners, level)) == _bits((corners < level).any(axis=1))
+
+
+def test_interp_is_numpys():
+    """_arrays.interp (np.interp's compiled routine, called directly) gives
+    np.interp's numbers and types: array and scalar queries, queries out of
+    range, on a knot, nan and infinite, repeated knots, column views."""
+    from medial_cad.meshing._arrays import interp
+
+    rng = np.random.default_rng(13)
+    for trial in range(300):
+        k = int(rng.integers(1, 12))
+        xp = np.sort(rng.normal(size=k) * 10.0 ** rng.integers(-3, 4))
+        if trial % 4 == 0 and k > 2:
+            xp[1] = xp[2]  # a repeated knot
+        table = rng.normal(size=(k, 2))
+        fp = table[:, trial % 2]  # a column view, as the polyline nodes pass
+        x = np.concatenate([rng.uniform(xp[0] - 1, xp[-1] + 1, size=int(rng.integers(0, 20))), xp,
+                            [np.nan, np.inf, -np.inf]])
+        for query in (x, float(x[0]), x[:1], np.float64(x[-4])):
+            got, want = interp(query, xp, fp), np.interp(query, xp, fp)
+            assert type(got) is type(want)
+            assert np.asarray(got).tobytes() == np.asarray(want).tobytes()
