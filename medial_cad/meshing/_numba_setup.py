@@ -1,8 +1,10 @@
-"""The integer set-up of the smoothing compiled (numba; loaded by
-:mod:`._kernels` with :mod:`._numba_kernels`): the same arrays as the numpy
-code in :mod:`.smoothing` and :mod:`.relaxation` they stand in for, built
-by counting in one pass instead of sorting. No floating-point arithmetic
-but a count's conversion to float, so nothing can round otherwise."""
+"""The set-up of the smoothing compiled (numba; loaded by :mod:`._kernels`
+with :mod:`._numba_kernels`): the same arrays as the numpy code in
+:mod:`.smoothing` and :mod:`.relaxation` they stand in for. The incidence
+table, the colour runs and the adjacency rows are integers, built by
+counting in one pass instead of sorting; the polish's first steps are the
+same IEEE operations (a difference, two squares, their sum, a correctly
+rounded root) element by element."""
 
 import numba
 import numpy as np
@@ -110,3 +112,26 @@ def _free_rows(n, quads, rows):
         indptr[i + 1] = indptr[i] + count
         degree[i] = float(max(count, 1))
     return indptr, indices[:m].copy(), degree
+
+
+@numba.njit(cache=True)
+def _first_steps(points, nbr, mask):
+    """The polish's first step per node (:func:`~.smoothing.polish`): a
+    quarter of its shortest edge to a next node of its quads, √(dx² + dy²)
+    as numpy's row norms take it (inf for a node in no quad, nan where a
+    length is nan, as numpy's minimum gives)."""
+    out = np.empty(nbr.shape[0])
+    for v in range(nbr.shape[0]):
+        best = np.inf
+        for w in range(nbr.shape[1]):
+            if mask[v, w]:
+                u = nbr[v, w, 2]
+                dx, dy = points[u, 0] - points[v, 0], points[u, 1] - points[v, 1]
+                d = np.sqrt(dx * dx + dy * dy)
+                if d != d:
+                    best = d
+                    break
+                if d < best:
+                    best = d
+        out[v] = 0.25 * best
+    return out

@@ -276,8 +276,11 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
-    edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
-    first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
+    if _kernels.first_steps is not None:  # the same numbers, compiled
+        first = _kernels.first_steps(points, nbr, mask)
+    else:
+        edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
+        first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
     dirs = _directions()
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0

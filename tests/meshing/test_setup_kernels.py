@@ -1,6 +1,6 @@
-"""The smoothing's integer set-up compiled (_numba_setup: the incidence
-table, the colour runs, the free rows of the adjacency) gives the arrays of
-the numpy code it replaced, on real meshes and random quads, and that code
+"""The smoothing's set-up compiled (_numba_setup: the incidence table, the
+colour runs, the free rows of the adjacency, the polish's first steps)
+gives the arrays of the numpy code it replaced, on real meshes and random quads, and that code
 still runs, the same, where the kernels are not bound."""
 
 import numpy as np
@@ -117,5 +117,29 @@ def test_unsuited_quads_take_the_numpy_path():
         _kernels.load(10)
         _same(smoothing._incidence(4, quads), _incidence(4, quads))
         _same(relaxation._free_rows(4, quads, np.arange(4)), _free_rows(4, quads, np.arange(4)))
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
+
+
+def _first_steps(points, nbr, mask):
+    """polish's first steps in numpy (the code replaced)."""
+    edge = np.linalg.norm(points[nbr[..., 2]] - points[:, None, :], axis=-1)
+    return 0.25 * np.where(mask, edge, np.inf).min(axis=1)
+
+
+def test_compiled_first_steps_are_numpys():
+    rng = np.random.default_rng(23)
+    jit.enabled(True, min_size=0)
+    try:
+        _kernels.load(10)
+        for trial, (n, quads) in enumerate(_cases()):
+            if not len(quads):  # polish has quads (numpy's min of none fails)
+                continue
+            nbr, mask = smoothing._incidence(n, quads)
+            points = rng.normal(size=(n, 2)) * 10.0 ** rng.integers(-150, 150)
+            if trial % 7 == 3:
+                points[rng.integers(0, n)] = np.nan
+            got, want = _kernels.first_steps(points, nbr, mask), _first_steps(points, nbr, mask)
+            assert got.tobytes() == want.tobytes()
     finally:
         jit.enabled(True, min_size=jit.MIN_SIZE)
