@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..core.fastnum import grid as unit_grid
 from ..core.fastnum import linspace, row_norms
 from ..core.geometry import Arc, Line
 from ._arrays import interp, trig_is_elementwise
@@ -61,6 +62,25 @@ def _polyline_nodes(points, fraction, cum=None) -> np.ndarray:
     return xy
 
 
+def _polylines_nodes(polylines, fractions) -> list:
+    """``[(_polyline_nodes(p, f), polyline_arc_length(p)) for p, f in …]``:
+    the segment lengths of all the polylines in one call on their points
+    end to end (row by row the same norms; the segments across the joins
+    are not read), then each polyline's running sum and nodes."""
+    if not polylines:
+        return []
+    pts = np.concatenate(polylines)
+    seg = row_norms(pts[1:] - pts[:-1])
+    out, at = [], 0
+    for points, fraction in zip(polylines, fractions):
+        cum = np.empty(len(points))
+        cum[0] = 0.0
+        np.cumsum(seg[at:at + len(points) - 1], out=cum[1:])
+        out.append((_polyline_nodes(points, fraction, cum), cum))
+        at += len(points)
+    return out
+
+
 def _speeds(crv, t) -> np.ndarray:
     """``row_norms(crv.derivative(t))`` of a 1-D ``t``: for a line, whose
     derivative rows are all ``p1 − p0``, the one norm they all have."""
@@ -108,6 +128,7 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
     groups = {}
     batched = _elementwise_curves()
     fraction = linspace(0.0, 1.0, n + 1)
+    splits = []
     for k, e in enumerate(edges):
         if n >= 2 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
             groups.setdefault(e.curve, []).append(k)
@@ -117,13 +138,14 @@ def edge_samples(boundary, edges, n: int, arcs: dict | None = None) -> list:
             out[k] = crv.evaluate(t)
             if arcs is not None:
                 arcs[k] = (grid, cum)
-        elif n >= 1:  # edge_nodes' polyline path, its table kept
-            cum = polyline_arc_length(e.points)
-            out[k] = _polyline_nodes(e.points, fraction, cum)
-            if arcs is not None:
-                arcs[k] = (e.points, cum)
+        elif n >= 1:  # edge_nodes' polyline path, its table kept (below, all together)
+            splits.append(k)
         else:
             out[k] = edge_nodes(boundary, e, n)[0]
+    for k, (xy, cum) in zip(splits, _polylines_nodes([edges[k].points for k in splits], [fraction] * len(splits))):
+        out[k] = xy
+        if arcs is not None:
+            arcs[k] = (edges[k].points, cum)
     for c, ks in groups.items():
         crv, m = boundary.curves[c], len(ks)
         t0 = np.array([edges[k].t0 for k in ks], float)
@@ -154,13 +176,19 @@ def edges_nodes(boundary, edges, counts, sizing) -> list:
     one call (the parameters are each edge's own)."""
     out = [None] * len(edges)
     groups = {}
+    splits = []  # (index, n) of the split edges, their polylines' nodes made together
     batched = _elementwise_curves()
     for k, (e, n) in enumerate(zip(edges, counts)):
         n = int(n)
         if n >= 1 and e.on_boundary and type(boundary.curves[e.curve]) in batched:
             groups.setdefault(e.curve, []).append((k, sizing.params(boundary.curves[e.curve], e.t0, e.t1, n)))
+        elif n >= 1 and not e.on_boundary:
+            splits.append((k, n))
         else:
             out[k] = edge_nodes(boundary, e, n, sizing)
+    placed = _polylines_nodes([edges[k].points for k, _ in splits], [unit_grid(0.0, 1.0, n + 1) for _, n in splits])
+    for (k, n), (xy, _) in zip(splits, placed):
+        out[k] = xy, np.full(n + 1, -1, dtype=np.int64), np.full(n + 1, np.nan)
     for c, items in groups.items():
         xy = boundary.curves[c].evaluate(np.concatenate([t for _, t in items]))
         at = 0

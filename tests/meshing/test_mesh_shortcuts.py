@@ -309,3 +309,40 @@ def test_interp_is_numpys():
             got, want = interp(query, xp, fp), np.interp(query, xp, fp)
             assert type(got) is type(want)
             assert np.asarray(got).tobytes() == np.asarray(want).tobytes()
+
+
+def test_polylines_nodes_are_one_call_each():
+    """node_placement._polylines_nodes (the segment lengths of many
+    polylines in one call) gives each polyline's own nodes and table."""
+    rng = np.random.default_rng(19)
+    polylines, fractions = [], []
+    for _ in range(60):
+        pts = rng.normal(size=(int(rng.integers(2, 9)), 2)) * 10 ** rng.uniform(-5, 5)
+        if rng.random() < 0.1:
+            pts[1] = pts[0]
+        polylines.append(pts[:, ::-1][:, ::-1] if rng.random() < 0.2 else pts)  # some strided views
+        fractions.append(linspace(0.0, 1.0, int(rng.integers(2, 40))))
+    got = node_placement._polylines_nodes(polylines, fractions)
+    assert node_placement._polylines_nodes([], []) == []
+    for (xy, cum), pts, fraction in zip(got, polylines, fractions):
+        assert _bits(cum) == _bits(node_placement.polyline_arc_length(pts))
+        assert _bits(xy) == _bits(node_placement._polyline_nodes(pts, fraction))
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "annulus"])
+def test_edges_nodes_are_edge_nodes(name):
+    from medial_cad.meshing.intervals import assign_intervals
+    from medial_cad.meshing.sizing import Sizing
+    from medial_cad.meshing.templates import template_layout
+
+    dec = meshed(name)[1]
+    boundary = dec.singularities.medial_axis.boundary
+    layout = template_layout(dec)
+    size = quad_mesh.DEFAULT_RELATIVE_SIZE * boundary.diagonal
+    sizing = Sizing(float(size), quad_mesh.DEFAULT_SAGITTA)
+    counts = assign_intervals(boundary, layout.graph, layout.templates, float(size), None, sizing).edges
+    for scale in (1, 2):
+        got = node_placement.edges_nodes(boundary, layout.graph.edges, counts * scale, sizing)
+        for e, n, placed in zip(layout.graph.edges, counts * scale, got, strict=True):
+            want = node_placement.edge_nodes(boundary, e, int(n), sizing)
+            assert [_bits(a) for a in placed] == [_bits(a) for a in want]
