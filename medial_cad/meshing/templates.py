@@ -144,23 +144,31 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     arcs = {}
     sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64, arcs)))
     arc_table = {needed[k]: v for k, v in arcs.items()}
+    # each side edge's sample nearest its template's centre (the first of
+    # equals), for the sides of all the templates at once: the rows of each
+    # walked edge's samples less its centre, their norms, argmins
+    walks = [[ef for side in sides.sides for ef in side] if tpl.kind is TemplateKind.MIDPOINT else []
+             for sides, tpl in zip(graph.blocks, templates)]
+    flat = [ef for walk in walks for ef in walk]
+    nearest, dist, samples = [], [], 0  # samples: points per edge (edge_samples' 64 intervals + 1)
+    if flat:
+        centres = np.repeat(np.array([tpl.centre for tpl, walk in zip(templates, walks) if walk], float),
+                            [len(walk) for walk in walks if walk], axis=0)
+        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in flat]) - centres[:, None, :]
+        samples = rows.shape[1]
+        norms = row_norms(rows.reshape(-1, 2)).reshape(len(flat), -1)
+        picked = np.argmin(norms, axis=1)
+        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is norms[i, k]
+            dist = norms[np.arange(len(flat)), picked].tolist()
+        else:
+            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(picked)]
+        nearest = picked.tolist()
+    first = 0  # the side's first edge in flat
     for sides, tpl in zip(graph.blocks, templates):
         if tpl.kind is not TemplateKind.MIDPOINT:
             out.append(tpl)
             continue
-        # each side edge's sample nearest the centre (the first of equals),
-        # for all the template's sides at once
-        walk = [ef for side in sides.sides for ef in side]
-        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in walk]) - tpl.centre
-        dist = row_norms(rows.reshape(-1, 2)).reshape(len(walk), -1)
-        nearest = np.argmin(dist, axis=1)
-        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
-            dist = dist[np.arange(len(walk)), nearest].tolist()
-        else:
-            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
-        nearest = nearest.tolist()
         ends = []
-        first = 0  # the side's first edge in walk
         for side in sides.sides:
             lengths = [graph.edges[e].length for e, _ in side]
             starts = [0.0]  # np.cumsum's running sums, in the same order
@@ -171,7 +179,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
             for i in range(len(side)):
                 if best is None or dist[first + i] < best[0]:
                     # s0 + linspace(0, length, samples)[k], the one element
-                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], nearest[first + i]))
+                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], samples, nearest[first + i]))
             first += len(side)
             lo, hi = keep_off * total, (1 - keep_off) * total
             at = float(min(max(best[1], lo), hi))  # np.clip's value (NaN kept)

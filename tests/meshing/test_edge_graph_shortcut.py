@@ -159,3 +159,24 @@ def test_edge_maker_is_the_dataclass():
     assert not hasattr(sides.Edge, "__post_init__") and not hasattr(sides.Edge, "__slots__")
     assert all(f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
                for f in dataclasses.fields(sides.Edge))
+
+
+@pytest.mark.parametrize("name", ["plate_with_holes", "two_element_aerofoil"])
+def test_spoke_ends_with_numpys_norm(name, monkeypatch):
+    """place_spoke_ends where the probe finds numpy's norm is not √(x² + y²):
+    the nearest samples' distances by np.linalg.norm, the same spoke ends
+    here (where the probe finds it is)."""
+    from medial_cad.core.fastnum import norm_is_sqrt
+    from medial_cad.meshing import templates as templates_module
+
+    _, dec = decomposed(name)
+    boundary = dec.singularities.medial_axis.boundary
+    graph = sides.edge_graph(dec)
+    want, want_cuts = place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    monkeypatch.setattr(templates_module, "norm_is_sqrt", lambda: False)
+    got, got_cuts = place_spoke_ends(boundary, graph, choose_templates(dec, graph))
+    if norm_is_sqrt():
+        assert all(_same_array(a.spoke_ends, b.spoke_ends) for a, b in zip(got, want) if b.spoke_ends is not None)
+        assert len(got_cuts) == len(want_cuts)
+        for a, b in zip(got_cuts, want_cuts):
+            assert a[:2] == b[:2] and _same_float(a[2], b[2]) and _same_array(a[3], b[3])
