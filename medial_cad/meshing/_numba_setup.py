@@ -135,3 +135,46 @@ def _first_steps(points, nbr, mask):
                     best = d
         out[v] = 0.25 * best
     return out
+
+
+@numba.njit(cache=True)
+def _energy_corners(points, quads, free):
+    """:class:`~.relaxation._Energy`'s corners: ``(v, nx, pv, free nodes,
+    slots, areas)``, the corners (quad by quad, corner by corner) that a
+    free node shapes, the free nodes ascending, each corner's slots of its
+    next, previous and own node (the fixed nodes' slot the last), and
+    |a × b| of each corner's sides, the same products and difference."""
+    k = quads.shape[0]
+    m = 0
+    for q in range(k):
+        for j in range(4):
+            if free[quads[q, j]] or free[quads[q, (j + 1) % 4]] or free[quads[q, (j + 3) % 4]]:
+                m += 1
+    v, nx, pv = np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64), np.empty(m, dtype=np.int64)
+    i = 0
+    for q in range(k):
+        for j in range(4):
+            a, b, c = quads[q, j], quads[q, (j + 1) % 4], quads[q, (j + 3) % 4]
+            if free[a] or free[b] or free[c]:
+                v[i], nx[i], pv[i] = a, b, c
+                i += 1
+    count = 0
+    for u in range(len(free)):
+        if free[u]:
+            count += 1
+    rows = np.empty(count, dtype=np.int64)
+    slot = np.full(len(free), count, dtype=np.int64)
+    count = 0
+    for u in range(len(free)):
+        if free[u]:
+            rows[count] = u
+            slot[u] = count
+            count += 1
+    idx = np.empty(3 * m, dtype=np.int64)
+    area = np.empty(m)
+    for i in range(m):
+        idx[i], idx[m + i], idx[2 * m + i] = slot[nx[i]], slot[pv[i]], slot[v[i]]
+        ax, ay = points[nx[i], 0] - points[v[i], 0], points[nx[i], 1] - points[v[i], 1]
+        bx, by = points[pv[i], 0] - points[v[i], 0], points[pv[i], 1] - points[v[i], 1]
+        area[i] = abs(ax * by - ay * bx)
+    return v, nx, pv, rows, idx, area

@@ -33,19 +33,25 @@ class _Energy:
 
     def __init__(self, points, quads, free, target, weight):
         q = np.asarray(quads)
-        v, nx, pv = q.ravel(), q[:, _NEXT].ravel(), q[:, _PREV].ravel()  # np.roll(q, ∓1, axis=1)
-        keep = free[v] | free[nx] | free[pv]
-        self.v, self.nx, self.pv = v[keep], nx[keep], pv[keep]
+        free = np.asarray(free)
         self.base = np.array(points, float)
-        self.free = np.nonzero(free)[0]
-        slot = np.full(len(points), len(self.free), dtype=np.int64)  # fixed nodes: a dropped slot
-        slot[self.free] = np.arange(len(self.free))
-        self.idx = np.concatenate([slot[self.nx], slot[self.pv], slot[self.v]])
+        if (_kernels.energy_corners is not None and _indexable(len(self.base), q) and free.dtype == np.bool_
+                and free.shape == (len(self.base),) and self.base.ndim == 2 and self.base.shape[1] == 2):
+            # the same arrays, compiled
+            self.v, self.nx, self.pv, self.free, self.idx, area = _kernels.energy_corners(self.base, q, free)
+        else:
+            v, nx, pv = q.ravel(), q[:, _NEXT].ravel(), q[:, _PREV].ravel()  # np.roll(q, ∓1, axis=1)
+            keep = free[v] | free[nx] | free[pv]
+            self.v, self.nx, self.pv = v[keep], nx[keep], pv[keep]
+            self.free = np.nonzero(free)[0]
+            slot = np.full(len(points), len(self.free), dtype=np.int64)  # fixed nodes: a dropped slot
+            slot[self.free] = np.arange(len(self.free))
+            self.idx = np.concatenate([slot[self.nx], slot[self.pv], slot[self.v]])
+            p = self.base
+            a = _rows(p, self.nx) - _rows(p, self.v)
+            b = _rows(p, self.pv) - _rows(p, self.v)
+            area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
         self.n = len(self.free) + 1
-        p = self.base
-        a = _rows(p, self.nx) - _rows(p, self.v)
-        b = _rows(p, self.pv) - _rows(p, self.v)
-        area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
         self.delta2 = 4.0 * (1e-3 * median(area) if len(area) else 0.0) ** 2
         self.target, self.weight = float(target), float(weight)
 

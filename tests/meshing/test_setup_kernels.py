@@ -143,3 +143,40 @@ def test_compiled_first_steps_are_numpys():
             assert got.tobytes() == want.tobytes()
     finally:
         jit.enabled(True, min_size=jit.MIN_SIZE)
+
+
+def _energy_reference(points, quads, free):
+    """_Energy's corner arrays in numpy (the code replaced)."""
+    q = np.asarray(quads)
+    v, nx, pv = q.ravel(), np.roll(q, -1, axis=1).ravel(), np.roll(q, 1, axis=1).ravel()
+    keep = free[v] | free[nx] | free[pv]
+    v, nx, pv = v[keep], nx[keep], pv[keep]
+    rows = np.nonzero(free)[0]
+    slot = np.full(len(points), len(rows), dtype=np.int64)
+    slot[rows] = np.arange(len(rows))
+    a, b = points[nx] - points[v], points[pv] - points[v]
+    area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+    return v, nx, pv, rows, np.concatenate([slot[nx], slot[pv], slot[v]]), area
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_energy_corners_are_the_reference(compiled):
+    rng = np.random.default_rng(29)
+    jit.enabled(compiled, min_size=0)
+    try:
+        _kernels.load(10)
+        assert (_kernels.energy_corners is not None) == compiled
+        for trial, (n, quads) in enumerate(_cases()):
+            points = rng.normal(size=(n, 2)) * 10.0 ** rng.integers(-40, 40)  # (δ² of 1e100 overflows)
+            free = rng.random(n) < (0.0 if trial % 9 == 0 else 0.7)
+            energy = relaxation._Energy(points, quads, free, 0.9, 100.0)
+            want = _energy_reference(points, quads, free)
+            _same((energy.v, energy.nx, energy.pv, energy.free, energy.idx), want[:5])
+            assert energy.n == len(want[3]) + 1
+            area = want[5]
+            delta2 = 4.0 * (1e-3 * float(np.median(area)) if len(area) else 0.0) ** 2
+            assert np.float64(energy.delta2).tobytes() == np.float64(delta2).tobytes()
+            if compiled:
+                _same(_kernels.energy_corners(np.array(points, float), quads, free), want)
+    finally:
+        jit.enabled(True, min_size=jit.MIN_SIZE)
