@@ -15,11 +15,11 @@ second — they are None and the numpy code runs.
 from __future__ import annotations
 
 __all__ = ["load", "polish_sweeps", "corner_energy", "laplace_sweeps", "greedy_colours", "lbfgs_energy", "transfinite",
-           "transfinite_into", "corner_jacobians", "incidence", "colour_runs", "free_rows", "first_steps",
+           "transfinite_into", "corner_jacobians", "incidence", "free_rows", "first_steps",
            "energy_corners"]
 
 polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = None
-transfinite_into = corner_jacobians = incidence = colour_runs = free_rows = first_steps = energy_corners = None
+transfinite_into = corner_jacobians = incidence = free_rows = first_steps = energy_corners = None
 LBFGS_MAX = 0  # the longest coordinate vector lbfgs_energy takes
 _DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 
@@ -27,7 +27,7 @@ _DOT: dict = {}  # whether numba's np.dot is numpy's here (probed once)
 def load(size: int | None = None) -> None:
     """Bind the kernels, or unbind them, for a mesh of ``size`` nodes."""
     global polish_sweeps, corner_energy, laplace_sweeps, greedy_colours, lbfgs_energy, transfinite, transfinite_into
-    global corner_jacobians, incidence, colour_runs, free_rows, first_steps, energy_corners, LBFGS_MAX
+    global corner_jacobians, incidence, free_rows, first_steps, energy_corners, LBFGS_MAX
     from ..core import jit
 
     k = None
@@ -39,7 +39,7 @@ def load(size: int | None = None) -> None:
             k = None
     if k is None:
         polish_sweeps = corner_energy = laplace_sweeps = greedy_colours = lbfgs_energy = transfinite = None
-        transfinite_into = corner_jacobians = incidence = colour_runs = free_rows = first_steps = energy_corners = None
+        transfinite_into = corner_jacobians = incidence = free_rows = first_steps = energy_corners = None
         return
     # the energy kernel's vectorised corner loop gives numpy's numbers
     # (probed once); without it, neither it nor the L-BFGS built on it
@@ -50,7 +50,7 @@ def load(size: int | None = None) -> None:
     polish_sweeps, corner_energy = k._polish_sweeps, (k._corner_energy if _DOT["energy"] else None)
     laplace_sweeps, greedy_colours = k._laplace_sweeps, k._greedy_colours
     transfinite, transfinite_into, corner_jacobians = k._transfinite, k._transfinite_into, k._corner_jacobians
-    incidence, colour_runs, free_rows = setup._incidence, setup._colour_runs, setup._free_rows
+    incidence, free_rows = setup._incidence, setup._free_rows
     first_steps, energy_corners = setup._first_steps, setup._energy_corners
     # the whole L-BFGS loop compiled: its dot products are np.dot's in both,
     # the same numbers only where both BLAS libraries agree (probed)

@@ -1,15 +1,12 @@
 """The set-up of the smoothing compiled (numba; loaded by :mod:`._kernels`
 with :mod:`._numba_kernels`): the same arrays as the numpy code in
 :mod:`.smoothing` and :mod:`.relaxation` they stand in for. The incidence
-table, the colour runs and the adjacency rows are integers, built by
-counting in one pass instead of sorting; the polish's first steps are the
-same IEEE operations (a difference, two squares, their sum, a correctly
-rounded root) element by element."""
+table and the adjacency rows are integers, built by counting in one pass
+instead of sorting; the polish's first steps and the energy's corner areas
+are the same IEEE operations element by element."""
 
 import numba
 import numpy as np
-
-from ._numba_kernels import _greedy_colours
 
 
 @numba.njit(cache=True)
@@ -41,32 +38,6 @@ def _incidence(n, quads, around):
                 nbr[v, s, c] = quads[q, around[j, c]]
             mask[v, s] = True
     return nbr, mask
-
-
-@numba.njit(cache=True)
-def _colour_runs(nbr, mask, nodes):
-    """:func:`~.smoothing._colour_runs`: the greedy colouring of ``nodes``,
-    then the nodes grouped by colour in their own order (a counting sort,
-    stable as the sort it replaces) and where each group starts."""
-    colour = np.full(nbr.shape[0], -1, dtype=np.int64)
-    _greedy_colours(nbr, mask, nodes, colour)
-    if len(nodes) == 0:
-        return nodes.copy(), np.zeros(1, dtype=np.int64)
-    top = 0
-    for v in nodes:
-        top = max(top, colour[v])
-    starts = np.zeros(top + 2, dtype=np.int64)
-    for v in nodes:
-        starts[colour[v] + 1] += 1
-    for c in range(top + 1):
-        starts[c + 1] += starts[c]
-    fill = starts[:-1].copy()
-    order = np.empty(len(nodes), dtype=np.int64)
-    for v in nodes:
-        c = colour[v]
-        order[fill[c]] = v
-        fill[c] += 1
-    return order, starts
 
 
 @numba.njit(cache=True)

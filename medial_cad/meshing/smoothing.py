@@ -229,10 +229,7 @@ def _colour_runs(nbr, mask, nodes) -> tuple:
     """``(order, starts)``: the groups of :func:`_colours` end to end and
     where each begins (``np.concatenate(groups)``, ``[0, cumsum(sizes)]``),
     from one stable sort by colour (a greedy colouring uses every colour up
-    to its largest, so no group is empty); compiled with the colouring where
-    the kernels are bound (the same arrays)."""
-    if _kernels.colour_runs is not None:
-        return _kernels.colour_runs(nbr, mask, np.asarray(nodes, dtype=np.int64))
+    to its largest, so no group is empty)."""
     colour = _colouring(nbr, mask, nodes)[nodes]
     order = nodes[_stable_order(colour)]
     starts = np.zeros(int(colour.max()) + 2 if len(nodes) else 1, dtype=np.int64)

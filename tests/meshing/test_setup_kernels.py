@@ -1,6 +1,6 @@
 """The smoothing's set-up compiled (_numba_setup: the incidence table, the
-colour runs, the free rows of the adjacency, the polish's first steps)
-gives the arrays of the numpy code it replaced, on real meshes and random quads, and that code
+free rows of the adjacency, the polish's first steps, the energy's corner
+arrays) gives the arrays of the numpy code it replaced, on real meshes and random quads, and that code
 still runs, the same, where the kernels are not bound."""
 
 import numpy as np
