@@ -159,8 +159,11 @@ _AROUND = np.array([[3, 2, 1], [0, 3, 2], [1, 0, 3], [2, 1, 0]])  # corner j: (j
 def _incidence(n: int, quads: np.ndarray):
     """Per node, padded to the largest valence: the other three nodes of each
     incident quad as (prev, opposite, next) in the quad's CCW order, and a
-    mask. Padding slots hold the node itself."""
+    mask. Padding slots hold the node itself. Compiled where the kernels
+    are bound (the same arrays)."""
     q = np.asarray(quads)
+    if _kernels.incidence is not None and _indexable(n, q):
+        return _kernels.incidence(n, q, _AROUND)
     nodes = q.ravel()
     order = _stable_order(nodes)
     counts = np.bincount(nodes, minlength=n)
@@ -175,6 +178,13 @@ def _incidence(n: int, quads: np.ndarray):
     mask = np.zeros((n, width), dtype=bool)
     mask[rows, slot] = True
     return nbr, mask
+
+
+def _indexable(n: int, quads: np.ndarray) -> bool:
+    """Whether ``quads`` suits the compiled set-up (:mod:`._numba_setup`):
+    (q, 4) C-ordered int64 node ids in [0, n), which it indexes unchecked."""
+    return (quads.dtype == np.int64 and quads.ndim == 2 and quads.shape[1] == 4 and quads.flags.c_contiguous
+            and (not len(quads) or (int(quads.min()) >= 0 and int(quads.max()) < n)))
 
 
 def _sine(ax, ay, bx, by):
@@ -263,8 +273,11 @@ def polish(points: np.ndarray, quads: np.ndarray, movable: np.ndarray, target: f
     origin, scale = _normalised(original, quads)
     points = (original - origin) / scale
     nbr, mask = _incidence(len(points), quads)
-    edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
-    first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
+    if _kernels.first_steps is not None:  # the same numbers, compiled
+        first = _kernels.first_steps(points, nbr, mask)
+    else:
+        edge = row_norms(_rows(points, nbr[..., 2]) - points[:, None, :], axis=-1)  # np.linalg.norm(·, axis=-1)
+        first = 0.25 * np.where(mask, edge, np.inf).min(axis=1)
     dirs = _directions()
     corners = corner_jacobians(points, quads)
     worst = float(corners.min()) if len(corners) else 1.0

@@ -26,10 +26,12 @@ from __future__ import annotations
 import bisect
 import dataclasses
 import enum
+import math
 
 import numpy as np
 
 from ..core.fastnum import linspace, linspace_at, norm_is_sqrt, row_norms
+from ._arrays import interp
 from .errors import MeshingError
 
 __all__ = ["TemplateKind", "Template", "Layout", "template_layout", "choose_templates", "place_spoke_ends",
@@ -115,17 +117,26 @@ def _mean_position(positions, rows) -> np.ndarray:
     return np.mean(positions[list(rows)], axis=0)
 
 
-def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02) -> tuple:
+def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: float = 0.02,
+                     memo: dict | None = None) -> tuple:
     """M_i for every midpoint template: the point of side i closest to the
     centre, at least ``keep_off`` of the side's length from its corners, and
     moved onto an existing vertex of the side within ``snap`` of its length.
 
     Returns ``(templates, cuts)``: the templates with ``spoke_ends`` set, and
-    the new vertices for :func:`~.sides.edge_graph` (``cuts``).
+    the new vertices for :func:`~.sides.edge_graph` (``cuts``). The points
+    of the cuts on boundary curves are evaluated together at the end
+    (:func:`~.sides._curve_points`: those on one line or arc in one call,
+    each the point its own ``evaluate`` gives) into ``memo``, the curve
+    points of :func:`~.sides.edge_graph` (a fresh dict when not given), so
+    the graph cut there finds them.
     """
     from .node_placement import edge_samples, polyline_arc_length
+    from .sides import _curve_points
 
-    out, cuts = [], []
+    memo = {} if memo is None else memo
+    out, cuts, placed = [], [], []
+    on_curves = []  # (template's ends, index there, index in cuts, (curve, t)) of each boundary cut
     # every side edge of a midpoint template sampled once (an edge two blocks
     # share too), all in one call
     needed = list(dict.fromkeys(e for sides, tpl in zip(graph.blocks, templates)
@@ -133,23 +144,31 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
     arcs = {}
     sampled = dict(zip(needed, edge_samples(boundary, [graph.edges[e] for e in needed], 64, arcs)))
     arc_table = {needed[k]: v for k, v in arcs.items()}
+    # each side edge's sample nearest its template's centre (the first of
+    # equals), for the sides of all the templates at once: the rows of each
+    # walked edge's samples less its centre, their norms, argmins
+    walks = [[ef for side in sides.sides for ef in side] if tpl.kind is TemplateKind.MIDPOINT else []
+             for sides, tpl in zip(graph.blocks, templates)]
+    flat = [ef for walk in walks for ef in walk]
+    nearest, dist, samples = [], [], 0  # samples: points per edge (edge_samples' 64 intervals + 1)
+    if flat:
+        centres = np.repeat(np.array([tpl.centre for tpl, walk in zip(templates, walks) if walk], float),
+                            [len(walk) for walk in walks if walk], axis=0)
+        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in flat]) - centres[:, None, :]
+        samples = rows.shape[1]
+        norms = row_norms(rows.reshape(-1, 2)).reshape(len(flat), -1)
+        picked = np.argmin(norms, axis=1)
+        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is norms[i, k]
+            dist = norms[np.arange(len(flat)), picked].tolist()
+        else:
+            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(picked)]
+        nearest = picked.tolist()
+    first = 0  # the side's first edge in flat
     for sides, tpl in zip(graph.blocks, templates):
         if tpl.kind is not TemplateKind.MIDPOINT:
             out.append(tpl)
             continue
-        # each side edge's sample nearest the centre (the first of equals),
-        # for all the template's sides at once
-        walk = [ef for side in sides.sides for ef in side]
-        rows = np.stack([sampled[e] if forward else sampled[e][::-1] for e, forward in walk]) - tpl.centre
-        dist = row_norms(rows.reshape(-1, 2)).reshape(len(walk), -1)
-        nearest = np.argmin(dist, axis=1)
-        if norm_is_sqrt():  # np.linalg.norm(rows[i, k]) is dist[i, k]
-            dist = dist[np.arange(len(walk)), nearest].tolist()
-        else:
-            dist = [np.linalg.norm(rows[i, k]) for i, k in enumerate(nearest)]
-        nearest = nearest.tolist()
         ends = []
-        first = 0  # the side's first edge in walk
         for side in sides.sides:
             lengths = [graph.edges[e].length for e, _ in side]
             starts = [0.0]  # np.cumsum's running sums, in the same order
@@ -160,7 +179,7 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
             for i in range(len(side)):
                 if best is None or dist[first + i] < best[0]:
                     # s0 + linspace(0, length, samples)[k], the one element
-                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], rows.shape[1], nearest[first + i]))
+                    best = (dist[first + i], starts[i] + linspace_at(0.0, lengths[i], samples, nearest[first + i]))
             first += len(side)
             lo, hi = keep_off * total, (1 - keep_off) * total
             at = float(min(max(best[1], lo), hi))  # np.clip's value (NaN kept)
@@ -182,20 +201,28 @@ def place_spoke_ends(boundary, graph, templates, keep_off: float = 0.02, snap: f
                 else:
                     grid = linspace(edge.t0, edge.t1, 129)
                     cum = np.concatenate([[0.0], np.cumsum(crv.length_between(grid[:-1], grid[1:]))])
-                t = float(np.interp(local * cum[-1], cum, grid))
-                point = crv.evaluate(t)[0]
-                cuts.append(("b", edge.curve, t, point))
+                t = float(interp(local * cum[-1], cum, grid))
+                on_curves.append((ends, len(ends), len(cuts), (edge.curve, t)))
+                cuts.append(("b", edge.curve, t, None))
+                point = None  # evaluated below
             else:
                 if e in arc_table:  # edge_samples' own arc-length table of the polyline
                     cum = arc_table[e][1]
                 else:
                     cum = polyline_arc_length(edge.points)
-                point = np.array([np.interp(local * cum[-1], cum, edge.points[:, 0]),
-                                  np.interp(local * cum[-1], cum, edge.points[:, 1])])
+                point = np.array([interp(local * cum[-1], cum, edge.points[:, 0]),
+                                  interp(local * cum[-1], cum, edge.points[:, 1])])
                 cuts.append(("s", edge.split, float("nan"), point))
             ends.append(point)
-        out.append(Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
-                            np.asarray(ends, float)))  # dataclasses.replace(tpl, spoke_ends=…)
+        placed.append((len(out), tpl, ends))
+        out.append(None)  # the template, once its ends are all there
+    _curve_points(boundary, [key for _, _, _, key in on_curves], memo)
+    for ends, at, k, key in on_curves:
+        ends[at] = memo[key]
+        cuts[k] = cuts[k][:3] + (memo[key],)
+    for i, tpl, ends in placed:
+        out[i] = Template(tpl.block, tpl.kind, tpl.m, tpl.centre, tpl.singularities,
+                          np.asarray(ends, float))  # dataclasses.replace(tpl, spoke_ends=…)
     return tuple(out), cuts
 
 
@@ -204,14 +231,35 @@ def side_halves(graph, sides, template) -> list:
     ``(edge, forward)`` runs V_i → M_i and M_i → V_(i+1) of the edge graph
     (built with the template's spoke ends as cuts)."""
     out = []
-    for side, end in zip(sides.sides, template.spoke_ends):
-        starts = [graph.edges[e].start if fw else graph.edges[e].end for e, fw in side]
-        d = row_norms(graph.vertices[starts] - end)
-        k = int(np.argmin(d))
-        if k == 0 or d[k] > 1e-6 * max(graph.edges[side[0][0]].length, 1e-300):
+    edges = graph.edges
+    for side, end in zip(sides.sides, template.spoke_ends.tolist()):
+        starts = [edges[e].start if fw else edges[e].end for e, fw in side]
+        d = _distances(np.take(graph.vertices, starts, axis=0).tolist(), end)
+        k = _argmin(d)
+        if k == 0 or d[k] > 1e-6 * max(edges[side[0][0]].length, 1e-300):
             raise MeshingError(f"block {sides.block}: a spoke end is not a vertex inside its side")
         out.append((side[:k], side[k:]))
     return out
+
+
+def _distances(points, end) -> list:
+    """``row_norms(np.array(points) - end).tolist()`` for 2-D points (lists):
+    each row's √(dx² + dy²), the same IEEE operations (numpy's sum of a
+    row's two squares is their one addition; math.sqrt rounds correctly)."""
+    ex, ey = end
+    return [math.sqrt((x - ex) * (x - ex) + (y - ey) * (y - ey)) for x, y in points]
+
+
+def _argmin(values) -> int:
+    """``int(np.argmin(values))`` of a non-empty list of floats: the first
+    smallest, or the first nan when there is one."""
+    best = 0
+    for k, v in enumerate(values):
+        if v != v:
+            return k
+        if v < values[best]:
+            best = k
+    return best
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -267,7 +315,7 @@ def template_layout(decomposition) -> Layout:
     boundary = decomposition.singularities.medial_axis.boundary
     memo = {}  # curve points and lengths, for the second graph
     graph = edge_graph(decomposition, memo=memo)
-    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph))
+    templates, cuts = place_spoke_ends(boundary, graph, choose_templates(decomposition, graph), memo=memo)
     if cuts:
         graph = edge_graph(decomposition, cuts, memo)
     return Layout(graph, templates)

@@ -1,7 +1,8 @@
 """The meshing stage's shortcuts give the numbers of the code they replace,
 bit for bit: the Laplacian's adjacency rows without scipy's sparse matrix,
 the median, a line's speeds, the polyline and arc-length node placement,
-edge_samples' arc-length tables and the node lists' conversions."""
+edge_samples' arc-length tables, the node lists' conversions and np.interp's
+compiled routine called directly."""
 
 import warnings
 
@@ -286,3 +287,62 @@ def test_any_below_is_numpys_any():
             corners[rng.integers(0, len(corners)), rng.integers(0, 4)] = np.nan
         level = float(rng.uniform(-1, 1))
         assert _bits(_arrays.any_below(corners, level)) == _bits((corners < level).any(axis=1))
+
+
+def test_interp_is_numpys():
+    """_arrays.interp (np.interp's compiled routine, called directly) gives
+    np.interp's numbers and types: array and scalar queries, queries out of
+    range, on a knot, nan and infinite, repeated knots, column views."""
+    from medial_cad.meshing._arrays import interp
+
+    rng = np.random.default_rng(13)
+    for trial in range(300):
+        k = int(rng.integers(1, 12))
+        xp = np.sort(rng.normal(size=k) * 10.0 ** rng.integers(-3, 4))
+        if trial % 4 == 0 and k > 2:
+            xp[1] = xp[2]  # a repeated knot
+        table = rng.normal(size=(k, 2))
+        fp = table[:, trial % 2]  # a column view, as the polyline nodes pass
+        x = np.concatenate([rng.uniform(xp[0] - 1, xp[-1] + 1, size=int(rng.integers(0, 20))), xp,
+                            [np.nan, np.inf, -np.inf]])
+        for query in (x, float(x[0]), x[:1], np.float64(x[-4])):
+            got, want = interp(query, xp, fp), np.interp(query, xp, fp)
+            assert type(got) is type(want)
+            assert np.asarray(got).tobytes() == np.asarray(want).tobytes()
+
+
+def test_polylines_nodes_are_one_call_each():
+    """node_placement._polylines_nodes (the segment lengths of many
+    polylines in one call) gives each polyline's own nodes and table."""
+    rng = np.random.default_rng(19)
+    polylines, fractions = [], []
+    for _ in range(60):
+        pts = rng.normal(size=(int(rng.integers(2, 9)), 2)) * 10 ** rng.uniform(-5, 5)
+        if rng.random() < 0.1:
+            pts[1] = pts[0]
+        polylines.append(pts[:, ::-1][:, ::-1] if rng.random() < 0.2 else pts)  # some strided views
+        fractions.append(linspace(0.0, 1.0, int(rng.integers(2, 40))))
+    got = node_placement._polylines_nodes(polylines, fractions)
+    assert node_placement._polylines_nodes([], []) == []
+    for (xy, cum), pts, fraction in zip(got, polylines, fractions):
+        assert _bits(cum) == _bits(node_placement.polyline_arc_length(pts))
+        assert _bits(xy) == _bits(node_placement._polyline_nodes(pts, fraction))
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "annulus"])
+def test_edges_nodes_are_edge_nodes(name):
+    from medial_cad.meshing.intervals import assign_intervals
+    from medial_cad.meshing.sizing import Sizing
+    from medial_cad.meshing.templates import template_layout
+
+    dec = meshed(name)[1]
+    boundary = dec.singularities.medial_axis.boundary
+    layout = template_layout(dec)
+    size = quad_mesh.DEFAULT_RELATIVE_SIZE * boundary.diagonal
+    sizing = Sizing(float(size), quad_mesh.DEFAULT_SAGITTA)
+    counts = assign_intervals(boundary, layout.graph, layout.templates, float(size), None, sizing).edges
+    for scale in (1, 2):
+        got = node_placement.edges_nodes(boundary, layout.graph.edges, counts * scale, sizing)
+        for e, n, placed in zip(layout.graph.edges, counts * scale, got, strict=True):
+            want = node_placement.edge_nodes(boundary, e, int(n), sizing)
+            assert [_bits(a) for a in placed] == [_bits(a) for a in want]
