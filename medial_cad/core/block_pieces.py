@@ -98,12 +98,29 @@ def _diff(a: np.ndarray) -> np.ndarray:
     return a[1:] - a[:-1]
 
 
+def _trig_kernels():
+    """The kernels (:func:`.jit.kernels`) where they are already in use (a
+    piece's 513 samples never load numba) and numba's cos, sin and atan2
+    are numpy's here; else None."""
+    k = jit.kernels(513)
+    return k if k is not None and _trig_is_numpys() else None
+
+
 def _arc_kernel():
     """The compiled arc weights (:func:`._kernels_pieces.arc_weights`) where
-    the kernels are already in use (a piece's 513 samples never load numba)
-    and numba's cos, sin and atan2 are numpy's here; else None."""
-    k = jit.kernels(513)
-    return k.arc_weights if k is not None and _trig_is_numpys() else None
+    :func:`_trig_kernels` are there; else None."""
+    k = _trig_kernels()
+    return k.arc_weights if k is not None else None
+
+
+def _nurbs_form(curve):
+    """(reversed, t0 + t1, the NURBS) of a NURBS curve or of one reversed,
+    for the kernels of :mod:`._kernels_blocks`; None for other curves."""
+    if type(curve) is Nurbs:
+        return False, 0.0, curve
+    if type(curve) is Reversed and type(curve.base) is Nurbs:
+        return True, curve.t0 + curve.t1, curve.base
+    return None
 
 
 @functools.lru_cache(maxsize=None)
@@ -124,14 +141,21 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
         return crv.evaluate(linspace(t0, t1, n))
     grid = linspace(t0, t1, 513)
+    k = _trig_kernels()
+    form = _nurbs_form(crv) if k is not None else None
+    if form is not None:  # the numpy code below in one kernel (Curve.evaluate and .derivative: horner's)
+        flip, t01, base = form
+        weight = k.nurbs_weights(grid, flip, t01, base.t0, base.t1, base._inner, base._origin, base._value,
+                                 base._first, base._rational, float(b.spacing))
+        return crv.evaluate(np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid))
     if type(crv) is Arc:
-        kernel = _arc_kernel()
-        if kernel is not None:
+        if k is not None:
             (cx, cy) = crv.centre.tolist()
-            weight, ok = kernel(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
-            if ok:  # (else the angles need unwrapping: numpy below)
-                n = _count(weight[-1])
-                return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
+            weight, ok = k.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
+            if not ok:  # the angles need unwrapping
+                weight = k.arc_turn_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
+            n = _count(weight[-1])
+            return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
         # Arc.derivative and Arc.evaluate column by column (the same products
         # and sums), with one cosine and sine between them
         a = crv._angle(grid)
@@ -192,6 +216,15 @@ def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
     (:func:`_nurbs_breaks`); other curves ask :meth:`Curve.green` itself."""
     if type(curve).green is not Curve.green:
         return curve.green(ta, tb, pieces)
+    form = _nurbs_form(curve) if Nurbs._breaks is _NURBS_BREAKS and Reversed._breaks is _REVERSED_BREAKS else None
+    k = jit.kernels(513) if form is not None else None
+    if k is not None:  # the break points and the integrand below in one kernel
+        flip, t01, base = form
+        half, integrand, ok = k.nurbs_green_terms(float(ta), float(tb), pieces, _knots(base), _GAUSS_X, flip, t01,
+                                                  base.t0, base.t1, base._inner, base._origin, base._value,
+                                                  base._first, base._rational)
+        if ok:
+            return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
     if type(curve) is Nurbs and Nurbs._breaks is _NURBS_BREAKS:
         grid = _nurbs_breaks(curve, ta, tb, pieces)
     elif type(curve) is Reversed and type(curve.base) is Nurbs and Reversed._breaks is _REVERSED_BREAKS \
@@ -231,9 +264,7 @@ def _nurbs_breaks(crv, ta: float, tb: float, pieces: int) -> np.ndarray:
     """``Nurbs._breaks``: the knot spans inside [ta, tb], each cut into
     ``per`` pieces, as np.linspace(a, b, per + 1) for each span gives them
     (i · ((b − a) / per) + a, the last b), in one array operation."""
-    knots = _KNOTS.get(crv)
-    if knots is None:
-        knots = _KNOTS[crv] = np.unique(np.asarray(crv.knots, float))
+    knots = _knots(crv)
     lo, hi = min(ta, tb), max(ta, tb)
     edges = np.concatenate([[lo], knots[(knots > lo) & (knots < hi)], [hi]])
     per = max(2, -(-pieces // max(len(edges) - 1, 1)))
@@ -246,3 +277,11 @@ def _nurbs_breaks(crv, ta: float, tb: float, pieces: int) -> np.ndarray:
     rows[:, -1] = b
     grid = np.unique(rows.ravel())
     return grid if ta <= tb else grid[::-1]
+
+
+def _knots(crv) -> np.ndarray:
+    """``np.unique(crv.knots)`` of a NURBS, remembered."""
+    knots = _KNOTS.get(crv)
+    if knots is None:
+        knots = _KNOTS[crv] = np.unique(np.asarray(crv.knots, float))
+    return knots

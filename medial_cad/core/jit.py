@@ -54,11 +54,13 @@ def _load():
     import types
 
     try:
-        from . import _kernels_build, _kernels_curves, _kernels_medial, _kernels_pieces, _kernels_sampling
+        from . import (_kernels_blocks, _kernels_build, _kernels_curves, _kernels_medial, _kernels_pieces,
+                       _kernels_sampling)
     except Exception:  # numba missing, or broken against this numpy
         return None
     ns = types.SimpleNamespace()
-    for mod in (_kernels_build, _kernels_curves, _kernels_medial, _kernels_pieces, _kernels_sampling):
+    for mod in (_kernels_blocks, _kernels_build, _kernels_curves, _kernels_medial, _kernels_pieces,
+                _kernels_sampling):
         for name in mod.__all__:
             setattr(ns, name, getattr(mod, name))
     return ns

@@ -1,0 +1,240 @@
+"""Numba kernels of the blocks' boundary pieces, in the namespace
+:func:`.jit.kernels` gives (:mod:`.block_pieces` uses them only once the
+kernels are in use, when its numpy code evaluates NURBS with
+:func:`._kernels_nurbs.horner` too):
+
+* :func:`nurbs_weights`, the sampling weights of a piece of a NURBS curve
+  (or of one reversed) for :func:`.block_pieces._sample_piece`, only where
+  numba's atan2 is numpy's bit for bit
+  (:func:`._kernels_ellipse.trig_matches_numpy`);
+* :func:`arc_turn_weights`, the same for a piece of an arc whose tangent
+  direction wraps past ±π (``np.unwrap``'s case, which
+  :func:`._kernels_pieces.arc_weights` leaves to numpy), under the same
+  condition;
+* :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
+  integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
+  (plain arithmetic: no probe); the weighted sum stays numpy's.
+
+Every function does, element by element and in the same order, what the
+numpy code does: the same Horner evaluation (:func:`._kernels_nurbs.horner`
+itself), the same quotients, differences, products and sums (numba leaves
+products and sums unfused without ``fastmath``), numpy's running sums left
+to right, and ``np.unwrap`` as numpy writes it (``np.mod`` being Python's
+float ``%``, which numba implements as CPython does: fmod moved to the
+divisor's sign, a zero remainder taking that sign too).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from ._kernels_nurbs import horner
+
+__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms"]
+
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+
+
+@_inline
+def _turns(angle):
+    """np.abs(np.diff(angle)), or where one of those is not below π (or
+    NaN) np.abs(np.diff(np.unwrap(angle)))."""
+    n = len(angle)
+    turn = np.empty(max(n - 1, 0))
+    wrapped = False
+    for i in range(n - 1):
+        turn[i] = abs(angle[i + 1] - angle[i])
+        if not turn[i] < math.pi:
+            wrapped = True
+    if not wrapped:
+        return turn
+    period = 2 * math.pi
+    high = period / 2
+    low = -high
+    up = np.empty(n)
+    up[0] = angle[0]
+    total = 0.0
+    for i in range(n - 1):
+        dd = angle[i + 1] - angle[i]
+        ddmod = (dd - low) % period + low
+        if ddmod == low and dd > 0:
+            ddmod = high
+        correct = ddmod - dd
+        if abs(dd) < high:
+            correct = 0.0
+        total = correct if i == 0 else total + correct
+        up[i + 1] = angle[i + 1] + total
+    for i in range(n - 1):
+        turn[i] = abs(up[i + 1] - up[i])
+    return turn
+
+
+@_inline
+def _weights(length, turn, spacing):
+    """np.concatenate([[0], np.cumsum(length / (0.5 spacing) + turn /
+    radians(2.5))])."""
+    half = 0.5 * spacing
+    degree = math.radians(2.5)
+    weight = np.empty(len(length) + 1)
+    weight[0] = 0.0
+    total = 0.0
+    for i in range(len(length)):
+        step = length[i] / half + turn[i] / degree
+        total = step if i == 0 else total + step
+        weight[i + 1] = total
+    return weight
+
+
+@_inline
+def _points_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational):
+    """(points, derivatives) of Curve.evaluate and .derivative at ``t`` for a
+    NURBS curve (``flip``: one reversed, at t01 − t with the derivative
+    negated)."""
+    n = len(t)
+    s = np.empty(n)
+    for k in range(n):
+        s[k] = t01 - t[k] if flip else t[k]
+    h = horner(s, t0, t1, inner, origin, value)
+    g = horner(s, t0, t1, inner, origin, first)
+    p = np.empty((n, 2))
+    d = np.empty((n, 2))
+    for k in range(n):
+        if rational:
+            p[k, 0] = h[k, 0] / h[k, 2]
+            p[k, 1] = h[k, 1] / h[k, 2]
+            w0 = g[k, 2]
+            d[k, 0] = (g[k, 3] - g[k, 5] * (g[k, 0] / w0)) / w0
+            d[k, 1] = (g[k, 4] - g[k, 5] * (g[k, 1] / w0)) / w0
+        else:
+            p[k, 0], p[k, 1] = h[k, 0], h[k, 1]
+            d[k, 0], d[k, 1] = g[k, 0], g[k, 1]
+        if flip:
+            d[k, 0], d[k, 1] = -d[k, 0], -d[k, 1]
+    return p, d
+
+
+@_jit
+def nurbs_weights(grid, flip, t01, t0, t1, inner, origin, value, first, rational, spacing):
+    """The cumulative sampling weight (n,) of a NURBS piece at the ``grid``
+    parameters: the tangents' directions (atan2), the chords' lengths, the
+    turns between samples (unwrapped where one reaches π), the steps and
+    their running sum, as :func:`.block_pieces._sample_piece` makes them."""
+    p, d = _points_tangents(grid, flip, t01, t0, t1, inner, origin, value, first, rational)
+    n = len(grid)
+    angle = np.empty(n)
+    for k in range(n):
+        angle[k] = math.atan2(d[k, 1], d[k, 0])
+    length = np.empty(max(n - 1, 0))
+    for k in range(n - 1):
+        cx, cy = p[k + 1, 0] - p[k, 0], p[k + 1, 1] - p[k, 1]
+        length[k] = math.sqrt(cx * cx + cy * cy)
+    return _weights(length, _turns(angle), spacing)
+
+
+@_jit
+def arc_turn_weights(grid, start_angle, sweep, radius, cx, cy, spacing):
+    """The cumulative sampling weight (n,) of an arc at the ``grid``
+    parameters as :func:`.block_pieces._sample_piece`'s numpy code for arcs
+    makes it, turns unwrapped where one reaches π."""
+    n = len(grid)
+    rs = radius * sweep
+    angle = np.empty(n)
+    x, y = np.empty(n), np.empty(n)
+    for k in range(n):
+        a = start_angle + sweep * grid[k]
+        c, s = math.cos(a), math.sin(a)
+        angle[k] = math.atan2(rs * c, rs * -s)
+        x[k], y[k] = cx + radius * c, cy + radius * s
+    length = np.empty(max(n - 1, 0))
+    for k in range(n - 1):
+        dx, dy = x[k + 1] - x[k], y[k + 1] - y[k]
+        length[k] = math.sqrt(dx * dx + dy * dy)
+    return _weights(length, _turns(angle), spacing)
+
+
+@_inline
+def _breaks(knots, ta, tb, pieces):
+    """(grid, ok): block_pieces._nurbs_breaks (the knot spans inside [ta,
+    tb], each cut into equal pieces, without repeats, reversed if tb < ta);
+    not ok where a span has zero length or the grid is not increasing (or
+    repeats a zero, whose sign np.unique's sort could pick either way)."""
+    lo = tb if tb < ta else ta
+    hi = tb if tb > ta else ta
+    m = 0
+    for k in range(len(knots)):
+        if knots[k] > lo and knots[k] < hi:
+            m += 1
+    edges = np.empty(m + 2)
+    edges[0] = lo
+    j = 1
+    for k in range(len(knots)):
+        if knots[k] > lo and knots[k] < hi:
+            edges[j] = knots[k]
+            j += 1
+    edges[m + 1] = hi
+    spans = m + 1
+    per = max(2, -(-pieces // spans))
+    rows = np.empty(spans * (per + 1))
+    for i in range(spans):
+        a, b = edges[i], edges[i + 1]
+        step = (b - a) / per
+        if step == 0:
+            return rows, False
+        for r in range(per):
+            rows[i * (per + 1) + r] = float(r) * step + a
+        rows[i * (per + 1) + per] = b
+    grid = np.empty(len(rows))
+    grid[0] = rows[0]
+    if rows[0] != rows[0]:
+        return rows, False
+    g = 1
+    for k in range(1, len(rows)):
+        if rows[k] < rows[k - 1] or rows[k] != rows[k]:
+            return rows, False
+        if rows[k] == rows[k - 1]:
+            if rows[k] == 0.0:
+                return rows, False
+            continue
+        grid[g] = rows[k]
+        g += 1
+    grid = grid[:g]
+    return (grid if ta <= tb else grid[::-1].copy()), True
+
+
+@_jit
+def nurbs_green_terms(ta, tb, pieces, knots, nodes, flip, t01, t0, t1, inner, origin, value, first, rational):
+    """(half (m,), integrand (m, len(nodes)), ok) of
+    :func:`.block_pieces._green_of` on a NURBS curve (``flip``: one
+    reversed, whose breaks are its base's at t01 − ta, t01 − tb, flipped
+    back): the pieces' half widths and x·y' − y·x' at their Gauss nodes,
+    for the caller's ``0.5 * np.sum(half * (integrand @ weights))``; not ok
+    where the break points need numpy (see :func:`_breaks`)."""
+    if flip:
+        grid, ok = _breaks(knots, t01 - ta, t01 - tb, pieces)
+        for k in range(len(grid)):
+            grid[k] = t01 - grid[k]
+    else:
+        grid, ok = _breaks(knots, ta, tb, pieces)
+    g = len(nodes)
+    m = max(len(grid) - 1, 0)
+    half = np.empty(m)
+    t = np.empty(m * g)
+    if not ok:
+        return half, np.empty((m, g)), False
+    for i in range(m):
+        a, b = grid[i], grid[i + 1]
+        half[i] = 0.5 * (b - a)
+        mid = 0.5 * (a + b)
+        for j in range(g):
+            t[i * g + j] = mid + half[i] * nodes[j]
+    p, d = _points_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational)
+    integrand = np.empty((m, g))
+    for i in range(m):
+        for j in range(g):
+            k = i * g + j
+            integrand[i, j] = p[k, 0] * d[k, 1] - p[k, 1] * d[k, 0]
+    return half, integrand, True

@@ -1,0 +1,136 @@
+"""The kernels of _kernels_blocks against the numpy code they stand in for,
+bit for bit: NURBS sampling weights and arc weights with unwrapped turns
+(block_pieces._sample_piece), NURBS Green integrals (block_pieces._green_of),
+and their pieces (np.unwrap's turns, the break points)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from medial_cad.core import block_pieces, jit, shapes
+from medial_cad.core.geometry import Arc, Curve, Nurbs, Reversed
+
+pytest.importorskip("numba")
+
+
+@pytest.fixture
+def kernels_on():
+    was = jit.enabled()
+    jit.enabled(True)
+    yield jit.kernels()
+    jit.enabled(was)
+
+
+def _slow(fn, *args):
+    """``fn(*args)`` with the kernels off (numpy's code), then on again."""
+    jit.enabled(False)
+    try:
+        return fn(*args)
+    finally:
+        jit.enabled(True)
+
+
+def _pieces(rng, crv, k):
+    out = [(crv.t0, crv.t1), (crv.t1, crv.t0), (crv.t0, crv.t0 + 1e-9), (crv.t1 - 1e-12, crv.t1)]
+    out += [tuple(np.sort(rng.uniform(crv.t0, crv.t1, 2))) for _ in range(k)]
+    out += [tuple(rng.uniform(crv.t0, crv.t1, 2)) for _ in range(k)]
+    return [(float(a), float(b)) for a, b in out]
+
+
+def _nurbs_curves():
+    """The paper's NURBS curves (reversed on the aerofoil), their bases, and
+    a rational one with a repeated inner knot."""
+    b = [s for s in shapes.paper_set() if s.name == "two_element_aerofoil"][0].boundary()
+    found = [(b, c) for c in b.curves if type(c) in (Nurbs, Reversed)]
+    curves = [c for _, c in found] + [c.base for _, c in found if type(c) is Reversed]
+    rational = Nurbs(np.array([0, 0, 0, 0.5, 0.5, 1, 1, 1.0]), np.array([[0, 0], [1, 2], [2, 0], [3, 1], [4, -1.0]]),
+                     2, np.array([1.0, 0.7, 1.3, 0.9, 1.0]))
+    curves += [rational, Reversed(rational)]
+    return b, curves
+
+
+def _unwrap_turns(angle):
+    """block_pieces._sample_piece's turns: |Δangle|, unwrapped where one is not below π."""
+    turn = np.abs(np.diff(angle))
+    if not (turn < math.pi).all():
+        turn = np.abs(np.diff(np.unwrap(angle)))
+    return turn
+
+
+def test_turns_are_numpys_unwrap(kernels_on):
+    from medial_cad.core._kernels_blocks import _turns
+
+    rng = np.random.default_rng(5)
+    cases = [np.array([0.0, math.pi, 0.0, -math.pi, math.pi, 0.5]), np.array([3.0, -3.0, 3.1, -3.1]),
+             np.array([0.0, 2 * math.pi, -2 * math.pi, 4 * math.pi]), np.array([1.0, np.nan, 2.0]),
+             np.array([-0.0, 0.0, -0.0]), np.array([0.0, math.pi, 2 * math.pi, 3 * math.pi]),
+             np.array([1.0, np.inf, 0.0]), np.array([2.0])]
+    for _ in range(300):
+        n = int(rng.integers(2, 600))
+        walk = np.cumsum(rng.normal(0, rng.choice([0.01, 1.0, 3.0]), n))
+        cases += [walk, np.arctan2(np.sin(walk), np.cos(walk)), rng.uniform(-4, 4, n)]
+    for angle in cases:
+        with np.errstate(invalid="ignore"):
+            want = _unwrap_turns(angle)
+        assert _turns(angle).tobytes() == want.tobytes()
+
+
+def test_breaks_are_nurbs_breaks(kernels_on):
+    from medial_cad.core._kernels_blocks import _breaks
+
+    rng = np.random.default_rng(9)
+    _, curves = _nurbs_curves()
+    for crv in curves:
+        base = crv.base if type(crv) is Reversed else crv
+        knots = block_pieces._knots(base)
+        cases = _pieces(rng, base, 40) + [(float(k), float(k2)) for k, k2 in zip(knots[:-1], knots[1:])]
+        cases += [(float(knots[1]), float(knots[-2])), (0.3, 0.3)]
+        for ta, tb in cases:
+            for pieces in (64, 1, 7, 300):
+                grid, ok = _breaks(knots, ta, tb, pieces)
+                if ok:
+                    assert grid.tobytes() == Nurbs._breaks(base, ta, tb, pieces).tobytes()
+                else:
+                    assert ta == tb
+
+
+def test_nurbs_samples_are_numpys(kernels_on):
+    if block_pieces._trig_kernels() is None:
+        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    rng = np.random.default_rng(31)
+    b, curves = _nurbs_curves()
+    for crv in curves:
+        fake = type("B", (), {"curves": [crv], "spacing": b.spacing})()
+        for t0, t1 in _pieces(rng, crv, 30):
+            fast = block_pieces._sample_piece(fake, 0, t0, t1)
+            assert np.array_equal(fast, _slow(block_pieces._sample_piece, fake, 0, t0, t1))
+
+
+def test_wrapping_arc_samples_are_numpys(kernels_on):
+    if block_pieces._trig_kernels() is None:
+        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    rng = np.random.default_rng(37)
+    b = shapes.paper_set()[0].boundary()
+    arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([0.5, -0.25]), 2.0, 3.0, 2 * math.pi),
+            Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
+    wrapped = 0
+    for crv in arcs:
+        fake = type("B", (), {"curves": [crv], "spacing": b.spacing})()
+        for t0, t1 in _pieces(rng, crv, 30):
+            grid = np.linspace(t0, t1, 513)
+            _, ok = jit.kernels().arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist(),
+                                              float(b.spacing))
+            wrapped += not ok
+            fast = block_pieces._sample_piece(fake, 0, t0, t1)
+            assert np.array_equal(fast, _slow(block_pieces._sample_piece, fake, 0, t0, t1))
+    assert wrapped > 20
+
+
+def test_nurbs_green_is_curve_green(kernels_on):
+    rng = np.random.default_rng(41)
+    _, curves = _nurbs_curves()
+    for crv in curves:
+        for t0, t1 in _pieces(rng, crv, 40) + [(0.4, 0.4)]:
+            fast = block_pieces._green_of(crv, t0, t1)
+            assert fast == _slow(block_pieces._green_of, crv, t0, t1) == Curve.green(crv, t0, t1)
