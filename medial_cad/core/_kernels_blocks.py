@@ -13,7 +13,10 @@ kernels are in use, when its numpy code evaluates NURBS with
   condition;
 * :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
   integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
-  (plain arithmetic: no probe); the weighted sum stays numpy's.
+  (plain arithmetic: no probe); the weighted sum stays numpy's;
+* :func:`ring_and_lowest`, a block outline's ring without near-duplicate
+  points and its lowest-leftmost point, for :func:`.block_outline.outline`
+  (plain arithmetic and comparisons: no probe).
 
 Every function does, element by element and in the same order, what the
 numpy code does: the same Horner evaluation (:func:`._kernels_nurbs.horner`
@@ -33,7 +36,7 @@ import numpy as np
 
 from ._kernels_nurbs import horner
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms"]
+__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms", "ring_and_lowest"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -238,3 +241,39 @@ def nurbs_green_terms(ta, tb, pieces, knots, nodes, flip, t01, t0, t1, inner, or
             k = i * g + j
             integrand[i, j] = p[k, 0] * d[k, 1] - p[k, 1] * d[k, 0]
     return half, integrand, True
+
+
+@_jit
+def ring_and_lowest(points, tol):
+    """(ring, lowest) of a cycle's concatenated piece samples: the points
+    kept by :func:`.block_outline._ring` before its test of the last point
+    against the first (the first point, and every point more than ``tol``
+    from the one before it, ``np.sqrt(np.add.reduce(d * d, axis=1))``), and
+    the index of the lexicographically smallest point (x, then y; the first
+    of equal ones), or -1 where a coordinate there is NaN."""
+    n = len(points)
+    keep = np.empty(n, dtype=np.bool_)
+    keep[0] = True
+    k = 1
+    for i in range(1, n):
+        dx, dy = points[i, 0] - points[i - 1, 0], points[i, 1] - points[i - 1, 1]
+        keep[i] = math.sqrt(dx * dx + dy * dy) > tol
+        k += keep[i]
+    ring = np.empty((k, 2))
+    j = 0
+    for i in range(n):
+        if keep[i]:
+            ring[j, 0], ring[j, 1] = points[i, 0], points[i, 1]
+            j += 1
+    lowest = 0
+    for i in range(n):
+        x, y = points[i, 0], points[i, 1]
+        if x != x:
+            return ring, -1
+        bx, by = points[lowest, 0], points[lowest, 1]
+        if x < bx or (x == bx and y < by):
+            lowest = i
+    for i in range(n):
+        if points[i, 0] == points[lowest, 0] and points[i, 1] != points[i, 1]:
+            return ring, -1
+    return ring, lowest

@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from . import jit
 from .block_pieces import _memo
 
 _LIMIT = 4096  # outlines remembered per boundary (the memo starts afresh beyond)
@@ -42,8 +43,8 @@ def outline(graph, cycle, pieces, b) -> tuple:
         pts, angles = _corners(graph, cycle, pieces, b)
         for arr in (pts, angles):
             arr.setflags(write=False)
-        lowest = tuple(np.round(_lowest_left(np.concatenate([pc.points for pc in pieces])) / b.diagonal, 9))
-        return shapely.Polygon(_ring(pieces, graph.tol)), pts, angles, lowest
+        ring, low = _ring_and_lowest(pieces, graph.tol)
+        return shapely.Polygon(ring), pts, angles, tuple(np.round(low / b.diagonal, 9))
 
     if cycle is None:
         return make()
@@ -64,6 +65,20 @@ def with_holes(graph, poly, pieces, holes, b) -> tuple:
 
     key = ("holes", tuple(_piece_key(pc) for pc in pieces), tuple(tuple(_piece_key(pc) for pc in h) for h in holes))
     return _remembered(b, key, make)
+
+
+def _ring_and_lowest(pieces, tol) -> tuple:
+    """(:func:`_ring`, :func:`_lowest_left` of all the pieces' points) of a
+    cycle, in one pass of :func:`._kernels_blocks.ring_and_lowest` where the
+    kernels are in use (the same differences, norms and comparisons)."""
+    points = np.concatenate([pc.points for pc in pieces])
+    k = jit.kernels(len(points))
+    if k is None:
+        return _ring(pieces, tol), _lowest_left(points)
+    ring, lowest = k.ring_and_lowest(points, tol)
+    if len(ring) > 3 and np.linalg.norm(ring[-1] - ring[0]) <= tol:
+        ring = ring[:-1]
+    return ring, (points[lowest] if lowest >= 0 else _lowest_left(points))
 
 
 def _ring(pieces, tol) -> np.ndarray:

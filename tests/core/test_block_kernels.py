@@ -134,3 +134,43 @@ def test_nurbs_green_is_curve_green(kernels_on):
         for t0, t1 in _pieces(rng, crv, 40) + [(0.4, 0.4)]:
             fast = block_pieces._green_of(crv, t0, t1)
             assert fast == _slow(block_pieces._green_of, crv, t0, t1) == Curve.green(crv, t0, t1)
+
+
+def _reference_ring(pieces, tol):
+    """block_outline._ring as it was written (numpy's norm)."""
+    pts = np.concatenate([pc.points for pc in pieces])
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(pts, axis=0), axis=1) > tol])
+    pts = pts[keep]
+    if len(pts) > 3 and np.linalg.norm(pts[-1] - pts[0]) <= tol:
+        pts = pts[:-1]
+    return pts
+
+
+def test_ring_and_lowest_are_numpys(kernels_on):
+    from medial_cad.core import block_outline
+    from medial_cad.core.blocks import Piece
+
+    rng = np.random.default_rng(43)
+    tol = 1e-9
+    cycles = []
+    for _ in range(300):
+        k = int(rng.integers(1, 7))
+        pieces = []
+        for _ in range(k):
+            n = int(rng.integers(1, 300))
+            pts = np.round(rng.normal(size=(n, 2)), int(rng.integers(0, 3)))
+            if rng.random() < 0.3:  # near-duplicates and exact repeats
+                pts[1::3] = pts[::3][: len(pts[1::3])] + rng.choice([0.0, 1e-12, 1e-9, 2e-9])
+            pieces.append(Piece(pts))
+        if rng.random() < 0.3:  # closed: the last point on the first
+            pieces[-1] = Piece(np.concatenate([pieces[-1].points, pieces[0].points[:1] + 1e-12]))
+        cycles.append(pieces)
+    nan = np.array([[0.0, 1.0], [np.nan, 0.0], [0.0, np.nan], [-1.0, 2.0], [-1.0, np.nan], [-0.0, 0.0]])
+    cycles += [[Piece(nan)], [Piece(nan[:3])], [Piece(nan[2:])], [Piece(np.array([[-0.0, 0.0], [0.0, -0.0]]))]]
+    for pieces in cycles:
+        ring, low = block_outline._ring_and_lowest(pieces, tol)
+        pts = np.concatenate([pc.points for pc in pieces])
+        assert ring.tobytes() == _reference_ring(pieces, tol).tobytes() == block_outline._ring(pieces, tol).tobytes()
+        assert low.tobytes() == pts[np.lexsort((pts[:, 1], pts[:, 0]))[0]].tobytes()
+        slow = _slow(block_outline._ring_and_lowest, pieces, tol)
+        assert slow[0].tobytes() == ring.tobytes() and slow[1].tobytes() == low.tobytes()
