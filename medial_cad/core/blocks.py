@@ -147,7 +147,10 @@ class _Graph:
             key = _node_key(xy, on_boundary, self.tol)
         if key not in self.node_key:
             self.node_key[key] = len(self.node_xy)
-            self.node_xy.append(np.asarray(xy, float))
+            # the array itself where it is one of floats (np.asarray would make a new
+            # view of one whose dtype is float64 but not numpy's own instance, as from
+            # a kernel, and the segments remembered with the nodes' arrays be made again)
+            self.node_xy.append(xy if type(xy) is np.ndarray and xy.dtype == np.float64 else np.asarray(xy, float))
             if on_boundary is not None:
                 self.boundary_nodes[self.node_key[key]] = (on_boundary[0], on_boundary[1],
                                                            int(self.b.curve_loop[on_boundary[0]]),
