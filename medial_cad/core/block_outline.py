@@ -125,6 +125,9 @@ def _corners(graph, cycle, pieces, b):
     if "corner_at" not in memo:
         memo["corner_at"] = {(int(b.curve[s]), float(b.param[s])): k for k, s in enumerate(b.corners.sample)}
     corner_at = memo["corner_at"]
+    turns = memo.setdefault("turns", {})
+    if len(turns) >= _LIMIT:
+        turns.clear()
     for i, h in enumerate(cycle):
         u, v, depart, arrive, piece = graph.half[h]
         # corners inside this boundary piece (at the start of each later interval)
@@ -133,11 +136,26 @@ def _corners(graph, cycle, pieces, b):
             if k is not None:
                 pts.append(b.corners.position[k])
                 angles.append(b.corners.angle[k])
-        nxt = graph.half[cycle[(i + 1) % len(cycle)]]
-        turn = math.atan2(arrive[0] * nxt[2][1] - arrive[1] * nxt[2][0], float(arrive @ nxt[2]))
-        angle = math.pi - turn
-        if angle <= 1e-9:  # a dead end walked back: a full turn
-            angle = 2 * math.pi
+        leave = graph.half[cycle[(i + 1) % len(cycle)]][2]
         pts.append(graph.node_xy[v])
-        angles.append(angle)
+        angles.append(_node_angle(turns, arrive, leave))
     return np.asarray(pts, float).reshape(-1, 2), np.asarray(angles, float)
+
+
+def _node_angle(turns, arrive, leave) -> float:
+    """The interior angle at a node between the direction a cycle arrives in
+    and the one it leaves in (read-only arrays the graphs share: a
+    boundary tangent, a split segment's direction), remembered in
+    ``turns`` with them (kept, so their ids stay theirs): most of a new
+    block's nodes are an old block's too."""
+    key = (id(arrive), id(leave))
+    hit = turns.get(key)
+    if hit is not None and hit[0] is arrive and hit[1] is leave:
+        return hit[2]
+    turn = math.atan2(arrive[0] * leave[1] - arrive[1] * leave[0], float(arrive @ leave))
+    angle = math.pi - turn
+    if angle <= 1e-9:  # a dead end walked back: a full turn
+        angle = 2 * math.pi
+    if not (arrive.flags.writeable or leave.flags.writeable):
+        turns[key] = (arrive, leave, angle)
+    return angle

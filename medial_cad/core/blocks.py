@@ -396,8 +396,7 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
         keys.append(lowest + centroid)
         inside = np.zeros(0, dtype=np.int64)
         if singularities is not None and len(singularities):
-            inside = np.nonzero(shapely.contains_xy(polygon, singularities.positions[:, 0],
-                                                    singularities.positions[:, 1]))[0]
+            inside = _inside(b, polygon, singularities.positions)
         for arr in (quads, inside):
             arr.setflags(write=False)
         blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
@@ -406,6 +405,25 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     # of each block, then by its centroid (blocks can share that point)
     ordered = tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
     return _claim_on_sides(ordered, singularities, graph.tol) if singularities is not None else ordered
+
+
+def _inside(b: Boundary, polygon, positions) -> np.ndarray:
+    """The indices of the points ``positions`` inside ``polygon`` (shapely's
+    contains_xy), remembered with the polygon (outlines share theirs:
+    :func:`.block_outline.with_holes`; kept, so its id stays its own) and
+    the points' coordinates; read-only."""
+    import shapely
+
+    memo = _memo(b).setdefault("inside", {})
+    key = (id(polygon), positions.shape, positions.tobytes())
+    hit = memo.get(key)
+    if hit is None or hit[0] is not polygon:
+        if len(memo) >= 4096:
+            memo.clear()
+        inside = np.nonzero(shapely.contains_xy(polygon, positions[:, 0], positions[:, 1]))[0]
+        inside.setflags(write=False)
+        hit = memo[key] = (polygon, inside)
+    return hit[1]
 
 
 def _claim_on_sides(blocks, singularities, tol) -> tuple:

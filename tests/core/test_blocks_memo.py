@@ -2,6 +2,8 @@
 splits give (so the split segments made with them are found again), and
 builds from remembered parts give the blocks fresh ones would."""
 
+import math
+
 import numpy as np
 
 from medial_cad.core import blocks, jit, shapes
@@ -72,3 +74,49 @@ def test_segments_are_found_again_and_builds_repeat():
                     _same(first, blocks._blocks_from_splits(fresh, sp, sing, nq))
     finally:
         jit.enabled(was)
+
+
+def _reference_angle(arrive, leave):
+    """block_outline._corners' angle at a node, as it was written."""
+    turn = math.atan2(arrive[0] * leave[1] - arrive[1] * leave[0], float(arrive @ leave))
+    angle = math.pi - turn
+    return 2 * math.pi if angle <= 1e-9 else angle
+
+
+def test_node_angles_remembered_are_the_angles():
+    from medial_cad.core.block_outline import _node_angle
+
+    rng = np.random.default_rng(3)
+    turns = {}
+    dirs = [d / np.linalg.norm(d) for d in rng.normal(size=(40, 2))]
+    dirs += [np.array([1.0, 0.0]), np.array([-1.0, 0.0]), np.array([0.0, -0.0])]
+    for d in dirs:
+        d.setflags(write=False)
+    for _ in range(2):  # made, then found again
+        for a in dirs:
+            for c in dirs[::3] + [-a]:
+                assert _node_angle(turns, a, c) == _reference_angle(a, c)
+    assert turns
+    loose = np.array([0.6, 0.8])  # writeable: not remembered (its values could change)
+    n = len(turns)
+    assert _node_angle(turns, loose, dirs[0]) == _reference_angle(loose, dirs[0]) and len(turns) == n
+    loose[:] = [0.8, -0.6]
+    assert _node_angle(turns, loose, dirs[0]) == _reference_angle(loose, dirs[0])
+
+
+def test_inside_remembered_is_contains_xy():
+    import shapely
+
+    from medial_cad.core.blocks import _inside
+
+    b = shapes.rectangle(10, 4).boundary()
+    square = shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])
+    pts = np.array([[1.0, 1.0], [3.0, 1.0], [2.0, 1.0], [0.5, 1.5]])
+    want = np.nonzero(shapely.contains_xy(square, pts[:, 0], pts[:, 1]))[0]
+    got = _inside(b, square, pts)
+    assert got.tolist() == want.tolist() == [0, 3] and not got.flags.writeable
+    assert _inside(b, square, pts) is got  # found again
+    pts[1] = [1.5, 0.5]  # the same array with other points: asked again
+    assert _inside(b, square, pts).tolist() == [0, 1, 3]
+    other = shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])  # an equal polygon of its own
+    assert _inside(b, other, pts).tolist() == [0, 1, 3]
