@@ -19,8 +19,8 @@ kernels are in use, when its numpy code evaluates NURBS with
   (plain arithmetic and comparisons: no probe).
 
 Every function does, element by element and in the same order, what the
-numpy code does: the same Horner evaluation (:func:`._kernels_nurbs.horner`
-itself), the same quotients, differences, products and sums (numba leaves
+numpy code does: the same Horner evaluation (:func:`._kernels_nurbs.horner`'s
+steps), the same quotients, differences, products and sums (numba leaves
 products and sums unfused without ``fastmath``), numpy's running sums left
 to right, and ``np.unwrap`` as numpy writes it (``np.mod`` being Python's
 float ``%``, which numba implements as CPython does: fmod moved to the
@@ -34,7 +34,7 @@ import math
 import numba
 import numpy as np
 
-from ._kernels_nurbs import horner
+from ._kernels_nurbs import _clamp, _horner, _span
 
 __all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms", "ring_and_lowest"]
 
@@ -96,25 +96,28 @@ def _weights(length, turn, spacing):
 def _points_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational):
     """(points, derivatives) of Curve.evaluate and .derivative at ``t`` for a
     NURBS curve (``flip``: one reversed, at t01 − t with the derivative
-    negated)."""
-    n = len(t)
-    s = np.empty(n)
-    for k in range(n):
-        s[k] = t01 - t[k] if flip else t[k]
-    h = horner(s, t0, t1, inner, origin, value)
-    g = horner(s, t0, t1, inner, origin, first)
+    negated): :func:`._kernels_nurbs.horner`'s clamp, span and Horner sums
+    for both polynomials, the span found once a point (the last one's where
+    it holds the point, as the search would find it: sorted parameters
+    rarely leave a span)."""
+    n, m = len(t), len(inner)
     p = np.empty((n, 2))
     d = np.empty((n, 2))
+    i = 0
     for k in range(n):
+        tk = _clamp(t01 - t[k] if flip else t[k], t0, t1)
+        if not ((i == 0 or inner[i - 1] <= tk) and (i == m or tk < inner[i])):
+            i = _span(inner, tk)
+        u = tk - origin[i]
         if rational:
-            p[k, 0] = h[k, 0] / h[k, 2]
-            p[k, 1] = h[k, 1] / h[k, 2]
-            w0 = g[k, 2]
-            d[k, 0] = (g[k, 3] - g[k, 5] * (g[k, 0] / w0)) / w0
-            d[k, 1] = (g[k, 4] - g[k, 5] * (g[k, 1] / w0)) / w0
+            w = _horner(value, i, 2, u)
+            p[k, 0], p[k, 1] = _horner(value, i, 0, u) / w, _horner(value, i, 1, u) / w
+            w0, w1 = _horner(first, i, 2, u), _horner(first, i, 5, u)
+            d[k, 0] = (_horner(first, i, 3, u) - w1 * (_horner(first, i, 0, u) / w0)) / w0
+            d[k, 1] = (_horner(first, i, 4, u) - w1 * (_horner(first, i, 1, u) / w0)) / w0
         else:
-            p[k, 0], p[k, 1] = h[k, 0], h[k, 1]
-            d[k, 0], d[k, 1] = g[k, 0], g[k, 1]
+            p[k, 0], p[k, 1] = _horner(value, i, 0, u), _horner(value, i, 1, u)
+            d[k, 0], d[k, 1] = _horner(first, i, 0, u), _horner(first, i, 1, u)
         if flip:
             d[k, 0], d[k, 1] = -d[k, 0], -d[k, 1]
     return p, d
