@@ -48,8 +48,9 @@ def _arclength(b: Boundary, curve: int, param: float) -> float:
 
 
 def _boundary_piece(b: Boundary, intervals: tuple) -> tuple:
-    """(points, tangent at the start, tangent at the end) of the boundary
-    between two nodes, as intervals (curve, t0, t1); remembered."""
+    """(points, tangent at the start, tangent at the end, (angle of the
+    first, angle back along the second)) of the boundary between two nodes,
+    as intervals (curve, t0, t1); remembered."""
     memo = _memo(b)
     key = ("b", intervals)
     if key not in memo:
@@ -57,7 +58,8 @@ def _boundary_piece(b: Boundary, intervals: tuple) -> tuple:
         pts.setflags(write=False)
         c0, t0, _ = intervals[0]
         c1, _, t1 = intervals[-1]
-        memo[key] = (pts, _tangent_at(b, c0, t0), _tangent_at(b, c1, t1))
+        start, end = _tangent_at(b, c0, t0), _tangent_at(b, c1, t1)
+        memo[key] = (pts, start, end, (math.atan2(start[1], start[0]), math.atan2(-end[1], -end[0])))
     return memo[key]
 
 

@@ -140,6 +140,9 @@ class _Graph:
         self.boundary_nodes = {}  # node -> (curve, param, loop, s)
         self.out = {}  # node -> list of half-edge ids
         self.half = []  # (u, v, depart_dir, arrive_dir, piece)
+        # each half-edge's departing angle and the angle back along its arrival
+        # (atan2 of the directions, made with them: the graphs share them)
+        self.depart_angle, self.back_angle = [], []
         self._build()
 
     def _node(self, xy, on_boundary=None, key=None):
@@ -157,8 +160,10 @@ class _Graph:
                                                            _arclength(self.b, *on_boundary))
         return self.node_key[key]
 
-    def _add(self, u, v, depart, arrive, piece):
+    def _add(self, u, v, depart, arrive, piece, angles):
         self.half.append((u, v, np.asarray(depart, float), np.asarray(arrive, float), piece))
+        self.depart_angle.append(angles[0])
+        self.back_angle.append(angles[1])
         self.out.setdefault(u, []).append(len(self.half) - 1)
 
     def _build(self):
@@ -172,12 +177,14 @@ class _Graph:
                 made = segments.get((si, j))
                 if made is None or made[0] is not pu or made[1] is not pv:
                     made = segments[si, j] = (pu, pv) + _segment(pu, pv, si, self.tol)
-                _, _, d, back, fwd, bwd = made
+                _, _, d, back, fwd, bwd, ahead, behind = made
                 half, out = self.half, self.out  # two _add calls, inlined
                 half.append((u, v, d, d, fwd))
                 out.setdefault(u, []).append(len(half) - 1)
                 half.append((v, u, back, back, bwd))
                 out.setdefault(v, []).append(len(half) - 1)
+                self.depart_angle += (ahead, behind)  # -back is d: the angle back from v is d's
+                self.back_angle += (behind, ahead)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
         for lp in range(b.n_loops):
@@ -189,8 +196,8 @@ class _Graph:
                 _, nb = nodes[(k + 1) % len(nodes)]
                 intervals = tuple(self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
                                                   full=len(nodes) == 1))
-                pts, depart, arrive = _boundary_piece(b, intervals)
-                self._add(a, nb, depart, arrive, Piece(pts, intervals))
+                pts, depart, arrive, angles = _boundary_piece(b, intervals)
+                self._add(a, nb, depart, arrive, Piece(pts, intervals), angles)
 
     def _intervals(self, start, end, full=False):
         b = self.b
@@ -210,9 +217,7 @@ class _Graph:
     def trace(self):
         half, out = self.half, self.out
         n = len(half)
-        # each half-edge's departing angle and the angle back along its arrival, once
-        depart = [math.atan2(hf[2][1], hf[2][0]) for hf in half]
-        back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in half]
+        depart, back_of = self.depart_angle, self.back_angle
         owner = [hf[4].split for hf in half]
         full = 2 * math.pi
         used = [False] * n
@@ -294,8 +299,8 @@ def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:
 
 
 def _segment(pu, pv, si, tol) -> tuple:
-    """(direction, reversed direction, forward piece, backward piece) of the
-    split segment pu → pv."""
+    """(direction, reversed direction, forward piece, backward piece, and the
+    angles of the two directions) of the split segment pu → pv."""
     d = pv - pu
     if np.hypot(*d) <= tol:
         raise DecompositionError(f"split {si} has a zero-length segment")
@@ -304,7 +309,8 @@ def _segment(pu, pv, si, tol) -> tuple:
     back = -d
     for arr in (d, back, seg):
         arr.setflags(write=False)
-    return d, back, Piece(seg, (), si), Piece(seg[::-1], (), si)
+    return (d, back, Piece(seg, (), si), Piece(seg[::-1], (), si), math.atan2(d[1], d[0]),
+            math.atan2(back[1], back[0]))
 
 
 def _pattern(b: Boundary, angles) -> np.ndarray:

@@ -120,3 +120,17 @@ def test_inside_remembered_is_contains_xy():
     assert _inside(b, square, pts).tolist() == [0, 1, 3]
     other = shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])  # an equal polygon of its own
     assert _inside(b, other, pts).tolist() == [0, 1, 3]
+
+
+def test_half_edge_angles_are_their_directions():
+    for name in ("two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "annulus"):
+        shape, sing, calls = _recorded(name)
+        b = shape.boundary()
+        for splits, _ in calls + calls:  # made, then remembered
+            g = blocks._Graph(b, list(splits))
+            # trace's angles as it made them from the half-edges
+            depart = [math.atan2(hf[2][1], hf[2][0]) for hf in g.half]
+            back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in g.half]
+            assert g.depart_angle == depart and g.back_angle == back_of
+            assert [math.copysign(1, x) for x in g.depart_angle + g.back_angle] == \
+                   [math.copysign(1, x) for x in depart + back_of]
