@@ -161,7 +161,7 @@ class _Graph:
         return self.node_key[key]
 
     def _add(self, u, v, depart, arrive, piece, angles):
-        self.half.append((u, v, np.asarray(depart, float), np.asarray(arrive, float), piece))
+        self.half.append((u, v, depart, arrive, piece))
         self.depart_angle.append(angles[0])
         self.back_angle.append(angles[1])
         self.out.setdefault(u, []).append(len(self.half) - 1)
@@ -194,10 +194,30 @@ class _Graph:
                 continue
             for k, (_, a) in enumerate(nodes):
                 _, nb = nodes[(k + 1) % len(nodes)]
-                intervals = tuple(self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
-                                                  full=len(nodes) == 1))
-                pts, depart, arrive, angles = _boundary_piece(b, intervals)
-                self._add(a, nb, depart, arrive, Piece(pts, intervals), angles)
+                piece, depart, arrive, angles = self._boundary_half(self.boundary_nodes[a][:2],
+                                                                    self.boundary_nodes[nb][:2], len(nodes) == 1)
+                self._add(a, nb, depart, arrive, piece, angles)
+
+    def _boundary_half(self, start, end, full) -> tuple:
+        """(piece, departing direction, arriving direction, their angles as
+        :func:`._boundary_piece` gives them) of the boundary from node
+        ``start`` to node ``end`` (curve, param; ``full``: the whole loop
+        round), remembered per boundary (graphs share the piece, as they
+        share their split segments): most of a trial's boundary pieces are
+        the last trial's. Known by the ends' values and the signs of their
+        parameters (a zero's sign would go into the intervals)."""
+        memo = _memo(self.b).setdefault("boundary_halves", {})
+        key = (start, end, full, math.copysign(1.0, start[1]), math.copysign(1.0, end[1]))
+        hit = memo.get(key)
+        if hit is None:
+            if len(memo) >= 4096:
+                memo.clear()
+            intervals = tuple(self._intervals(start, end, full=full))
+            pts, depart, arrive, angles = _boundary_piece(self.b, intervals)
+            # (np.asarray once: of a float64 array whose dtype is not numpy's own
+            # instance, as a kernel makes them, it would be a new view every time)
+            hit = memo[key] = (Piece(pts, intervals), np.asarray(depart, float), np.asarray(arrive, float), angles)
+        return hit
 
     def _intervals(self, start, end, full=False):
         b = self.b

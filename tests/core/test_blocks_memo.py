@@ -134,3 +134,34 @@ def test_half_edge_angles_are_their_directions():
             assert g.depart_angle == depart and g.back_angle == back_of
             assert [math.copysign(1, x) for x in g.depart_angle + g.back_angle] == \
                    [math.copysign(1, x) for x in depart + back_of]
+
+
+def test_boundary_halves_remembered_are_made_ones():
+    from medial_cad.core.block_pieces import _boundary_piece
+
+    for name in ("two_element_aerofoil", "plate_with_holes", "annulus"):
+        shape, sing, calls = _recorded(name)
+        b = shape.boundary()
+        for splits, _ in calls + calls:
+            g = blocks._Graph(b, list(splits))
+            for u, v, depart, arrive, piece in g.half:
+                if not piece.on_boundary:
+                    continue
+                # as _build made them before they were remembered
+                n = sum(1 for x in g.boundary_nodes.values() if x[2] == g.boundary_nodes[u][2])
+                intervals = tuple(g._intervals(g.boundary_nodes[u][:2], g.boundary_nodes[v][:2], full=n == 1))
+                pts, d0, d1, _ = _boundary_piece(b, intervals)
+                assert piece.intervals == intervals and piece.points is pts
+                assert np.asarray(d0, float).tobytes() == depart.tobytes()
+                assert np.asarray(d1, float).tobytes() == arrive.tobytes()
+
+
+def test_boundary_halves_keep_the_sign_of_a_zero():
+    b = shapes.rectangle(10, 4).boundary()
+    g = blocks._Graph(b, [])
+    c = next(i for i, t0 in enumerate(b.curve_t0) if t0 == 0.0)
+    t1 = float(b.curve_t1[c])
+    pos = g._boundary_half((c, 0.0), (c, 0.5 * t1), False)
+    neg = g._boundary_half((c, -0.0), (c, 0.5 * t1), False)
+    assert math.copysign(1, pos[0].intervals[0][1]) == 1 and math.copysign(1, neg[0].intervals[0][1]) == -1
+    assert g._boundary_half((c, -0.0), (c, 0.5 * t1), False) is neg
