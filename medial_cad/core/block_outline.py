@@ -5,11 +5,13 @@ corners, polygons and order keys are made once.
 A block's outer cycle is known by its pieces (a boundary piece by its
 intervals, a split segment by its points): the corners, the polygon and the
 lowest-leftmost point depend on nothing else, and the polygon with holes
-also on the holes' pieces.
+also on the holes' pieces. The singularities inside a block are found
+with its polygon, and remembered with it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -159,3 +161,44 @@ def _node_angle(turns, arrive, leave) -> float:
     if not (arrive.flags.writeable or leave.flags.writeable):
         turns[key] = (arrive, leave, angle)
     return angle
+
+
+def _inside(b, polygon, positions) -> np.ndarray:
+    """The indices of the points ``positions`` inside ``polygon`` (shapely's
+    contains_xy), remembered with the polygon (outlines share theirs:
+    :func:`with_holes`; kept, so its id stays its own) and
+    the points' coordinates; read-only."""
+    import shapely
+
+    memo = _memo(b).setdefault("inside", {})
+    key = (id(polygon), positions.shape, positions.tobytes())
+    hit = memo.get(key)
+    if hit is None or hit[0] is not polygon:
+        if len(memo) >= 4096:
+            memo.clear()
+        inside = np.nonzero(shapely.contains_xy(polygon, positions[:, 0], positions[:, 1]))[0]
+        inside.setflags(write=False)
+        hit = memo[key] = (polygon, inside)
+    return hit[1]
+
+
+def _claim_on_sides(blocks, singularities, tol) -> tuple:
+    """A singularity on a side between blocks (a split through it, as along
+    a face's axis of symmetry) is inside none of them; the first block, in
+    order, whose closure holds it (within ``tol``) takes it. Which block
+    had it used to hang on the last bit of its position."""
+    import shapely
+
+    owned = {int(j) for blk in blocks for j in blk.singularities}
+    loose = [j for j in range(len(singularities)) if j not in owned]
+    if not loose:
+        return blocks
+    blocks = list(blocks)
+    for j, point in zip(loose, shapely.points(singularities.positions[loose])):
+        for bi, blk in enumerate(blocks):
+            if shapely.distance(blk.polygon, point) <= tol:
+                inside = np.sort(np.append(blk.singularities, j))
+                inside.setflags(write=False)
+                blocks[bi] = dataclasses.replace(blk, singularities=inside)
+                break
+    return tuple(blocks)

@@ -27,7 +27,7 @@ import weakref
 import numpy as np
 
 from ..errors import MedialCadError
-from .block_outline import _ring, outline, with_holes  # noqa: F401 (_ring for tests)
+from .block_outline import _claim_on_sides, _inside, _ring, outline, with_holes  # noqa: F401 (_ring for tests)
 from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
@@ -431,44 +431,3 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     # of each block, then by its centroid (blocks can share that point)
     ordered = tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
     return _claim_on_sides(ordered, singularities, graph.tol) if singularities is not None else ordered
-
-
-def _inside(b: Boundary, polygon, positions) -> np.ndarray:
-    """The indices of the points ``positions`` inside ``polygon`` (shapely's
-    contains_xy), remembered with the polygon (outlines share theirs:
-    :func:`.block_outline.with_holes`; kept, so its id stays its own) and
-    the points' coordinates; read-only."""
-    import shapely
-
-    memo = _memo(b).setdefault("inside", {})
-    key = (id(polygon), positions.shape, positions.tobytes())
-    hit = memo.get(key)
-    if hit is None or hit[0] is not polygon:
-        if len(memo) >= 4096:
-            memo.clear()
-        inside = np.nonzero(shapely.contains_xy(polygon, positions[:, 0], positions[:, 1]))[0]
-        inside.setflags(write=False)
-        hit = memo[key] = (polygon, inside)
-    return hit[1]
-
-
-def _claim_on_sides(blocks, singularities, tol) -> tuple:
-    """A singularity on a side between blocks (a split through it, as along
-    a face's axis of symmetry) is inside none of them; the first block, in
-    order, whose closure holds it (within ``tol``) takes it. Which block
-    had it used to hang on the last bit of its position."""
-    import shapely
-
-    owned = {int(j) for blk in blocks for j in blk.singularities}
-    loose = [j for j in range(len(singularities)) if j not in owned]
-    if not loose:
-        return blocks
-    blocks = list(blocks)
-    for j, point in zip(loose, shapely.points(singularities.positions[loose])):
-        for bi, blk in enumerate(blocks):
-            if shapely.distance(blk.polygon, point) <= tol:
-                inside = np.sort(np.append(blk.singularities, j))
-                inside.setflags(write=False)
-                blocks[bi] = dataclasses.replace(blk, singularities=inside)
-                break
-    return tuple(blocks)

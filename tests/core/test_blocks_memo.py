@@ -107,7 +107,7 @@ def test_node_angles_remembered_are_the_angles():
 def test_inside_remembered_is_contains_xy():
     import shapely
 
-    from medial_cad.core.blocks import _inside
+    from medial_cad.core.block_outline import _inside
 
     b = shapes.rectangle(10, 4).boundary()
     square = shapely.Polygon([(0, 0), (2, 0), (2, 2), (0, 2)])
