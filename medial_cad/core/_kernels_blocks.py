@@ -14,6 +14,9 @@ kernels are in use, when its numpy code evaluates NURBS with
 * :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
   integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
   (plain arithmetic: no probe); the weighted sum stays numpy's;
+* :func:`nurbs_points` and :func:`nurbs_tangents`, Curve.evaluate and
+  Curve.tangent of a NURBS curve (or of one reversed) for the pieces' samples,
+  ends and end tangents (plain arithmetic: no probe);
 * :func:`ring_and_lowest`, a block outline's ring without near-duplicate
   points and its lowest-leftmost point, for :func:`.block_outline.outline`
   (plain arithmetic and comparisons: no probe).
@@ -36,7 +39,8 @@ import numpy as np
 
 from ._kernels_nurbs import _clamp, _horner, _span
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms", "ring_and_lowest"]
+__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms", "ring_and_lowest", "nurbs_points",
+           "nurbs_tangents"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -280,3 +284,22 @@ def ring_and_lowest(points, tol):
         if points[i, 0] == points[lowest, 0] and points[i, 1] != points[i, 1]:
             return ring, -1
     return ring, lowest
+
+
+@_jit
+def nurbs_points(t, flip, t01, t0, t1, inner, origin, value, first, rational):
+    """Curve.evaluate of a NURBS curve (or of one reversed) at ``t`` (k,):
+    (k, 2)."""
+    return _points_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational)[0]
+
+
+@_jit
+def nurbs_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational):
+    """Curve.tangent of a NURBS curve (or of one reversed) at ``t`` (k,): the
+    derivatives over their norms ``np.sqrt(np.add.reduce(d * d, axis=1))``,
+    (k, 2)."""
+    d = _points_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational)[1]
+    for k in range(len(t)):
+        norm = math.sqrt(d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1])
+        d[k, 0], d[k, 1] = d[k, 0] / norm, d[k, 1] / norm
+    return d

@@ -69,7 +69,12 @@ def _tangent_at(b: Boundary, curve: int, param: float) -> np.ndarray:
     memo = _memo(b)
     key = ("t", curve, param)
     if key not in memo:
-        tangent = b.curves[curve].tangent(param)[0]
+        crv = b.curves[curve]
+        nurbs = _nurbs_args(crv)
+        if nurbs is not None:  # Curve.tangent in one kernel
+            tangent = nurbs[0].nurbs_tangents(np.array([param], dtype=float), *nurbs[1:])[0]
+        else:
+            tangent = crv.tangent(param)[0]
         tangent.setflags(write=False)
         memo[key] = tangent
     return memo[key]
@@ -115,6 +120,20 @@ def _arc_kernel():
     return k.arc_weights if k is not None else None
 
 
+def _nurbs_args(curve):
+    """(kernels, then the curve's arguments to the NURBS kernels of
+    :mod:`._kernels_blocks` after the parameters) where the kernels are
+    in use (as for :func:`_trig_kernels`, the NURBS evaluations of numpy's
+    code are then :func:`._kernels_nurbs.horner`'s) and ``curve`` is a NURBS
+    or one reversed; else None."""
+    form = _nurbs_form(curve)
+    k = jit.kernels(513) if form is not None else None
+    if k is None:
+        return None
+    flip, t01, base = form
+    return k, flip, t01, base.t0, base.t1, base._inner, base._origin, base._value, base._first, base._rational
+
+
 def _nurbs_form(curve):
     """(reversed, t0 + t1, the NURBS) of a NURBS curve or of one reversed,
     for the kernels of :mod:`._kernels_blocks`; None for other curves."""
@@ -144,12 +163,10 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         return crv.evaluate(linspace(t0, t1, n))
     grid = linspace(t0, t1, 513)
     k = _trig_kernels()
-    form = _nurbs_form(crv) if k is not None else None
-    if form is not None:  # the numpy code below in one kernel (Curve.evaluate and .derivative: horner's)
-        flip, t01, base = form
-        weight = k.nurbs_weights(grid, flip, t01, base.t0, base.t1, base._inner, base._origin, base._value,
-                                 base._first, base._rational, float(b.spacing))
-        return crv.evaluate(np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid))
+    nurbs = _nurbs_args(crv) if k is not None else None
+    if nurbs is not None:  # the numpy code below in kernels (Curve.evaluate and .derivative: horner's)
+        weight = k.nurbs_weights(grid, *nurbs[1:], float(b.spacing))
+        return k.nurbs_points(np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid), *nurbs[1:])
     if type(crv) is Arc:
         if k is not None:
             (cx, cy) = crv.centre.tolist()
@@ -218,13 +235,11 @@ def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
     (:func:`_nurbs_breaks`); other curves ask :meth:`Curve.green` itself."""
     if type(curve).green is not Curve.green:
         return curve.green(ta, tb, pieces)
-    form = _nurbs_form(curve) if Nurbs._breaks is _NURBS_BREAKS and Reversed._breaks is _REVERSED_BREAKS else None
-    k = jit.kernels(513) if form is not None else None
-    if k is not None:  # the break points and the integrand below in one kernel
-        flip, t01, base = form
-        half, integrand, ok = k.nurbs_green_terms(float(ta), float(tb), pieces, _knots(base), _GAUSS_X, flip, t01,
-                                                  base.t0, base.t1, base._inner, base._origin, base._value,
-                                                  base._first, base._rational)
+    nurbs = _nurbs_args(curve) if Nurbs._breaks is _NURBS_BREAKS and Reversed._breaks is _REVERSED_BREAKS else None
+    if nurbs is not None:  # the break points and the integrand below in one kernel
+        base = curve.base if nurbs[1] else curve
+        half, integrand, ok = nurbs[0].nurbs_green_terms(float(ta), float(tb), pieces, _knots(base), _GAUSS_X,
+                                                         *nurbs[1:])
         if ok:
             return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
     if type(curve) is Nurbs and Nurbs._breaks is _NURBS_BREAKS:
@@ -287,3 +302,12 @@ def _knots(crv) -> np.ndarray:
     if knots is None:
         knots = _KNOTS[crv] = np.unique(np.asarray(crv.knots, float))
     return knots
+
+
+def _point(b: Boundary, curve: int, param: float) -> np.ndarray:
+    """``b.curves[curve].evaluate(param)[0]``, a NURBS's in one kernel."""
+    crv = b.curves[curve]
+    nurbs = _nurbs_args(crv)
+    if nurbs is not None:
+        return nurbs[0].nurbs_points(np.array([param], dtype=float), *nurbs[1:])[0]
+    return crv.evaluate(param)[0]

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import MedialCadError
 from .block_outline import _claim_on_sides, _inside, _ring, outline, with_holes  # noqa: F401 (_ring for tests)
-from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
+from .block_pieces import _arclength, _boundary_piece, _green, _memo, _point, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
 from .fastnum import row_norms
@@ -312,7 +312,7 @@ def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:
     memo = _memo(b).setdefault("end_points", {})
     key = (c, t)
     if key not in memo:
-        xy = b.curves[c].evaluate(t)[0]
+        xy = _point(b, c, t)
         xy.setflags(write=False)
         memo[key] = xy
     return memo[key]

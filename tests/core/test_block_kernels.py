@@ -174,3 +174,34 @@ def test_ring_and_lowest_are_numpys(kernels_on):
         assert low.tobytes() == pts[np.lexsort((pts[:, 1], pts[:, 0]))[0]].tobytes()
         slow = _slow(block_outline._ring_and_lowest, pieces, tol)
         assert slow[0].tobytes() == ring.tobytes() and slow[1].tobytes() == low.tobytes()
+
+
+def test_nurbs_points_and_tangents_are_the_curves(kernels_on):
+    rng = np.random.default_rng(47)
+    b, curves = _nurbs_curves()
+    for crv in curves:
+        fake = type("B", (), {"curves": [crv]})()
+        t = np.concatenate([rng.uniform(crv.t0, crv.t1, 300), [crv.t0, crv.t1, crv.t0 - 1.0, crv.t1 + 1.0]])
+        args = block_pieces._nurbs_args(crv)
+        for name, fast in (("evaluate", args[0].nurbs_points), ("tangent", args[0].nurbs_tangents)):
+            got = fast(t, *args[1:])
+            assert got.tobytes() == getattr(crv, name)(t).tobytes() == _slow(getattr(crv, name), t).tobytes()
+        for x in t[:40].tolist():
+            assert block_pieces._point(fake, 0, x).tobytes() == crv.evaluate(x)[0].tobytes()
+            assert block_pieces._point(fake, 0, x).tobytes() == _slow(block_pieces._point, fake, 0, x).tobytes()
+    line = shapes.paper_set()[0].boundary()
+    assert block_pieces._nurbs_args(line.curves[0]) is None
+    assert block_pieces._point(line, 0, 0.25).tobytes() == line.curves[0].evaluate(0.25)[0].tobytes()
+
+
+def test_nurbs_end_tangents_are_the_curves(kernels_on):
+    b = [s for s in shapes.paper_set() if s.name == "two_element_aerofoil"][0].boundary()
+    rng = np.random.default_rng(53)
+    for c, crv in enumerate(b.curves):
+        for x in rng.uniform(crv.t0, crv.t1, 30).tolist() + [crv.t0, crv.t1]:
+            fast = block_pieces._tangent_at(b, c, x)
+            assert fast.tobytes() == crv.tangent(x)[0].tobytes() and not fast.flags.writeable
+    fresh = [s for s in shapes.paper_set() if s.name == "two_element_aerofoil"][0].boundary()
+    for c, crv in enumerate(fresh.curves):
+        x = 0.5 * (crv.t0 + crv.t1)
+        assert _slow(block_pieces._tangent_at, fresh, c, x).tobytes() == block_pieces._tangent_at(b, c, x).tobytes()
