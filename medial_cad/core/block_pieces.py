@@ -12,6 +12,7 @@ import numpy as np
 
 from . import jit
 from .boundary import Boundary
+from .curve_table import ARC, LINE
 from .fastnum import linspace
 from .geometry import _GAUSS_W, _GAUSS_X, Arc, Curve, Line, Nurbs, Reversed
 
@@ -43,8 +44,34 @@ def _arclength(b: Boundary, curve: int, param: float) -> float:
     memo = _memo(b)
     key = ("s", int(curve), float(param))
     if key not in memo:
-        memo[key] = float(b.locate([curve], [param])[1][0])
+        memo[key] = _locate_one(b, int(curve), float(param))
     return memo[key]
+
+
+def _locate_one(b: Boundary, curve: int, param: float) -> float:
+    """``float(b.locate([curve], [param])[1][0])``. On a face with curves
+    other than lines and arcs, with the kernels in use, that is the sample
+    at or before the point (:func:`._kernels_nurbs.sample_at_or_before`)
+    and its arclength plus the curve table's length from it: these are its
+    steps for the one point, without its grouping of queries by curve (the
+    same kernel, the same differences and products, the same curve's
+    length_between on the same one-element arrays)."""
+    table = b.curve_table
+    if type(b) is not Boundary or not len(table.others) or jit.kernels(1) is None:
+        return float(b.locate([curve], [param])[1][0])
+    from ._kernels_nurbs import sample_at_or_before
+
+    c, t = np.array([curve], dtype=np.int64), np.array([param], dtype=float)
+    _, first, last, _ = b._sample_keys
+    i = sample_at_or_before(c, t, first, last, b.param)
+    ta = b.param[i]
+    if table.kind[curve] == LINE:
+        length = (t - ta) * table.scale[c]
+    elif table.kind[curve] == ARC:
+        length = (t - ta) * table.radius[c] * np.abs(table.sweep[c])
+    else:
+        length = table.curves[curve].length_between(ta, t)
+    return float((b.arclength[i] + length)[0])
 
 
 def _boundary_piece(b: Boundary, intervals: tuple) -> tuple:

@@ -7,6 +7,8 @@ import math
 import numpy as np
 
 from medial_cad.core import blocks, jit, shapes
+from medial_cad.core.boundary import Boundary
+from medial_cad.core.geometry import Arc, Nurbs
 from medial_cad.core.decompose import decompose
 from medial_cad.core.medial import medial_axis
 from medial_cad.core.singularities import locate_singularities
@@ -165,3 +167,26 @@ def test_boundary_halves_keep_the_sign_of_a_zero():
     neg = g._boundary_half((c, -0.0), (c, 0.5 * t1), False)
     assert math.copysign(1, pos[0].intervals[0][1]) == 1 and math.copysign(1, neg[0].intervals[0][1]) == -1
     assert g._boundary_half((c, -0.0), (c, 0.5 * t1), False) is neg
+
+
+def test_one_point_located_as_boundary_locate():
+    from medial_cad.core.block_pieces import _locate_one
+
+    rng = np.random.default_rng(59)
+    was = jit.enabled()
+    try:
+        for on in (True, False):
+            jit.enabled(on)
+            faces = [[s for s in shapes.paper_set() if s.name == name][0].boundary()
+                     for name in ("two_element_aerofoil", "ellipse", "plate_with_holes", "l_shape")]
+            # an arc beside a NURBS curve (the curve table's arcs among other curves)
+            faces.append(Boundary.from_loops([Arc(np.array([0.0, 0.0]), 1.0, 0.0, math.pi),
+                                              Nurbs(np.array([0, 0, 0, 1, 1, 1.0]),
+                                                    np.array([[-1.0, 0.0], [0.0, -0.7], [1.0, 0.0]]), 2)]))
+            for b in faces:
+                for c, crv in enumerate(b.curves):
+                    ts = rng.uniform(crv.t0, crv.t1, 25).tolist() + [crv.t0, crv.t1, float(b.param[b.curve == c][1])]
+                    for t in ts:
+                        assert _locate_one(b, c, t) == float(b.locate([c], [t])[1][0])
+    finally:
+        jit.enabled(was)
