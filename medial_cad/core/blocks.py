@@ -143,6 +143,7 @@ class _Graph:
         # each half-edge's departing angle and the angle back along its arrival
         # (atan2 of the directions, made with them: the graphs share them)
         self.depart_angle, self.back_angle = [], []
+        self.greens = []  # each half-edge's Green integrals, interval by interval (none on a split)
         self._build()
 
     def _node(self, xy, on_boundary=None, key=None):
@@ -160,8 +161,9 @@ class _Graph:
                                                            _arclength(self.b, *on_boundary))
         return self.node_key[key]
 
-    def _add(self, u, v, depart, arrive, piece, angles):
+    def _add(self, u, v, piece, depart, arrive, angles, greens):
         self.half.append((u, v, depart, arrive, piece))
+        self.greens.append(greens)
         self.depart_angle.append(angles[0])
         self.back_angle.append(angles[1])
         self.out.setdefault(u, []).append(len(self.half) - 1)
@@ -184,6 +186,7 @@ class _Graph:
                 half.append((v, u, back, back, bwd))
                 out.setdefault(v, []).append(len(half) - 1)
                 self.depart_angle += (ahead, behind)  # -back is d: the angle back from v is d's
+                self.greens += ((), ())
                 self.back_angle += (behind, ahead)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
@@ -194,13 +197,13 @@ class _Graph:
                 continue
             for k, (_, a) in enumerate(nodes):
                 _, nb = nodes[(k + 1) % len(nodes)]
-                piece, depart, arrive, angles = self._boundary_half(self.boundary_nodes[a][:2],
-                                                                    self.boundary_nodes[nb][:2], len(nodes) == 1)
-                self._add(a, nb, depart, arrive, piece, angles)
+                self._add(a, nb, *self._boundary_half(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
+                                                      len(nodes) == 1))
 
     def _boundary_half(self, start, end, full) -> tuple:
         """(piece, departing direction, arriving direction, their angles as
-        :func:`._boundary_piece` gives them) of the boundary from node
+        :func:`._boundary_piece` gives them, the Green integrals of its
+        intervals) of the boundary from node
         ``start`` to node ``end`` (curve, param; ``full``: the whole loop
         round), remembered per boundary (graphs share the piece, as they
         share their split segments): most of a trial's boundary pieces are
@@ -216,7 +219,9 @@ class _Graph:
             pts, depart, arrive, angles = _boundary_piece(self.b, intervals)
             # (np.asarray once: of a float64 array whose dtype is not numpy's own
             # instance, as a kernel makes them, it would be a new view every time)
-            hit = memo[key] = (Piece(pts, intervals), np.asarray(depart, float), np.asarray(arrive, float), angles)
+            greens = tuple(_green(self.b.curves[c], t0, t1) for c, t0, t1 in intervals)
+            hit = memo[key] = (Piece(pts, intervals), np.asarray(depart, float), np.asarray(arrive, float), angles,
+                               greens)
         return hit
 
     def _intervals(self, start, end, full=False):
@@ -393,7 +398,8 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     loops = []
     for cycle in cycles:
         pieces = tuple(graph.half[h][4] for h in cycle)
-        area = _cycle_area(pieces) + sum(_green(b.curves[c], t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
+        # (the pieces' Green integrals, made with them, in the same order)
+        area = _cycle_area(pieces) + sum(g for h in cycle for g in graph.greens[h])
         loops.append((cycle, pieces, area))
     for lp in graph.free_loops:  # a loop no split touches: one cycle of its own
         members = np.nonzero(b.curve_loop == lp)[0]

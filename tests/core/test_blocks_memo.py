@@ -124,7 +124,9 @@ def test_inside_remembered_is_contains_xy():
     assert _inside(b, other, pts).tolist() == [0, 1, 3]
 
 
-def test_half_edge_angles_are_their_directions():
+def test_half_edge_angles_and_greens_are_their_pieces():
+    from medial_cad.core.block_pieces import _green
+
     for name in ("two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "annulus"):
         shape, sing, calls = _recorded(name)
         b = shape.boundary()
@@ -134,6 +136,11 @@ def test_half_edge_angles_are_their_directions():
             depart = [math.atan2(hf[2][1], hf[2][0]) for hf in g.half]
             back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in g.half]
             assert g.depart_angle == depart and g.back_angle == back_of
+            # the areas' Green integrals as _blocks_from_splits asked for them
+            for cycle in g.trace():
+                pieces = [g.half[h][4] for h in cycle]
+                want = sum(_green(b.curves[c], t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
+                assert sum(x for h in cycle for x in g.greens[h]) == want
             assert [math.copysign(1, x) for x in g.depart_angle + g.back_angle] == \
                    [math.copysign(1, x) for x in depart + back_of]
 
