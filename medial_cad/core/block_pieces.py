@@ -186,8 +186,11 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     or a flap's nose stays round)."""
     crv = b.curves[curve]
     if crv.kind == "line":
-        n = _count(float(crv.length_between(t0, t1)[0]) / b.spacing * 2)
-        return crv.evaluate(linspace(t0, t1, n))
+        if type(crv) is Line:  # Line.length_between on floats: the same difference and product
+            length = (float(t1) - float(t0)) * crv.length
+        else:
+            length = float(crv.length_between(t0, t1)[0])
+        return crv.evaluate(linspace(t0, t1, _count(length / b.spacing * 2)))
     grid = linspace(t0, t1, 513)
     k = _trig_kernels()
     nurbs = _nurbs_args(crv) if k is not None else None

@@ -205,3 +205,18 @@ def test_nurbs_end_tangents_are_the_curves(kernels_on):
     for c, crv in enumerate(fresh.curves):
         x = 0.5 * (crv.t0 + crv.t1)
         assert _slow(block_pieces._tangent_at, fresh, c, x).tobytes() == block_pieces._tangent_at(b, c, x).tobytes()
+
+
+def test_line_sample_counts_are_length_betweens():
+    from medial_cad.core.geometry import Line
+
+    rng = np.random.default_rng(61)
+    lines = [Line(np.array([0.0, 0.0]), np.array([3.0, 4.0])), Line(np.array([1e4, -2.0]), np.array([1e4 + 1e-3, 7.0])),
+             Line(np.array([-1.0, 2.0]), np.array([-1.0, 2.0 + 1e-9]))]
+    for crv in lines:
+        for spacing in (0.01, 0.37, 5.0):
+            fake = type("B", (), {"curves": [crv], "spacing": spacing})()
+            for t0, t1 in [(0.0, 1.0), (1.0, 0.0)] + [tuple(rng.uniform(-0.1, 1.1, 2)) for _ in range(40)]:
+                n = block_pieces._count(float(crv.length_between(t0, t1)[0]) / spacing * 2)
+                want = crv.evaluate(np.linspace(t0, t1, n))
+                assert block_pieces._sample_piece(fake, 0, np.float64(t0), t1).tobytes() == want.tobytes()
