@@ -9,8 +9,9 @@ kernels are in use, when its numpy code evaluates NURBS with
   (:func:`._kernels_ellipse.trig_matches_numpy`);
 * :func:`arc_turn_weights`, the same for a piece of an arc whose tangent
   direction wraps past ±π (``np.unwrap``'s case, which
-  :func:`._kernels_pieces.arc_weights` leaves to numpy), under the same
-  condition;
+  :func:`._kernels_pieces.arc_weights` leaves to numpy), and
+  :func:`arc_points`, Arc.evaluate at the samples' parameters, under the
+  same condition;
 * :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
   integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
   (plain arithmetic: no probe); the weighted sum stays numpy's;
@@ -39,8 +40,8 @@ import numpy as np
 
 from ._kernels_nurbs import _clamp, _horner, _span
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "nurbs_green_terms", "ring_and_lowest", "nurbs_points",
-           "nurbs_tangents"]
+__all__ = ["nurbs_weights", "arc_turn_weights", "arc_points", "nurbs_green_terms", "ring_and_lowest",
+           "nurbs_points", "nurbs_tangents"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -303,3 +304,14 @@ def nurbs_tangents(t, flip, t01, t0, t1, inner, origin, value, first, rational):
         norm = math.sqrt(d[k, 0] * d[k, 0] + d[k, 1] * d[k, 1])
         d[k, 0], d[k, 1] = d[k, 0] / norm, d[k, 1] / norm
     return d
+
+
+@_jit
+def arc_points(t, start_angle, sweep, radius, cx, cy):
+    """Arc.evaluate at ``t`` (k,): the centre plus the radius times the
+    angle's cosine and sine, (k, 2)."""
+    out = np.empty((len(t), 2))
+    for k in range(len(t)):
+        a = start_angle + sweep * t[k]
+        out[k, 0], out[k, 1] = cx + radius * math.cos(a), cy + radius * math.sin(a)
+    return out

@@ -203,8 +203,8 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
             weight, ok = k.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
             if not ok:  # the angles need unwrapping
                 weight = k.arc_turn_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
-            n = _count(weight[-1])
-            return crv.evaluate(np.interp(linspace(0.0, weight[-1], n), weight, grid))
+            t = np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid)
+            return k.arc_points(t, crv.start_angle, crv.sweep, crv.radius, cx, cy)  # Arc.evaluate
         # Arc.derivative and Arc.evaluate column by column (the same products
         # and sums), with one cosine and sine between them
         a = crv._angle(grid)

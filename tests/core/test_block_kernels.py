@@ -220,3 +220,15 @@ def test_line_sample_counts_are_length_betweens():
                 n = block_pieces._count(float(crv.length_between(t0, t1)[0]) / spacing * 2)
                 want = crv.evaluate(np.linspace(t0, t1, n))
                 assert block_pieces._sample_piece(fake, 0, np.float64(t0), t1).tobytes() == want.tobytes()
+
+
+def test_arc_points_are_arc_evaluate(kernels_on):
+    if block_pieces._trig_kernels() is None:
+        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    rng = np.random.default_rng(67)
+    arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0),
+            Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
+    for crv in arcs:
+        t = np.concatenate([rng.uniform(-0.2, 1.2, 500), [0.0, 1.0, 0.5, -0.0]])
+        got = kernels_on.arc_points(t, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist())
+        assert got.tobytes() == crv.evaluate(t).tobytes()
