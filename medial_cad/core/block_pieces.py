@@ -147,6 +147,18 @@ def _arc_kernel():
     return k.arc_weights if k is not None else None
 
 
+def _wraps(arc, t0: float, t1: float) -> bool:
+    """Whether the tangent's direction on the arc from t0 to t1 (an angle in
+    (−π, π]) seems to pass ±π, so that the sampling turns need unwrapping:
+    only which kernel to try first (:func:`._kernels_pieces.arc_weights`
+    says whether it could do without)."""
+    quarter = math.copysign(0.5 * math.pi, arc.sweep * arc.radius)
+    a, b = sorted((arc.start_angle + arc.sweep * t0 + quarter, arc.start_angle + arc.sweep * t1 + quarter))
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return False
+    return math.pi + 2 * math.pi * math.ceil((a - math.pi) / (2 * math.pi)) <= b
+
+
 def _nurbs_args(curve):
     """(kernels, then the curve's arguments to the NURBS kernels of
     :mod:`._kernels_blocks` after the parameters) where the kernels are
@@ -200,9 +212,10 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
     if type(crv) is Arc:
         if k is not None:
             (cx, cy) = crv.centre.tolist()
-            weight, ok = k.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
-            if not ok:  # the angles need unwrapping
-                weight = k.arc_turn_weights(grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
+            args = (grid, crv.start_angle, crv.sweep, crv.radius, cx, cy, float(b.spacing))
+            weight, ok = (None, False) if _wraps(crv, t0, t1) else k.arc_weights(*args)
+            if not ok:  # the angles need unwrapping (the same weights where they do not)
+                weight = k.arc_turn_weights(*args)
             t = np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid)
             return k.arc_points(t, crv.start_angle, crv.sweep, crv.radius, cx, cy)  # Arc.evaluate
         # Arc.derivative and Arc.evaluate column by column (the same products

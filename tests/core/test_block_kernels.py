@@ -232,3 +232,19 @@ def test_arc_points_are_arc_evaluate(kernels_on):
         t = np.concatenate([rng.uniform(-0.2, 1.2, 500), [0.0, 1.0, 0.5, -0.0]])
         got = kernels_on.arc_points(t, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist())
         assert got.tobytes() == crv.evaluate(t).tobytes()
+
+
+def test_arc_wrap_guess_mostly_right(kernels_on):
+    """block_pieces._wraps only picks the kernel tried first; its guess
+    agrees with arc_weights' own finding on all but a few pieces."""
+    rng = np.random.default_rng(71)
+    arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([0.5, -0.25]), 2.0, 3.0, 2 * math.pi),
+            Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
+    agree = total = 0
+    for crv in arcs:
+        for t0, t1 in _pieces(rng, crv, 40):
+            grid = np.linspace(t0, t1, 513)
+            _, ok = kernels_on.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist(), 1.0)
+            agree += block_pieces._wraps(crv, t0, t1) == (not ok)
+            total += 1
+    assert agree >= 0.95 * total
