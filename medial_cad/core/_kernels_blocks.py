@@ -10,8 +10,9 @@ kernels are in use, when its numpy code evaluates NURBS with
 * :func:`arc_turn_weights`, the same for a piece of an arc whose tangent
   direction wraps past ±π (``np.unwrap``'s case, which
   :func:`._kernels_pieces.arc_weights` leaves to numpy), and
-  :func:`arc_points`, Arc.evaluate at the samples' parameters, under the
-  same condition;
+  :func:`arc_points` and :func:`arc_tangents`, Arc.evaluate and
+  Curve.tangent of an arc (for the samples, the ends and the end
+  tangents), under the same condition;
 * :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
   integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
   (plain arithmetic: no probe); the weighted sum stays numpy's;
@@ -40,8 +41,8 @@ import numpy as np
 
 from ._kernels_nurbs import _clamp, _horner, _span
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "arc_points", "nurbs_green_terms", "ring_and_lowest",
-           "nurbs_points", "nurbs_tangents"]
+__all__ = ["nurbs_weights", "arc_turn_weights", "arc_points", "arc_tangents", "nurbs_green_terms",
+           "ring_and_lowest", "nurbs_points", "nurbs_tangents"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -314,4 +315,19 @@ def arc_points(t, start_angle, sweep, radius, cx, cy):
     for k in range(len(t)):
         a = start_angle + sweep * t[k]
         out[k, 0], out[k, 1] = cx + radius * math.cos(a), cy + radius * math.sin(a)
+    return out
+
+
+@_jit
+def arc_tangents(t, start_angle, sweep, radius):
+    """Curve.tangent of an Arc at ``t`` (k,): Arc.derivative (the radius
+    times the sweep, times minus the sine and the cosine) over its norm,
+    (k, 2)."""
+    rs = radius * sweep
+    out = np.empty((len(t), 2))
+    for k in range(len(t)):
+        a = start_angle + sweep * t[k]
+        dx, dy = rs * -math.sin(a), rs * math.cos(a)
+        norm = math.sqrt(dx * dx + dy * dy)
+        out[k, 0], out[k, 1] = dx / norm, dy / norm
     return out

@@ -98,8 +98,11 @@ def _tangent_at(b: Boundary, curve: int, param: float) -> np.ndarray:
     if key not in memo:
         crv = b.curves[curve]
         nurbs = _nurbs_args(crv)
+        trig = _trig_kernels() if type(crv) is Arc else None
         if nurbs is not None:  # Curve.tangent in one kernel
             tangent = nurbs[0].nurbs_tangents(np.array([param], dtype=float), *nurbs[1:])[0]
+        elif trig is not None:
+            tangent = trig.arc_tangents(np.array([param], dtype=float), crv.start_angle, crv.sweep, crv.radius)[0]
         else:
             tangent = crv.tangent(param)[0]
         tangent.setflags(write=False)
@@ -348,9 +351,14 @@ def _knots(crv) -> np.ndarray:
 
 
 def _point(b: Boundary, curve: int, param: float) -> np.ndarray:
-    """``b.curves[curve].evaluate(param)[0]``, a NURBS's in one kernel."""
+    """``b.curves[curve].evaluate(param)[0]``, a NURBS's or an arc's in one
+    kernel (an arc's where :func:`_trig_kernels` are there)."""
     crv = b.curves[curve]
     nurbs = _nurbs_args(crv)
     if nurbs is not None:
         return nurbs[0].nurbs_points(np.array([param], dtype=float), *nurbs[1:])[0]
+    trig = _trig_kernels() if type(crv) is Arc else None
+    if trig is not None:
+        (cx, cy) = crv.centre.tolist()
+        return trig.arc_points(np.array([param], dtype=float), crv.start_angle, crv.sweep, crv.radius, cx, cy)[0]
     return crv.evaluate(param)[0]

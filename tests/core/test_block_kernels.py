@@ -248,3 +248,25 @@ def test_arc_wrap_guess_mostly_right(kernels_on):
             agree += block_pieces._wraps(crv, t0, t1) == (not ok)
             total += 1
     assert agree >= 0.95 * total
+
+
+def test_arc_ends_and_tangents_are_the_curves(kernels_on):
+    if block_pieces._trig_kernels() is None:
+        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    rng = np.random.default_rng(73)
+    arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0),
+            Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
+    for crv in arcs:
+        t = np.concatenate([rng.uniform(-0.2, 1.2, 300), [0.0, 1.0, 0.5]])
+        got = kernels_on.arc_tangents(t, crv.start_angle, crv.sweep, crv.radius)
+        assert got.tobytes() == crv.tangent(t).tobytes()
+        fake = type("B", (), {"curves": [crv]})()
+        for x in t[:60].tolist():
+            assert block_pieces._point(fake, 0, x).tobytes() == crv.evaluate(x)[0].tobytes()
+    for shape in shapes.paper_set():
+        b, fresh = shape.boundary(), shape.boundary()
+        for c, crv in enumerate(b.curves):
+            for x in rng.uniform(crv.t0, crv.t1, 10).tolist() + [crv.t0, crv.t1]:
+                fast = block_pieces._tangent_at(b, c, x)
+                assert fast.tobytes() == crv.tangent(x)[0].tobytes()
+                assert fast.tobytes() == _slow(block_pieces._tangent_at, fresh, c, x).tobytes()
