@@ -27,8 +27,8 @@ import weakref
 import numpy as np
 
 from ..errors import MedialCadError
-from .block_outline import _ring, outline, with_holes  # noqa: F401 (_ring for tests)
-from .block_pieces import _arclength, _boundary_piece, _green, _memo, _sample
+from .block_outline import _claim_on_sides, _inside, _ring, outline, with_holes  # noqa: F401 (_ring for tests)
+from .block_pieces import _arclength, _boundary_piece, _green, _memo, _point, _sample
 from .boundary import Boundary
 from .patterns import corner_pattern
 from .fastnum import row_norms
@@ -140,6 +140,10 @@ class _Graph:
         self.boundary_nodes = {}  # node -> (curve, param, loop, s)
         self.out = {}  # node -> list of half-edge ids
         self.half = []  # (u, v, depart_dir, arrive_dir, piece)
+        # each half-edge's departing angle and the angle back along its arrival
+        # (atan2 of the directions, made with them: the graphs share them)
+        self.depart_angle, self.back_angle = [], []
+        self.greens = []  # each half-edge's Green integrals, interval by interval (none on a split)
         self._build()
 
     def _node(self, xy, on_boundary=None, key=None):
@@ -147,15 +151,21 @@ class _Graph:
             key = _node_key(xy, on_boundary, self.tol)
         if key not in self.node_key:
             self.node_key[key] = len(self.node_xy)
-            self.node_xy.append(np.asarray(xy, float))
+            # the array itself where it is one of floats (np.asarray would make a new
+            # view of one whose dtype is float64 but not numpy's own instance, as from
+            # a kernel, and the segments remembered with the nodes' arrays be made again)
+            self.node_xy.append(xy if type(xy) is np.ndarray and xy.dtype == np.float64 else np.asarray(xy, float))
             if on_boundary is not None:
                 self.boundary_nodes[self.node_key[key]] = (on_boundary[0], on_boundary[1],
                                                            int(self.b.curve_loop[on_boundary[0]]),
                                                            _arclength(self.b, *on_boundary))
         return self.node_key[key]
 
-    def _add(self, u, v, depart, arrive, piece):
-        self.half.append((u, v, np.asarray(depart, float), np.asarray(arrive, float), piece))
+    def _add(self, u, v, piece, depart, arrive, angles, greens):
+        self.half.append((u, v, depart, arrive, piece))
+        self.greens.append(greens)
+        self.depart_angle.append(angles[0])
+        self.back_angle.append(angles[1])
         self.out.setdefault(u, []).append(len(self.half) - 1)
 
     def _build(self):
@@ -169,12 +179,15 @@ class _Graph:
                 made = segments.get((si, j))
                 if made is None or made[0] is not pu or made[1] is not pv:
                     made = segments[si, j] = (pu, pv) + _segment(pu, pv, si, self.tol)
-                _, _, d, back, fwd, bwd = made
+                _, _, d, back, fwd, bwd, ahead, behind = made
                 half, out = self.half, self.out  # two _add calls, inlined
                 half.append((u, v, d, d, fwd))
                 out.setdefault(u, []).append(len(half) - 1)
                 half.append((v, u, back, back, bwd))
                 out.setdefault(v, []).append(len(half) - 1)
+                self.depart_angle += (ahead, behind)  # -back is d: the angle back from v is d's
+                self.greens += ((), ())
+                self.back_angle += (behind, ahead)
         # boundary pieces between consecutive nodes of each loop
         self.free_loops = []
         for lp in range(b.n_loops):
@@ -184,10 +197,32 @@ class _Graph:
                 continue
             for k, (_, a) in enumerate(nodes):
                 _, nb = nodes[(k + 1) % len(nodes)]
-                intervals = tuple(self._intervals(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
-                                                  full=len(nodes) == 1))
-                pts, depart, arrive = _boundary_piece(b, intervals)
-                self._add(a, nb, depart, arrive, Piece(pts, intervals))
+                self._add(a, nb, *self._boundary_half(self.boundary_nodes[a][:2], self.boundary_nodes[nb][:2],
+                                                      len(nodes) == 1))
+
+    def _boundary_half(self, start, end, full) -> tuple:
+        """(piece, departing direction, arriving direction, their angles as
+        :func:`._boundary_piece` gives them, the Green integrals of its
+        intervals) of the boundary from node
+        ``start`` to node ``end`` (curve, param; ``full``: the whole loop
+        round), remembered per boundary (graphs share the piece, as they
+        share their split segments): most of a trial's boundary pieces are
+        the last trial's. Known by the ends' values and the signs of their
+        parameters (a zero's sign would go into the intervals)."""
+        memo = _memo(self.b).setdefault("boundary_halves", {})
+        key = (start, end, full, math.copysign(1.0, start[1]), math.copysign(1.0, end[1]))
+        hit = memo.get(key)
+        if hit is None:
+            if len(memo) >= 4096:
+                memo.clear()
+            intervals = tuple(self._intervals(start, end, full=full))
+            pts, depart, arrive, angles = _boundary_piece(self.b, intervals)
+            # (np.asarray once: of a float64 array whose dtype is not numpy's own
+            # instance, as a kernel makes them, it would be a new view every time)
+            greens = tuple(_green(self.b.curves[c], t0, t1) for c, t0, t1 in intervals)
+            hit = memo[key] = (Piece(pts, intervals), np.asarray(depart, float), np.asarray(arrive, float), angles,
+                               greens)
+        return hit
 
     def _intervals(self, start, end, full=False):
         b = self.b
@@ -207,9 +242,7 @@ class _Graph:
     def trace(self):
         half, out = self.half, self.out
         n = len(half)
-        # each half-edge's departing angle and the angle back along its arrival, once
-        depart = [math.atan2(hf[2][1], hf[2][0]) for hf in half]
-        back_of = [math.atan2(-hf[3][1], -hf[3][0]) for hf in half]
+        depart, back_of = self.depart_angle, self.back_angle
         owner = [hf[4].split for hf in half]
         full = 2 * math.pi
         used = [False] * n
@@ -284,15 +317,15 @@ def _end_point(b: Boundary, c: int, t: float) -> np.ndarray:
     memo = _memo(b).setdefault("end_points", {})
     key = (c, t)
     if key not in memo:
-        xy = b.curves[c].evaluate(t)[0]
+        xy = _point(b, c, t)
         xy.setflags(write=False)
         memo[key] = xy
     return memo[key]
 
 
 def _segment(pu, pv, si, tol) -> tuple:
-    """(direction, reversed direction, forward piece, backward piece) of the
-    split segment pu → pv."""
+    """(direction, reversed direction, forward piece, backward piece, and the
+    angles of the two directions) of the split segment pu → pv."""
     d = pv - pu
     if np.hypot(*d) <= tol:
         raise DecompositionError(f"split {si} has a zero-length segment")
@@ -301,7 +334,8 @@ def _segment(pu, pv, si, tol) -> tuple:
     back = -d
     for arr in (d, back, seg):
         arr.setflags(write=False)
-    return d, back, Piece(seg, (), si), Piece(seg[::-1], (), si)
+    return (d, back, Piece(seg, (), si), Piece(seg[::-1], (), si), math.atan2(d[1], d[0]),
+            math.atan2(back[1], back[0]))
 
 
 def _pattern(b: Boundary, angles) -> np.ndarray:
@@ -364,7 +398,8 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     loops = []
     for cycle in cycles:
         pieces = tuple(graph.half[h][4] for h in cycle)
-        area = _cycle_area(pieces) + sum(_green(b.curves[c], t0, t1) for pc in pieces for c, t0, t1 in pc.intervals)
+        # (the pieces' Green integrals, made with them, in the same order)
+        area = _cycle_area(pieces) + sum(g for h in cycle for g in graph.greens[h])
         loops.append((cycle, pieces, area))
     for lp in graph.free_loops:  # a loop no split touches: one cycle of its own
         members = np.nonzero(b.curve_loop == lp)[0]
@@ -393,8 +428,7 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
         keys.append(lowest + centroid)
         inside = np.zeros(0, dtype=np.int64)
         if singularities is not None and len(singularities):
-            inside = np.nonzero(shapely.contains_xy(polygon, singularities.positions[:, 0],
-                                                    singularities.positions[:, 1]))[0]
+            inside = _inside(b, polygon, singularities.positions)
         for arr in (quads, inside):
             arr.setflags(write=False)
         blocks.append(Block(tuple(pieces), tuple(h[1] for h in holes), pts, angles, quads,
@@ -403,25 +437,3 @@ def _blocks_from_splits(boundary: Boundary, splits, singularities, node_quads) -
     # of each block, then by its centroid (blocks can share that point)
     ordered = tuple(blk for _, blk in sorted(zip(keys, blocks), key=lambda kv: kv[0]))
     return _claim_on_sides(ordered, singularities, graph.tol) if singularities is not None else ordered
-
-
-def _claim_on_sides(blocks, singularities, tol) -> tuple:
-    """A singularity on a side between blocks (a split through it, as along
-    a face's axis of symmetry) is inside none of them; the first block, in
-    order, whose closure holds it (within ``tol``) takes it. Which block
-    had it used to hang on the last bit of its position."""
-    import shapely
-
-    owned = {int(j) for blk in blocks for j in blk.singularities}
-    loose = [j for j in range(len(singularities)) if j not in owned]
-    if not loose:
-        return blocks
-    blocks = list(blocks)
-    for j, point in zip(loose, shapely.points(singularities.positions[loose])):
-        for bi, blk in enumerate(blocks):
-            if shapely.distance(blk.polygon, point) <= tol:
-                inside = np.sort(np.append(blk.singularities, j))
-                inside.setflags(write=False)
-                blocks[bi] = dataclasses.replace(blk, singularities=inside)
-                break
-    return tuple(blocks)
