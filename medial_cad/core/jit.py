@@ -1,7 +1,10 @@
-"""Optional compiled kernels for the per-point loops of stages 1 and 2.
+"""Optional compiled kernels for the per-point loops of stages 1 to 4.
 
-The kernels (:mod:`._kernels_build`, :mod:`._kernels_curves`,
-:mod:`._kernels_medial`, :mod:`._kernels_sampling`) are numba functions that do in one pass over
+The kernels (:mod:`._kernels_sampling`, :mod:`._kernels_curves`,
+:mod:`._kernels_build`, :mod:`._kernels_medial` for the boundary and the
+medial axis; :mod:`._kernels_rays`, :mod:`._kernels_pieces`,
+:mod:`._kernels_blocks` for the decomposition's rays and blocks) are numba
+functions that do in one pass over
 the points what a few dozen numpy operations do in the modules that call
 them, with the same arithmetic in the same order: the numpy code stays
 the reference and the fallback, and the results agree with it to rounding
