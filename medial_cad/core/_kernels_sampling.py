@@ -8,7 +8,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["pair_thickness", "grid_pairs", "band_thickness"]
+__all__ = ["pair_thickness", "grid_pairs", "band_thickness", "nearest_thickness"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 #: band_thickness' grid cells are this many times finer than a band's largest reach
@@ -225,4 +225,73 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
                             continue  # round one convex corner: its flare
                     t_i = dist
             count[i], thick[i] = c_i, t_i
+    return True
+
+
+@_jit
+def nearest_thickness(rows, k, x, y, reach, thick, loop, arclength, loop_lengths, loop_offsets, cum_all, cum_cvx,
+                      is_corner, convex):
+    """sampling._crowded_fallback without the KD-tree: for each of ``rows``
+    the k nearest samples (the row itself included) by squared distance
+    dx² + dy² (cKDTree's, see sampling._kd_is_sqrt), found by scanning all
+    samples; ``thick`` of the row set to the least distance among them to a
+    sample across the face (sampling._far) if below its reach, else inf.
+
+    Returns False, touching nothing, where the k-th and (k + 1)-th nearest
+    of a row are equally far (which of them the KD-tree keeps is its own
+    affair); the caller then asks the KD-tree."""
+    n = len(x)
+    out = np.empty(len(rows))
+    s2s = np.empty(k + 1)
+    idx = np.empty(k + 1, dtype=np.int64)
+    for r in range(len(rows)):
+        i = rows[r]
+        xi, yi = x[i], y[i]
+        m = 0  # the m ≤ k + 1 least squared distances so far, ascending
+        for j in range(n):
+            dx, dy = x[j] - xi, y[j] - yi
+            s2 = dx * dx + dy * dy
+            if m == k + 1:
+                if not s2 < s2s[k]:
+                    continue
+                m -= 1
+            q = m
+            while q > 0 and s2s[q - 1] > s2:
+                s2s[q], idx[q] = s2s[q - 1], idx[q - 1]
+                q -= 1
+            s2s[q], idx[q] = s2, j
+            m += 1
+        if m > k and s2s[k] == s2s[k - 1]:
+            return False
+        best = np.inf
+        for q in range(min(m, k)):
+            j = idx[q]
+            dist = math.sqrt(s2s[q])
+            if not dist < best:
+                continue
+            # sampling._far, as in pair_thickness
+            lp = loop[i]
+            same_loop = lp == loop[j]
+            along = abs(arclength[i] - arclength[j])
+            along = min(along, loop_lengths[lp] - along)
+            if not ((not same_loop or along > 2.0 * dist) and dist > 0):
+                continue
+            if same_loop:
+                base = loop_offsets[lp]
+                off = base + lp
+                size = loop_offsets[lp + 1] - base
+                lo, hi = min(i, j) - base, max(i, j) - base
+                inner_all = cum_all[off + hi + 1] - cum_all[off + lo]
+                inner_cvx = cum_cvx[off + hi + 1] - cum_cvx[off + lo]
+                if abs(arclength[i] - arclength[j]) <= loop_lengths[lp] / 2:
+                    path_all, path_cvx = inner_all, inner_cvx
+                else:
+                    path_all = cum_all[off + size] - inner_all + (int(is_corner[i]) + int(is_corner[j]))
+                    path_cvx = cum_cvx[off + size] - inner_cvx + (int(convex[i]) + int(convex[j]))
+                if path_all == 1 and path_cvx == 1:
+                    continue  # round one convex corner: its flare
+            best = dist
+        out[r] = best if best < reach[i] else np.inf
+    for r in range(len(rows)):
+        thick[rows[r]] = out[r]
     return True

@@ -4,6 +4,7 @@ curve, then refinement to the local feature size."""
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -142,14 +143,43 @@ def thickness_within(boundary, reach) -> np.ndarray:
 
 def _crowded_fallback(boundary, crowded, reach, thick, counts) -> np.ndarray:
     """``thick`` with the samples that have NEIGHBOURS or more others in
-    reach (``crowded``) answered by the nearest-neighbour query instead."""
+    reach (``crowded``) answered by the nearest-neighbour query instead
+    (by ``_kernels_sampling.nearest_thickness`` where it can)."""
     from scipy.spatial import cKDTree
 
     rows = np.nonzero(crowded)[0]
-    if len(rows):
-        near = _nearest_thickness(boundary, cKDTree(boundary.points), rows, counts)
-        thick[rows] = np.where(near < reach[rows], near, np.inf)
+    if not len(rows):
+        return thick
+    K = jit.kernels(len(rows) * len(boundary.points))
+    if K is not None and _kd_is_sqrt():
+        bd = boundary
+        x, y = np.ascontiguousarray(bd.points[:, 0]), np.ascontiguousarray(bd.points[:, 1])
+        if K.nearest_thickness(rows, min(len(x), NEIGHBOURS), x, y, reach, thick, bd.loop, bd.arclength,
+                               bd.loop_lengths, bd.loop_offsets, counts[0], counts[1], bd.is_corner,
+                               bd.convex_mask):
+            return thick
+    near = _nearest_thickness(boundary, cKDTree(boundary.points), rows, counts)
+    thick[rows] = np.where(near < reach[rows], near, np.inf)
     return thick
+
+
+@functools.lru_cache(maxsize=None)
+def _kd_is_sqrt() -> bool:
+    """Whether ``cKDTree.query``'s distances are √(dx² + dy²) bit for bit
+    here, and it picks the nearest by dx² + dy² (what
+    ``_kernels_sampling.nearest_thickness`` computes): checked on 400
+    random queries into 300 random points of very different scales."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(11)
+    points = rng.standard_normal((300, 2)) * rng.uniform(1e-3, 1e3, (300, 1))
+    queries = rng.standard_normal((400, 2)) * rng.uniform(1e-3, 1e3, (400, 1))
+    dist, idx = cKDTree(points).query(queries, k=NEIGHBOURS)
+    d = queries[:, None, :] - points[None, :, :]
+    s2 = d[..., 0] * d[..., 0] + d[..., 1] * d[..., 1]
+    mine = np.sqrt(np.take_along_axis(s2, idx, axis=1))
+    kth = np.sort(s2, axis=1)[:, NEIGHBOURS - 1]
+    return bool(np.array_equal(mine, dist) and np.array_equal(kth, np.take_along_axis(s2, idx[:, -1:], axis=1)[:, 0]))
 
 
 def _grid_pairs(K, x, y, r) -> tuple:
