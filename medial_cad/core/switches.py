@@ -34,7 +34,7 @@ _EXACT = 1e-14
 #: a crossing is bracketed to this share of the sliver's tolerance
 _FINE = 1.0 / 16.0
 #: relative offsets of the probes round an interpolation estimate
-_OFFSETS = np.array([1.0, 1e-2, 1e-4, 1e-6])
+_OFFSETS = (1.0, 1e-2, 1e-4, 1e-6)
 _MAX_ROUNDS = 80
 
 
@@ -132,31 +132,16 @@ class _SliverD:
     sliver's flux) has the loop's total turn taken off (left) or added
     (right). Without that the two ends of a sliver could be a loop's total
     turn apart, the crossing was missed and the switch went to the sliver's
-    middle, in one numbering of the loops and not in another."""
+    middle, in one numbering of the loops and not in another. (The
+    evaluations of all slivers are made together, in :func:`_run`; this
+    holds a sliver's ends, hints and ``ref``, the arclengths (left, right)
+    of its touching points at x = 0 once evaluated.)"""
 
-    def __init__(self, b, cross, e, i):
-        self.b, self.cross = b, cross
+    def __init__(self, e, i):
         self.p0, self.p1 = e.points[i], e.points[i + 1]
         self.hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
         self.hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
-        self.tol_s = 1e-9 * max(b.loop_lengths.max(), 1e-300)
         self.ref = None
-
-    def guesses(self, xs) -> np.ndarray:
-        x = np.asarray(xs, float)[:, None]
-        return (1 - x) * self.p0 + x * self.p1
-
-    def values(self, points, diff, left, right) -> list:
-        """The evaluations from :func:`medial_points`' rows for this sliver."""
-        (s_l, loop_l, c_l, cv_l), (s_r, loop_r, c_r, cv_r) = left, right
-        if self.ref is None:
-            self.ref = (s_l[0], s_r[0])
-        s_l0, s_r0 = self.ref
-        total = self.cross.loop_total
-        d = diff - np.where(s_l0 - s_l < -self.tol_s, total[loop_l], 0.0) \
-            - np.where(s_r - s_r0 < -self.tol_s, total[loop_r], 0.0)
-        key_l, key_r = contact_key(self.b, c_l, cv_l), contact_key(self.b, c_r, cv_r)
-        return [(points[j], float(d[j]), (int(key_l[j]), int(key_r[j]))) for j in range(len(d))]
 
 
 def _run(b, cross, jobs) -> list:
@@ -168,21 +153,37 @@ def _run(b, cross, jobs) -> list:
     asked = {}
     for j, (_, gen) in enumerate(jobs):
         _advance(out, asked, j, gen, None)
+    if not asked:
+        return out
+    slivers = [d for d, _ in jobs]
+    ends = np.array([d.p0 for d in slivers]), np.array([d.p1 for d in slivers])
+    hints = [np.array([d.hint_l[0] for d in slivers]), np.array([d.hint_l[1] for d in slivers]),
+             np.array([d.hint_r[0] for d in slivers]), np.array([d.hint_r[1] for d in slivers])]
+    tol_s = 1e-9 * max(b.loop_lengths.max(), 1e-300)
+    total = cross.loop_total
     while asked:
         order = list(asked)
-        slivers = [jobs[j][0] for j in order]
         counts = [len(asked[j]) for j in order]
-        guesses = np.concatenate([d.guesses(asked[j]) for j, d in zip(order, slivers)])
-        hl = [np.repeat(np.asarray(h)[None], n, axis=0) for d, n in zip(slivers, counts) for h in d.hint_l]
-        hr = [np.repeat(np.asarray(h)[None], n, axis=0) for d, n in zip(slivers, counts) for h in d.hint_r]
-        hints_l = (np.concatenate(hl[0::2]), np.concatenate(hl[1::2]))
-        hints_r = (np.concatenate(hr[0::2]), np.concatenate(hr[1::2]))
-        points, diff, left, right = medial_points(b, cross, guesses, hints_l, hints_r)
+        rows = np.repeat(np.array(order, dtype=np.int64), counts)
+        x = np.array([v for j in order for v in asked[j]], dtype=float)[:, None]
+        guesses = (1 - x) * ends[0][rows] + x * ends[1][rows]
+        hl, pl, hr, pr = (h[rows] for h in hints)
+        points, diff, left, right = medial_points(b, cross, guesses, (hl, pl), (hr, pr))
+        (s_l, loop_l, c_l, cv_l), (s_r, loop_r, c_r, cv_r) = left, right
         start = 0
-        for j, d, n in zip(order, slivers, counts):
-            rows = slice(start, start + n)
+        for j, n in zip(order, counts):
+            if n and slivers[j].ref is None:
+                slivers[j].ref = (s_l[start], s_r[start])
             start += n
-            vals = d.values(points[rows], diff[rows], tuple(a[rows] for a in left), tuple(a[rows] for a in right))
+        s_l0 = np.repeat(np.array([slivers[j].ref[0] for j in order]), counts)
+        s_r0 = np.repeat(np.array([slivers[j].ref[1] for j in order]), counts)
+        d = (diff - np.where(s_l0 - s_l < -tol_s, total[loop_l], 0.0)
+             - np.where(s_r - s_r0 < -tol_s, total[loop_r], 0.0)).tolist()
+        keys = list(zip(contact_key(b, c_l, cv_l).tolist(), contact_key(b, c_r, cv_r).tolist()))
+        start = 0
+        for j, n in zip(order, counts):
+            vals = [(points[q], d[q], keys[q]) for q in range(start, start + n)]
+            start += n
             _advance(out, asked, j, jobs[j][1], vals)
     return out
 
@@ -203,8 +204,7 @@ def sliver_switches(axis, cross, requests) -> list:
     b = axis.boundary
     jobs = []
     for e, i, k, steps in requests:
-        d = _SliverD(b, cross, e, i)
-        jobs.append((d, _sliver_switches(b, cross, e, i, k, steps)))
+        jobs.append((_SliverD(e, i), _sliver_switches(b, cross, e, i, k, steps)))
     return _run(b, cross, jobs)
 
 
@@ -368,30 +368,33 @@ def _probes(samples, lo, hi, grid, tol):
     """Fractions to evaluate inside the bracket (lo, hi): the crossing
     estimated by inverse interpolation through the samples at and next to
     the bracket (regula falsi where they are not monotone), probes at
-    geometric offsets either side of it, and ``grid`` evenly spaced ones."""
+    geometric offsets either side of it, and ``grid`` evenly spaced ones
+    (in plain floats: numpy's elementwise arithmetic on these few values,
+    and its unique's sorted distinct values)."""
     a, c = lo[0], hi[0]
     secant = a - lo[1] * (c - a) / (hi[1] - lo[1])
     near = [s for s in samples if s[0] < a][-1:] + [lo, hi] + [s for s in samples if s[0] > c][:1]
-    fs = np.array([s[1] for s in near])
+    fs = [float(s[1]) for s in near]
+    steps = [f1 - f0 for f0, f1 in zip(fs[:-1], fs[1:])]
     estimate, spread = secant, 0.25 * (c - a)
-    if len(near) > 2 and (np.all(np.diff(fs) > 0) or np.all(np.diff(fs) < 0)):
-        guess = _inverse_interpolation(fs, np.array([s[0] for s in near]))
+    if len(near) > 2 and (all(d > 0 for d in steps) or all(d < 0 for d in steps)):
+        guess = _inverse_interpolation(fs, [float(s[0]) for s in near])
         if a < guess < c:
             estimate, spread = guess, max(abs(guess - secant), 1e-3 * _FINE * tol)
     if not a < estimate < c:
         estimate = 0.5 * (a + c)
-    offsets = spread * _OFFSETS
-    xs = np.concatenate([[estimate], estimate - offsets, estimate + offsets,
-                         a + (c - a) * np.arange(1, grid + 1) / (grid + 1)])
-    xs = np.unique(xs[(xs > a) & (xs < c)])
-    return [float(x) for x in xs], estimate
+    estimate, spread = float(estimate), float(spread)
+    offsets = [spread * o for o in _OFFSETS]
+    xs = ([estimate] + [estimate - o for o in offsets] + [estimate + o for o in offsets]
+          + [a + (c - a) * k / (grid + 1) for k in range(1, grid + 1)])
+    return sorted({x for x in xs if a < x < c}), estimate
 
 
 def _inverse_interpolation(fs, xs) -> float:
     """x at f = 0 of the polynomial x(f) through the points (fs, xs) (Neville)."""
-    p = xs.astype(float).copy()
+    p = list(xs)
     n = len(fs)
     for level in range(1, n):
         for j in range(n - level):
             p[j] = (fs[j + level] * p[j] - fs[j] * p[j + 1]) / (fs[j + level] - fs[j])
-    return float(p[0])
+    return p[0]

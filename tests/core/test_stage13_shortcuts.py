@@ -1,14 +1,18 @@
 """Shortcuts of stages 1-3 against the code they replace, bit for bit:
 sampling._crowded_fallback's scan (_kernels_sampling.nearest_thickness)
-against the KD-tree query it replaces."""
+against the KD-tree query it replaces; switches._run's batched rounds and
+switches._probes' plain floats against the per-sliver numpy code."""
 
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from medial_cad.core import jit, sampling, shapes
+from medial_cad.core import jit, sampling, shapes, switches
 from medial_cad.core.boundary import Boundary
+from medial_cad.core.crossfield import CrossAngles
 from medial_cad.core.geometry import Line
+from medial_cad.core.medial import medial_axis
+from medial_cad.core.singularities import locate_singularities
 
 pytest.importorskip("numba")
 
@@ -103,3 +107,132 @@ def test_crowded_fallback_same_with_and_without_kernels(name):
         jit.enabled(before)
     np.testing.assert_array_equal(got, ref)
     np.testing.assert_array_equal(got, _crowded_reference(b, np.nonzero(crowded)[0], reach, thick))
+
+
+# -- switches: the batched rounds and the plain-float probes ------------------
+
+_REF_OFFSETS = np.array([1.0, 1e-2, 1e-4, 1e-6])
+
+
+def _ref_inverse_interpolation(fs, xs):
+    p = xs.astype(float).copy()
+    n = len(fs)
+    for level in range(1, n):
+        for j in range(n - level):
+            p[j] = (fs[j + level] * p[j] - fs[j] * p[j + 1]) / (fs[j + level] - fs[j])
+    return float(p[0])
+
+
+def _ref_probes(samples, lo, hi, grid, tol):
+    """switches._probes before plain floats."""
+    a, c = lo[0], hi[0]
+    secant = a - lo[1] * (c - a) / (hi[1] - lo[1])
+    near = [s for s in samples if s[0] < a][-1:] + [lo, hi] + [s for s in samples if s[0] > c][:1]
+    fs = np.array([s[1] for s in near])
+    estimate, spread = secant, 0.25 * (c - a)
+    if len(near) > 2 and (np.all(np.diff(fs) > 0) or np.all(np.diff(fs) < 0)):
+        guess = _ref_inverse_interpolation(fs, np.array([s[0] for s in near]))
+        if a < guess < c:
+            estimate, spread = guess, max(abs(guess - secant), 1e-3 * switches._FINE * tol)
+    if not a < estimate < c:
+        estimate = 0.5 * (a + c)
+    offsets = spread * _REF_OFFSETS
+    xs = np.concatenate([[estimate], estimate - offsets, estimate + offsets,
+                         a + (c - a) * np.arange(1, grid + 1) / (grid + 1)])
+    xs = np.unique(xs[(xs > a) & (xs < c)])
+    return [float(x) for x in xs], estimate
+
+
+def test_probes_match_numpys():
+    rng = np.random.default_rng(17)
+    for trial in range(3000):
+        xs = np.sort(rng.uniform(0, 1, rng.integers(2, 7))).tolist()
+        f = rng.standard_normal() * 10 ** rng.uniform(-14, 0)
+        slope = rng.choice([-1.0, 1.0]) * 10 ** rng.uniform(-3, 3)
+        curve = rng.standard_normal() * (trial % 3)  # monotone, bent or not monotone
+        vals = [np.float64(f + slope * (x - 0.5) + curve * (x - 0.5) ** 2) for x in xs]
+        samples = [(x, v, None) for x, v in zip(xs, vals)]
+        k = int(rng.integers(0, len(xs) - 1))
+        lo, hi = samples[k], samples[k + 1]
+        tol = 10 ** rng.uniform(-12, -2)
+        grid = int(rng.choice([2, 8]))
+        got, est = switches._probes(samples, lo, hi, grid, tol)
+        want, want_est = _ref_probes(samples, lo, hi, grid, tol)
+        assert got == want and est == want_est
+        assert all(type(x) is float for x in got)
+
+
+class _RefSliverD:
+    """switches._SliverD before the rounds were batched."""
+
+    def __init__(self, b, cross, e, i):
+        self.b, self.cross = b, cross
+        self.p0, self.p1 = e.points[i], e.points[i + 1]
+        self.hint_l = (e.left.curve[i:i + 2], e.left.param[i:i + 2])
+        self.hint_r = (e.right.curve[i:i + 2], e.right.param[i:i + 2])
+        self.tol_s = 1e-9 * max(b.loop_lengths.max(), 1e-300)
+        self.ref = None
+
+    def guesses(self, xs):
+        x = np.asarray(xs, float)[:, None]
+        return (1 - x) * self.p0 + x * self.p1
+
+    def values(self, points, diff, left, right):
+        (s_l, loop_l, c_l, cv_l), (s_r, loop_r, c_r, cv_r) = left, right
+        if self.ref is None:
+            self.ref = (s_l[0], s_r[0])
+        s_l0, s_r0 = self.ref
+        total = self.cross.loop_total
+        d = diff - np.where(s_l0 - s_l < -self.tol_s, total[loop_l], 0.0) \
+            - np.where(s_r - s_r0 < -self.tol_s, total[loop_r], 0.0)
+        key_l, key_r = switches.contact_key(self.b, c_l, cv_l), switches.contact_key(self.b, c_r, cv_r)
+        return [(points[j], float(d[j]), (int(key_l[j]), int(key_r[j]))) for j in range(len(d))]
+
+
+def _ref_run(b, cross, jobs):
+    """switches._run before the rounds were batched."""
+    out = [None] * len(jobs)
+    asked = {}
+    for j, (_, gen) in enumerate(jobs):
+        switches._advance(out, asked, j, gen, None)
+    while asked:
+        order = list(asked)
+        slivers = [jobs[j][0] for j in order]
+        counts = [len(asked[j]) for j in order]
+        guesses = np.concatenate([d.guesses(asked[j]) for j, d in zip(order, slivers)])
+        hl = [np.repeat(np.asarray(h)[None], n, axis=0) for d, n in zip(slivers, counts) for h in d.hint_l]
+        hr = [np.repeat(np.asarray(h)[None], n, axis=0) for d, n in zip(slivers, counts) for h in d.hint_r]
+        hints_l = (np.concatenate(hl[0::2]), np.concatenate(hl[1::2]))
+        hints_r = (np.concatenate(hr[0::2]), np.concatenate(hr[1::2]))
+        points, diff, left, right = switches.medial_points(b, cross, guesses, hints_l, hints_r)
+        start = 0
+        for j, d, n in zip(order, slivers, counts):
+            rows = slice(start, start + n)
+            start += n
+            vals = d.values(points[rows], diff[rows], tuple(a[rows] for a in left), tuple(a[rows] for a in right))
+            switches._advance(out, asked, j, jobs[j][1], vals)
+    return out
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "ellipse",
+                                  "indents", "regular_3_gon"])
+def test_batched_rounds_match_the_per_sliver_rounds(name):
+    b = _paper(name).boundary()
+    axis = medial_axis(b)
+    cross = CrossAngles.of(b)
+    got_s = locate_singularities(axis)
+    requests = []
+    for ei, seg in zip(got_s.host_index[got_s.host == 1], got_s.host_segment[got_s.host == 1]):
+        requests.append((axis.edges[ei], int(seg), 1, True))
+    requests += [(e, i, k, st) for e in axis.edges[:3] for i in range(min(4, len(e.points) - 1))
+                 for k, st in ((1, False), (-1, True))]
+    got = switches._run(b, cross, [(switches._SliverD(e, i), switches._sliver_switches(b, cross, e, i, k, st))
+                                   for e, i, k, st in requests])
+    want = _ref_run(b, cross, [(_RefSliverD(b, cross, e, i), switches._sliver_switches(b, cross, e, i, k, st))
+                               for e, i, k, st in requests])
+    assert len(got) == len(want)
+    for g, w in zip(got, want):
+        assert len(g) == len(w)
+        for (pg, kg), (pw, kw) in zip(g, w):
+            assert kg == kw
+            np.testing.assert_array_equal(pg, pw)
