@@ -13,6 +13,8 @@ __all__ = ["pair_thickness", "grid_pairs", "band_thickness", "nearest_thickness"
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 #: band_thickness' grid cells are this many times finer than a band's largest reach
 SPLIT = 4
+#: band_thickness indexes its grid's cells directly where they number at most this many a sample
+DENSE = 16
 
 
 @_jit
@@ -131,7 +133,10 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
     the face. Pairs are taken in another order than the KD-tree gives
     them; the counts and minima do not depend on it. (The cells are SPLIT
     times finer than the band's reach and each sample scans as many as its
-    own reach needs: reaches within a band differ by up to four.)
+    own reach needs: reaches within a band differ by up to four. Where
+    the cells a scan can reach number at most DENSE a sample, the samples
+    are counting-sorted by cell and each cell's first found by index,
+    else argsorted and found by bisection: the same samples either way.)
 
     Returns False, touching nothing, where a band's grid would need more
     than 1e6 cells a side (the caller then searches with KD-trees)."""
@@ -164,7 +169,28 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
             ix = int(math.floor((x[p] - xmin) / cell))
             iy = int(math.floor((y[p] - ymin) / cell))
             key[p] = ix * ny + iy + SPLIT + 1
-        order = np.argsort(key)
+        # the keys a scan can ask for: [k0, k0 + span_keys)
+        pad = (SPLIT + 1) * ny + SPLIT + 1
+        k0 = SPLIT + 1 - pad
+        span_keys = int(math.floor((xmax - xmin) / cell)) * ny + ny - SPLIT - 2 + pad + 2 - k0
+        dense = span_keys <= DENSE * n + 4096
+        if dense:
+            # few cells: counting sort, and first[k - k0] = the first
+            # sorted sample with key k or more (np.searchsorted's answer)
+            first = np.zeros(span_keys + 1, dtype=np.int64)
+            for p in range(n):
+                first[key[p] - k0 + 1] += 1
+            for t in range(1, span_keys + 1):
+                first[t] += first[t - 1]
+            fill = first[:span_keys].copy()
+            order = np.empty(n, dtype=np.int64)
+            for p in range(n):
+                t = key[p] - k0
+                order[fill[t]] = p
+                fill[t] += 1
+        else:
+            first = np.zeros(1, dtype=np.int64)
+            order = np.argsort(key)
         for p in range(n):
             o = order[p]
             sk[p], sx[p], sy[p] = key[o], x[o], y[o]
@@ -179,15 +205,21 @@ def band_thickness(band, bands, x, y, reach, thick, count, loop, arclength, loop
             c_i, t_i = count[i], thick[i]
             for d in range(-m, m + 1):
                 kc = key[i] + d * ny
-                # np.searchsorted(sk, kc - m), written out (see below)
-                q, hi = 0, n
-                while q < hi:
-                    mid = (q + hi) >> 1
-                    if sk[mid] < kc - m:
-                        q = mid + 1
-                    else:
-                        hi = mid
-                while q < n and sk[q] <= kc + m:
+                if dense:
+                    q, end = first[kc - m - k0], first[kc + m + 1 - k0]
+                else:
+                    # np.searchsorted(sk, kc - m), written out (see below)
+                    q, hi = 0, n
+                    while q < hi:
+                        mid = (q + hi) >> 1
+                        if sk[mid] < kc - m:
+                            q = mid + 1
+                        else:
+                            hi = mid
+                    end = q
+                    while end < n and sk[end] <= kc + m:
+                        end += 1
+                while q < end:
                     dx, dy = sx[q] - xi, sy[q] - yi
                     j = order[q]
                     q += 1

@@ -236,3 +236,44 @@ def test_batched_rounds_match_the_per_sliver_rounds(name):
         for (pg, kg), (pw, kw) in zip(g, w):
             assert kg == kw
             np.testing.assert_array_equal(pg, pw)
+
+
+def _dense_bands(b, reach):
+    """Which of band_thickness' bands index their cells directly (its rule)."""
+    from medial_cad.core import _kernels_sampling as ks
+
+    top = reach.max()
+    band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
+    x, y = b.points[:, 0], b.points[:, 1]
+    out = []
+    for k in np.unique(band):
+        cell = reach[band == k].max() * (1 + 1e-9) / ks.SPLIT
+        ny = int(np.floor((y.max() - y.min()) / cell)) + 2 * ks.SPLIT + 3
+        pad = (ks.SPLIT + 1) * ny + ks.SPLIT + 1
+        span = int(np.floor((x.max() - x.min()) / cell)) * ny + ny - ks.SPLIT - 2 + 2 * pad + 1 - ks.SPLIT
+        out.append(span <= ks.DENSE * len(x) + 4096)
+    return out
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "l_shape"])
+def test_band_thickness_dense_and_sparse_cells_match_kd_tree(kernels, name):
+    # reaches from 1e-4 to 0.5 of the diagonal: the coarse bands' cells
+    # indexed directly, the fine bands' searched
+    b = _paper(name).boundary()
+    rng = np.random.default_rng(23)
+    reach = b.diagonal * 10 ** rng.uniform(-4, -0.3, len(b.points))
+    dense = _dense_bands(b, reach)
+    assert any(dense) and not all(dense)
+    band = np.minimum(np.floor(np.log2(reach.max() / reach) / 2), 600).astype(np.int64)
+    bands = np.unique(band)
+    x, y = np.ascontiguousarray(b.points[:, 0]), np.ascontiguousarray(b.points[:, 1])
+    cc = b.corner_counts()
+    rest = (b.loop, b.arclength, b.loop_lengths, b.loop_offsets, cc[0], cc[1], b.is_corner, b.convex_mask)
+    ref, ref_n = np.full(len(x), np.inf), np.zeros(len(x), dtype=np.int64)
+    for a, c, both in sampling._band_pairs(b.points, reach, band, bands):
+        kernels.pair_thickness(np.ascontiguousarray(a), np.ascontiguousarray(c), both, x, y, reach, ref, ref_n,
+                               *rest)
+    got, got_n = np.full(len(x), np.inf), np.zeros(len(x), dtype=np.int64)
+    assert kernels.band_thickness(band, bands, x, y, reach, got, got_n, *rest)
+    np.testing.assert_array_equal(got, ref)
+    np.testing.assert_array_equal(got_n, ref_n)
