@@ -122,6 +122,50 @@ def _cross_at_contacts(cross: CrossAngles, edges) -> list:
     return [(parts[2 * i], parts[2 * i + 1]) for i in range(len(edges))]
 
 
+def _per_point(b, cross, edges, tol):
+    """The data of every medial edge that :func:`locate_singularities`
+    needs point by point and sliver by sliver, made once for all edges
+    (elementwise on the edges' points end to end, the pairs across two
+    edges dropped): a function of the edge index giving ``((ψ, s, loop) of
+    the left touching points, the same on the right, ρ, the left and right
+    boundary turns of each sliver, whether each point touches a concave or
+    convex vertex with r > 0, and whether each sliver holds a step of D``
+    (a touching point reaching or leaving a concave corner: it may hold a
+    ± pair as well as one switch, so it is looked into whatever its flux)."""
+    located = _cross_at_contacts(cross, edges)
+    if not edges:
+        return None
+    ends = np.cumsum([len(e.points) for e in edges]).tolist()
+    psi_l = np.concatenate([pair[0][0] for pair in located])
+    s_l = np.concatenate([pair[0][1] for pair in located])
+    psi_r = np.concatenate([pair[1][0] for pair in located])
+    s_r = np.concatenate([pair[1][1] for pair in located])
+    curve_l = np.concatenate([e.left.curve for e in edges])
+    curve_r = np.concatenate([e.right.curve for e in edges])
+    corner_l = np.concatenate([e.left.corner for e in edges])
+    corner_r = np.concatenate([e.right.corner for e in edges])
+    loop_l, loop_r = b.curve_loop[curve_l], b.curve_loop[curve_r]
+    # slivers between points i and i + 1 (Fig. 7)
+    left_turn = cross.along((psi_l[1:], s_l[1:], loop_l[1:]), (psi_l[:-1], s_l[:-1], loop_l[:-1]), tol)
+    right_turn = cross.along((psi_r[:-1], s_r[:-1], loop_r[:-1]), (psi_r[1:], s_r[1:], loop_r[1:]), tol)
+    turns = left_turn + right_turn
+    rho = wrap_quarter(psi_l - psi_r)
+    gap = np.concatenate([e.left.points for e in edges]) - np.concatenate([e.right.points for e in edges])
+    vertex_contact = ((corner_l >= 0) | (corner_r >= 0)) & (row_norms(gap) > 1e-12)
+    key_l, key_r = contact_key(b, corner_l, curve_l), contact_key(b, corner_r, curve_r)
+    steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
+             | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
+
+    def of(ei):
+        z = ends[ei]
+        a = z - len(edges[ei].points)
+        pts, sl = slice(a, z), slice(a, max(z - 1, a))
+        return ((psi_l[pts], s_l[pts], loop_l[pts]), (psi_r[pts], s_r[pts], loop_r[pts]),
+                _settle_end_ties(rho[pts], turns[sl]), left_turn[sl], right_turn[sl], vertex_contact[pts], steps[sl])
+
+    return of
+
+
 def _flow_types(edge: MedialEdge, psi_left, psi_right):
     """Flow type n per point with concave-vertex radii turned onto their cross
     arm (``psi_*``: Ψ at the touching points, :meth:`CrossAngles.at`)."""
@@ -171,29 +215,15 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
     pos, typ, host, hidx, hseg = [], [], [], [], []
     slivers = []  # (edge index, edge, sliver, flux, steps) of the slivers that may hold switches
     total = 0.0
-    located = _cross_at_contacts(cross, axis.edges)
+    per_point = _per_point(b, cross, axis.edges, tol)
     for ei, e in enumerate(axis.edges):
-        (pl, sl), (pr, sr) = located[ei]
-        ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
-        # slivers between points i and i + 1 (Fig. 7)
-        left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
-        right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
-        rho = _settle_end_ties(wrap_quarter(pl - pr), left_turn + right_turn)
-        vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
-            row_norms(e.left.points - e.right.points) > 1e-12)
+        (pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps = per_point(ei)
         flow = _continuous_flow(_flow_types(e, pl, pr), rho, vertex_contact)
         flows.append(FlowField(rho, flow, pl, pr))
         states.append(((pl, sl, ll), (pr, sr, lr)))
         turn = rho[1:] - rho[:-1] + left_turn + right_turn
         k = -turn / QUARTER
         total += float(np.sum(k))
-        # a sliver in which a touching point reaches or leaves a concave
-        # corner holds a step of D, and may hold a ± pair (flux 0) as well as
-        # one switch: looked into whatever its flux
-        key_l = contact_key(b, e.left.corner, e.left.curve)
-        key_r = contact_key(b, e.right.corner, e.right.curve)
-        steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
-                 | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
         if strict:
             _check_integral(k, f"medial edge {ei}")
         slivers.extend((ei, e, int(i), int(round(k[i])), bool(steps[i]))

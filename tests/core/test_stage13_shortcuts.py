@@ -277,3 +277,40 @@ def test_band_thickness_dense_and_sparse_cells_match_kd_tree(kernels, name):
     assert kernels.band_thickness(band, bands, x, y, reach, got, got_n, *rest)
     np.testing.assert_array_equal(got, ref)
     np.testing.assert_array_equal(got_n, ref_n)
+
+
+# -- singularities: the per-point data of all edges at once -------------------
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "ellipse",
+                                  "indents", "regular_3_gon", "annulus", "l_shape"])
+def test_per_point_matches_the_per_edge_code(name):
+    from medial_cad.core import singularities as sg
+    from medial_cad.core.crossfield import wrap_quarter
+    from medial_cad.core.fastnum import row_norms
+
+    b = _paper(name).boundary()
+    axis = medial_axis(b)
+    cross = CrossAngles.of(b)
+    tol = 1e-9 * max(b.loop_lengths.max(), 1e-300)
+    per_point = sg._per_point(b, cross, axis.edges, tol)
+    located = sg._cross_at_contacts(cross, axis.edges)
+    for ei, e in enumerate(axis.edges):
+        # locate_singularities' loop body before the edges were done together
+        (pl, sl), (pr, sr) = located[ei]
+        ll, lr = b.curve_loop[e.left.curve], b.curve_loop[e.right.curve]
+        left_turn = cross.along((pl[1:], sl[1:], ll[1:]), (pl[:-1], sl[:-1], ll[:-1]), tol)
+        right_turn = cross.along((pr[:-1], sr[:-1], lr[:-1]), (pr[1:], sr[1:], lr[1:]), tol)
+        rho = sg._settle_end_ties(wrap_quarter(pl - pr), left_turn + right_turn)
+        vertex_contact = ((e.left.corner >= 0) | (e.right.corner >= 0)) & (
+            row_norms(e.left.points - e.right.points) > 1e-12)
+        key_l = switches.contact_key(b, e.left.corner, e.left.curve)
+        key_r = switches.contact_key(b, e.right.corner, e.right.curve)
+        steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
+                 | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
+        want = ((pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps)
+        got = per_point(ei)
+        for g, w in zip(got[:2], want[:2]):
+            for ga, wa in zip(g, w):
+                np.testing.assert_array_equal(ga, wa, strict=True)
+        for ga, wa in zip(got[2:], want[2:]):
+            np.testing.assert_array_equal(ga, wa, strict=True)
