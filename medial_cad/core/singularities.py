@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import math
 
 import numpy as np
@@ -38,7 +39,7 @@ import numpy as np
 from ..errors import MedialCadError
 from .crossfield import QUARTER, CrossAngles, wrap_quarter
 from .fastnum import row_norms
-from .medial import MedialAxis, MedialEdge
+from .medial import MedialAxis
 from .switches import contact_key, sliver_switches
 
 __all__ = ["Host", "Singularities", "FlowField", "locate_singularities", "expected_index_sum",
@@ -129,9 +130,10 @@ def _per_point(b, cross, edges, tol):
     edges dropped): a function of the edge index giving ``((ψ, s, loop) of
     the left touching points, the same on the right, ρ, the left and right
     boundary turns of each sliver, whether each point touches a concave or
-    convex vertex with r > 0, and whether each sliver holds a step of D``
-    (a touching point reaching or leaving a concave corner: it may hold a
-    ± pair as well as one switch, so it is looked into whatever its flux)."""
+    convex vertex with r > 0, whether each sliver holds a step of D and the
+    flow types (:func:`_flow_types`)`` (a step: a touching point reaching
+    or leaving a concave corner; such a sliver may hold a ± pair as well as
+    one switch, so it is looked into whatever its flux)."""
     located = _cross_at_contacts(cross, edges)
     if not edges:
         return None
@@ -150,41 +152,62 @@ def _per_point(b, cross, edges, tol):
     right_turn = cross.along((psi_r[:-1], s_r[:-1], loop_r[:-1]), (psi_r[1:], s_r[1:], loop_r[1:]), tol)
     turns = left_turn + right_turn
     rho = wrap_quarter(psi_l - psi_r)
-    gap = np.concatenate([e.left.points for e in edges]) - np.concatenate([e.right.points for e in edges])
-    vertex_contact = ((corner_l >= 0) | (corner_r >= 0)) & (row_norms(gap) > 1e-12)
+    gap_l, gap_r = np.concatenate([e.left.points for e in edges]), np.concatenate([e.right.points for e in edges])
+    vertex_contact = ((corner_l >= 0) | (corner_r >= 0)) & (row_norms(gap_l - gap_r) > 1e-12)
     key_l, key_r = contact_key(b, corner_l, curve_l), contact_key(b, corner_r, curve_r)
     steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
              | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
+    flow = None
+    if _atan2_is_elementwise():
+        flow = _flow_types(np.concatenate([e.points for e in edges]), (gap_l, corner_l), (gap_r, corner_r),
+                           np.concatenate([e.medial_angle for e in edges]), psi_l, psi_r)
 
     def of(ei):
-        z = ends[ei]
-        a = z - len(edges[ei].points)
+        e, z = edges[ei], ends[ei]
+        a = z - len(e.points)
         pts, sl = slice(a, z), slice(a, max(z - 1, a))
+        types = (flow[pts] if flow is not None else
+                 _flow_types(e.points, (e.left.points, e.left.corner), (e.right.points, e.right.corner),
+                             e.medial_angle, psi_l[pts], psi_r[pts]))
         return ((psi_l[pts], s_l[pts], loop_l[pts]), (psi_r[pts], s_r[pts], loop_r[pts]),
-                _settle_end_ties(rho[pts], turns[sl]), left_turn[sl], right_turn[sl], vertex_contact[pts], steps[sl])
+                _settle_end_ties(rho[pts], turns[sl]), left_turn[sl], right_turn[sl], vertex_contact[pts], steps[sl],
+                types)
 
     return of
 
 
-def _flow_types(edge: MedialEdge, psi_left, psi_right):
+def _flow_types(points, left, right, medial_angle, psi_left, psi_right):
     """Flow type n per point with concave-vertex radii turned onto their cross
-    arm (``psi_*``: Ψ at the touching points, :meth:`CrossAngles.at`)."""
-    def adjusted(points, side, psi):
-        u = side.points - points
+    arm (``left``, ``right``: the touching points' (points, corner);
+    ``psi_*``: Ψ at them, :meth:`CrossAngles.at`): an edge's, or several
+    edges' end to end (elementwise)."""
+    def adjusted(side_points, corner, psi):
+        u = side_points - points
         ang = np.arctan2(u[:, 1], u[:, 0])
-        at_corner = side.corner >= 0
+        at_corner = corner >= 0
         if at_corner.any():
             ang[at_corner] = ang[at_corner] - wrap_quarter(ang[at_corner] - psi[at_corner])
         return ang
 
-    a = adjusted(edge.points, edge.left, psi_left)
-    b = adjusted(edge.points, edge.right, psi_right)
+    a = adjusted(*left, psi_left)
+    b = adjusted(*right, psi_right)
     theta = np.abs(np.mod(a - b + math.pi, 2 * math.pi) - math.pi)
     # a flare end or curvature contact (r = 0 or one touching point): the
     # geometric medial angle is the right one
-    degenerate = row_norms(edge.left.points - edge.right.points) <= 1e-12
-    theta = np.where(degenerate, edge.medial_angle, theta)
+    degenerate = row_norms(left[0] - right[0]) <= 1e-12
+    theta = np.where(degenerate, medial_angle, theta)
     return np.clip(np.floor((math.pi - theta) / QUARTER + 0.5), 0, 2).astype(np.int64)
+
+
+@functools.lru_cache(maxsize=None)
+def _atan2_is_elementwise() -> bool:
+    """Whether ``np.arctan2`` gives each element of strided arrays the angle
+    it gives it alone (a SIMD loop could treat lanes and a tail apart):
+    :func:`_flow_types` runs on all edges at once only where this probe
+    finds so."""
+    u = np.random.default_rng(29).standard_normal((517, 2)) * np.logspace(-6, 6, 517)[:, None]
+    ang = np.arctan2(u[:, 1], u[:, 0])
+    return all(np.arctan2(u[i:i + 1, 1], u[i:i + 1, 0])[0] == ang[i] for i in range(len(u)))
 
 
 def _continuous_flow(flow, rho, vertex_contact):
@@ -217,8 +240,8 @@ def locate_singularities(axis: MedialAxis, strict: bool | None = None) -> Singul
     total = 0.0
     per_point = _per_point(b, cross, axis.edges, tol)
     for ei, e in enumerate(axis.edges):
-        (pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps = per_point(ei)
-        flow = _continuous_flow(_flow_types(e, pl, pr), rho, vertex_contact)
+        (pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps, types = per_point(ei)
+        flow = _continuous_flow(types, rho, vertex_contact)
         flows.append(FlowField(rho, flow, pl, pr))
         states.append(((pl, sl, ll), (pr, sr, lr)))
         turn = rho[1:] - rho[:-1] + left_turn + right_turn

@@ -281,13 +281,44 @@ def test_band_thickness_dense_and_sparse_cells_match_kd_tree(kernels, name):
 
 # -- singularities: the per-point data of all edges at once -------------------
 
+def _ref_flow_types(edge, psi_left, psi_right):
+    """singularities._flow_types before it ran on all edges at once."""
+    import math
+
+    from medial_cad.core.crossfield import QUARTER, wrap_quarter
+    from medial_cad.core.fastnum import row_norms
+
+    def adjusted(points, side, psi):
+        u = side.points - points
+        ang = np.arctan2(u[:, 1], u[:, 0])
+        at_corner = side.corner >= 0
+        if at_corner.any():
+            ang[at_corner] = ang[at_corner] - wrap_quarter(ang[at_corner] - psi[at_corner])
+        return ang
+
+    a = adjusted(edge.points, edge.left, psi_left)
+    b = adjusted(edge.points, edge.right, psi_right)
+    theta = np.abs(np.mod(a - b + math.pi, 2 * math.pi) - math.pi)
+    degenerate = row_norms(edge.left.points - edge.right.points) <= 1e-12
+    theta = np.where(degenerate, edge.medial_angle, theta)
+    return np.clip(np.floor((math.pi - theta) / QUARTER + 0.5), 0, 2).astype(np.int64)
+
+
+def test_atan2_probe_holds_here():
+    from medial_cad.core import singularities as sg
+
+    assert sg._atan2_is_elementwise()
+
+
+@pytest.mark.parametrize("elementwise", [True, False])
 @pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "ellipse",
                                   "indents", "regular_3_gon", "annulus", "l_shape"])
-def test_per_point_matches_the_per_edge_code(name):
+def test_per_point_matches_the_per_edge_code(name, elementwise, monkeypatch):
     from medial_cad.core import singularities as sg
     from medial_cad.core.crossfield import wrap_quarter
     from medial_cad.core.fastnum import row_norms
 
+    monkeypatch.setattr(sg, "_atan2_is_elementwise", lambda: elementwise)
     b = _paper(name).boundary()
     axis = medial_axis(b)
     cross = CrossAngles.of(b)
@@ -307,8 +338,10 @@ def test_per_point_matches_the_per_edge_code(name):
         key_r = switches.contact_key(b, e.right.corner, e.right.curve)
         steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
                  | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
-        want = ((pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps)
+        want = ((pl, sl, ll), (pr, sr, lr), rho, left_turn, right_turn, vertex_contact, steps,
+                _ref_flow_types(e, pl, pr))
         got = per_point(ei)
+        assert len(got) == len(want)
         for g, w in zip(got[:2], want[:2]):
             for ga, wa in zip(g, w):
                 np.testing.assert_array_equal(ga, wa, strict=True)
