@@ -16,14 +16,16 @@ theorem Σ k = Σ (2 − n_c) − 4χ.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
 
 from .boundary import Boundary
+from .geometry import Line
 from .patterns import corner_source
 
-__all__ = ["CrossAngles", "wrap_quarter"]
+__all__ = ["CrossAngles", "wrap_quarter", "atan2_is_elementwise"]
 
 QUARTER = math.pi / 2
 
@@ -31,6 +33,18 @@ QUARTER = math.pi / 2
 def wrap_quarter(angle) -> np.ndarray:
     """The representative of ``angle`` mod π/2 in [−π/4, π/4)."""
     return np.mod(np.asarray(angle, dtype=float) + QUARTER / 2, QUARTER) - QUARTER / 2
+
+
+@functools.lru_cache(maxsize=None)
+def atan2_is_elementwise() -> bool:
+    """Whether ``np.arctan2`` gives each element of strided arrays the angle
+    it gives it alone (a SIMD loop could treat lanes and a tail apart):
+    :meth:`CrossAngles.at` takes the angles of all its points in one call,
+    and singularities._flow_types those of all edges, only where this probe
+    finds so."""
+    u = np.random.default_rng(29).standard_normal((517, 2)) * np.logspace(-6, 6, 517)[:, None]
+    ang = np.arctan2(u[:, 1], u[:, 0])
+    return all(np.arctan2(u[i:i + 1, 1], u[i:i + 1, 0])[0] == ang[i] for i in range(len(u)))
 
 
 def _wrap_pi(angle):
@@ -110,17 +124,39 @@ class CrossAngles:
         param = np.asarray(param, dtype=float)
         corner = np.asarray(corner, dtype=np.int64)
         i, s = b.locate(curve, param)
-        psi = np.zeros(len(curve))
-        for ci in sorted(set(curve.tolist())):  # np.unique(curve)'s order
-            sel = np.nonzero(curve == ci)[0]
-            tangent = _angle(b.curves[ci].tangent(param[sel]))
-            psi[sel] = self.at_sample[i[sel]] + _wrap_pi(tangent - _angle(b.tangents[i[sel]]))
+        if atan2_is_elementwise():
+            # a line's tangent is one kept vector: its angle once per boundary;
+            # the other curves' tangents curve by curve, then one subtraction
+            is_line, line_angle = self._line_angles
+            tangent = line_angle[curve]
+            others = curve[~is_line[curve]]
+            for ci in sorted(set(others.tolist())):
+                sel = np.nonzero(curve == ci)[0]
+                tangent[sel] = _angle(b.curves[ci].tangent(param[sel]))
+            psi = self.at_sample[i] + _wrap_pi(tangent - _angle(b.tangents[i]))
+        else:
+            psi = np.zeros(len(curve))
+            for ci in sorted(set(curve.tolist())):  # np.unique(curve)'s order
+                sel = np.nonzero(curve == ci)[0]
+                tangent = _angle(b.curves[ci].tangent(param[sel]))
+                psi[sel] = self.at_sample[i[sel]] + _wrap_pi(tangent - _angle(b.tangents[i[sel]]))
         at_corner = corner >= 0
         if at_corner.any():
             cs = b.corners.sample[corner[at_corner]]
             psi[at_corner] = self.at_sample[cs] - 0.5 * self.corner_jump[corner[at_corner]]
             s[at_corner] = b.arclength[cs]
         return psi, s
+
+    @functools.cached_property
+    def _line_angles(self) -> tuple:
+        """Which curves are lines (c,) and the angle of each line's tangent
+        (c,; 0 elsewhere): ``Line.tangent`` is the same kept unit vector at
+        every parameter."""
+        curves = self.boundary.curves
+        is_line = np.array([type(c) is Line for c in curves], dtype=bool)
+        units = np.array([c.tangent(np.array([c.t0]))[0] if type(c) is Line else (1.0, 0.0) for c in curves],
+                         dtype=float).reshape(-1, 2)
+        return is_line, np.where(is_line, _angle(units), 0.0)
 
     def loop_of(self, curve) -> np.ndarray:
         return self.boundary.curve_loop[np.asarray(curve, dtype=np.int64)]

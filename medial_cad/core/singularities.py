@@ -31,13 +31,12 @@ from __future__ import annotations
 
 import dataclasses
 import enum
-import functools
 import math
 
 import numpy as np
 
 from ..errors import MedialCadError
-from .crossfield import QUARTER, CrossAngles, wrap_quarter
+from .crossfield import QUARTER, CrossAngles, atan2_is_elementwise, wrap_quarter
 from .fastnum import row_norms
 from .medial import MedialAxis
 from .switches import contact_key, sliver_switches
@@ -158,7 +157,7 @@ def _per_point(b, cross, edges, tol):
     steps = (((key_l[1:] != key_l[:-1]) & ((key_l[1:] < 0) | (key_l[:-1] < 0)))
              | ((key_r[1:] != key_r[:-1]) & ((key_r[1:] < 0) | (key_r[:-1] < 0))))
     flow = None
-    if _atan2_is_elementwise():
+    if atan2_is_elementwise():
         flow = _flow_types(np.concatenate([e.points for e in edges]), (gap_l, corner_l), (gap_r, corner_r),
                            np.concatenate([e.medial_angle for e in edges]), psi_l, psi_r)
 
@@ -197,17 +196,6 @@ def _flow_types(points, left, right, medial_angle, psi_left, psi_right):
     degenerate = row_norms(left[0] - right[0]) <= 1e-12
     theta = np.where(degenerate, medial_angle, theta)
     return np.clip(np.floor((math.pi - theta) / QUARTER + 0.5), 0, 2).astype(np.int64)
-
-
-@functools.lru_cache(maxsize=None)
-def _atan2_is_elementwise() -> bool:
-    """Whether ``np.arctan2`` gives each element of strided arrays the angle
-    it gives it alone (a SIMD loop could treat lanes and a tail apart):
-    :func:`_flow_types` runs on all edges at once only where this probe
-    finds so."""
-    u = np.random.default_rng(29).standard_normal((517, 2)) * np.logspace(-6, 6, 517)[:, None]
-    ang = np.arctan2(u[:, 1], u[:, 0])
-    return all(np.arctan2(u[i:i + 1, 1], u[i:i + 1, 0])[0] == ang[i] for i in range(len(u)))
 
 
 def _continuous_flow(flow, rho, vertex_contact):

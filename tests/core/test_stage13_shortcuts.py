@@ -1,7 +1,10 @@
 """Shortcuts of stages 1-3 against the code they replace, bit for bit:
 sampling._crowded_fallback's scan (_kernels_sampling.nearest_thickness)
 against the KD-tree query it replaces; switches._run's batched rounds and
-switches._probes' plain floats against the per-sliver numpy code."""
+switches._probes' plain floats against the per-sliver numpy code;
+band_thickness' directly indexed cells; singularities' per-point data of
+all edges at once and CrossAngles.at's kept line angles against the
+per-edge and per-curve code."""
 
 import numpy as np
 import pytest
@@ -307,7 +310,7 @@ def _ref_flow_types(edge, psi_left, psi_right):
 def test_atan2_probe_holds_here():
     from medial_cad.core import singularities as sg
 
-    assert sg._atan2_is_elementwise()
+    assert sg.atan2_is_elementwise()
 
 
 @pytest.mark.parametrize("elementwise", [True, False])
@@ -318,7 +321,7 @@ def test_per_point_matches_the_per_edge_code(name, elementwise, monkeypatch):
     from medial_cad.core.crossfield import wrap_quarter
     from medial_cad.core.fastnum import row_norms
 
-    monkeypatch.setattr(sg, "_atan2_is_elementwise", lambda: elementwise)
+    monkeypatch.setattr(sg, "atan2_is_elementwise", lambda: elementwise)
     b = _paper(name).boundary()
     axis = medial_axis(b)
     cross = CrossAngles.of(b)
@@ -347,3 +350,45 @@ def test_per_point_matches_the_per_edge_code(name, elementwise, monkeypatch):
                 np.testing.assert_array_equal(ga, wa, strict=True)
         for ga, wa in zip(got[2:], want[2:]):
             np.testing.assert_array_equal(ga, wa, strict=True)
+
+
+def _ref_at(cross, curve, param, corner):
+    """CrossAngles.at before the line angles were kept and the angles taken at once."""
+    from medial_cad.core.crossfield import _angle, _wrap_pi
+
+    b = cross.boundary
+    curve = np.asarray(curve, dtype=np.int64)
+    param = np.asarray(param, dtype=float)
+    corner = np.asarray(corner, dtype=np.int64)
+    i, s = b.locate(curve, param)
+    psi = np.zeros(len(curve))
+    for ci in sorted(set(curve.tolist())):
+        sel = np.nonzero(curve == ci)[0]
+        tangent = _angle(b.curves[ci].tangent(param[sel]))
+        psi[sel] = cross.at_sample[i[sel]] + _wrap_pi(tangent - _angle(b.tangents[i[sel]]))
+    at_corner = corner >= 0
+    if at_corner.any():
+        cs = b.corners.sample[corner[at_corner]]
+        psi[at_corner] = cross.at_sample[cs] - 0.5 * cross.corner_jump[corner[at_corner]]
+        s[at_corner] = b.arclength[cs]
+    return psi, s
+
+
+@pytest.mark.parametrize("elementwise", [True, False])
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "pinched_rectangle", "ellipse",
+                                  "indents", "stadium", "annulus", "l_shape"])
+def test_cross_angles_at_matches_the_per_curve_code(name, elementwise, monkeypatch):
+    from medial_cad.core import crossfield
+
+    monkeypatch.setattr(crossfield, "atan2_is_elementwise", lambda: elementwise)
+    b = _paper(name).boundary()
+    cross = CrossAngles.of(b)
+    rng = np.random.default_rng(31)
+    for m in (0, 1, 7, 200):
+        curve = rng.integers(0, len(b.curves), m)
+        param = b.curve_t0[curve] + rng.uniform(0, 1, m) * (b.curve_t1[curve] - b.curve_t0[curve])
+        n_c = len(b.corners.sample)
+        corner = np.where(rng.uniform(size=m) < 0.2, rng.integers(0, max(n_c, 1), m), -1) if n_c else np.full(m, -1)
+        got, want = cross.at(curve, param, corner), _ref_at(cross, curve, param, corner)
+        np.testing.assert_array_equal(got[0], want[0], strict=True)
+        np.testing.assert_array_equal(got[1], want[1], strict=True)
