@@ -371,7 +371,8 @@ def _boundary_between(cross: CrossAngles, arrivals, starts, tol) -> float:
         if best_j is None:
             raise SingularityError("a medial vertex's touching points do not close up along the boundary")
         used.add(best_j)
-        psi_y, s_y, loop_y = starts[best_j]
-        total += float(cross.along((np.array([psi_x]), np.array([s_x]), np.array([loop_x])),
-                                   (np.array([psi_y]), np.array([s_y]), np.array([loop_y])), tol)[0])
+        psi_y, s_y, _ = starts[best_j]
+        # CrossAngles.along on one pair, in plain floats (the same operations)
+        lap = float(s_y) - float(s_x) < -tol
+        total += float(psi_y) - float(psi_x) + (float(cross.loop_total[loop_x]) if lap else 0.0)
     return total

@@ -392,3 +392,42 @@ def test_cross_angles_at_matches_the_per_curve_code(name, elementwise, monkeypat
         got, want = cross.at(curve, param, corner), _ref_at(cross, curve, param, corner)
         np.testing.assert_array_equal(got[0], want[0], strict=True)
         np.testing.assert_array_equal(got[1], want[1], strict=True)
+
+
+def _ref_boundary_between(cross, arrivals, starts, tol):
+    """singularities._boundary_between before its plain-float turn."""
+    total = 0.0
+    used = set()
+    for psi_x, s_x, loop_x in arrivals:
+        best, best_j = None, None
+        for j, (_, s_y, loop_y) in enumerate(starts):
+            if loop_y != loop_x or j in used:
+                continue
+            length = cross.boundary.loop_lengths[loop_x]
+            forward = s_y - s_x
+            forward = forward + length if forward < -tol else max(forward, 0.0)
+            if best is None or forward < best:
+                best, best_j = forward, j
+        used.add(best_j)
+        psi_y, s_y, loop_y = starts[best_j]
+        total += float(cross.along((np.array([psi_x]), np.array([s_x]), np.array([loop_x])),
+                                   (np.array([psi_y]), np.array([s_y]), np.array([loop_y])), tol)[0])
+    return total
+
+
+@pytest.mark.parametrize("name", ["two_element_aerofoil", "plate_with_holes", "annulus", "indents"])
+def test_boundary_between_matches_along(name):
+    from medial_cad.core import singularities as sg
+
+    b = _paper(name).boundary()
+    cross = CrossAngles.of(b)
+    tol = 1e-9 * max(b.loop_lengths.max(), 1e-300)
+    rng = np.random.default_rng(37)
+    for _ in range(200):
+        m = int(rng.integers(1, 4))
+        loops = rng.integers(0, b.n_loops, m)
+        ends = [[(np.float64(rng.uniform(-10, 10)), np.float64(rng.uniform(0, b.loop_lengths[lp])), np.int64(lp))
+                 for lp in loops] for _ in range(2)]
+        ends[1][0] = (ends[1][0][0], ends[0][0][1], ends[1][0][2])  # a start at its arrival: no lap
+        got = sg._boundary_between(cross, ends[0], ends[1], tol)
+        assert got == _ref_boundary_between(cross, ends[0], ends[1], tol)
