@@ -56,16 +56,23 @@ def _outer_loop(b):
     return int(np.argmax([np.ptp(_loop_points(b, lp), axis=0).max() for lp in range(b.n_loops)]))
 
 
-def test_an_end_on_a_split_takes_that_splits_part():
-    """Plate with holes: a cut from one hole to the outer loop, then a T from
-    the other hole onto that cut's inner point joins the second hole."""
+def _plate_with_a_hole_cut():
+    """The plate with holes and a split from its first hole straight up to
+    the outer loop, with a node half-way: (boundary, outer loop, holes,
+    split, its middle node)."""
     b = shapes.plate_with_holes().boundary()
     outer = _outer_loop(b)
     holes = [lp for lp in range(b.n_loops) if lp != outer]
-    centre = [_loop_points(b, lp).mean(axis=0) for lp in holes]
-    first = _cut(b, centre[0], centre[0] + [0.0, b.diagonal], holes[0], outer)
+    centre = _loop_points(b, holes[0]).mean(axis=0)
+    first = _cut(b, centre, centre + [0.0, b.diagonal], holes[0], outer)
     mid = 0.5 * (first.points[0] + first.points[1])
-    host = Split(np.array([first.points[0], mid, first.points[1]]), first.start, first.end)
+    return b, outer, holes, Split(np.array([first.points[0], mid, first.points[1]]), first.start, first.end), mid
+
+
+def test_an_end_on_a_split_takes_that_splits_part():
+    """Plate with holes: a cut from one hole to the outer loop, then a T from
+    the other hole onto that cut's inner point joins the second hole."""
+    b, outer, holes, host, mid = _plate_with_a_hole_cut()
     start = _on_loop(b, holes[1], mid)
     t_cut = Split(np.array([b.curves[start[0]].evaluate(start[1])[0], mid]), start, None)
     assert _joins_parts(b, [host], t_cut, ("node", 0, 1))
@@ -74,7 +81,7 @@ def test_an_end_on_a_split_takes_that_splits_part():
     # a T whose host cannot be found: no answer, the blocks are built
     lost = Split(np.array([t_cut.points[0], mid + [3.0, 0.0]]), t_cut.start, None)
     assert _parts(b, [host, lost]) is None
-    assert not _joins_parts(b, [host, lost], first, None)
+    assert not _joins_parts(b, [host, lost], host, None)
 
 
 @pytest.mark.parametrize("face", ["two_element_aerofoil", "plate_with_holes", "annulus", "indents"])
@@ -121,13 +128,7 @@ def test_a_cut_through_a_splits_node_meets_its_part():
     a node of a split joining the first hole to the outer loop meets that
     part twice (closing a block): no shortcut. Through a point of its own
     it joins the second hole once."""
-    b = shapes.plate_with_holes().boundary()
-    outer = _outer_loop(b)
-    holes = [lp for lp in range(b.n_loops) if lp != outer]
-    centre = [_loop_points(b, lp).mean(axis=0) for lp in holes]
-    first = _cut(b, centre[0], centre[0] + [0.0, b.diagonal], holes[0], outer)
-    mid = 0.5 * (first.points[0] + first.points[1])
-    host = Split(np.array([first.points[0], mid, first.points[1]]), first.start, first.end)
+    b, outer, holes, host, mid = _plate_with_a_hole_cut()
     start, end = _on_loop(b, holes[1], mid), _on_loop(b, outer, mid + [0.0, b.diagonal])
     a, z = b.curves[start[0]].evaluate(start[1])[0], b.curves[end[0]].evaluate(end[1])[0]
     through = Split(np.array([a, mid, z]), start, end)
