@@ -749,3 +749,45 @@ def test_ci_run_tilted_faces_keep_the_singularities(index, shifts, loops, frame)
     tilted = partition(as_input(face, "occ", frame).face, options=STRICT)
     flat = partition(face, options=STRICT)
     assert same_singularities(tilted, flat, tilted.boundary.frame, frame, tol=1e-3) == ""
+
+
+# face 5360 of the long run: lines and arcs round a square hole, at 1e-3 scale
+FACE_5360 = (
+    (("L", [-0.0005323099941168753, 0.0003560411483732411], [-0.000999733032889482, 0.0008766026022800813]),
+     ("A", [-0.0013904221081963723, 0.0008236464978635244], 0.00039426171835359614, 0.13472432070558352,
+      2.0777180883438064),
+     ("A", [-0.00201669729980047, 0.001294158641814639], 0.000419830980647947, -0.37728420826512415,
+      -1.1803041963325092),
+     ("L", [-0.0020111523660935686, 0.0008743642802255357], [-0.0022133588453279855, 0.0004099788798326323]),
+     ("L", [-0.0022133588453279855, 0.0004099788798326323], [-0.0015930209236676295, -8.377865651269643e-05]),
+     ("A", [-0.0021695029573400885, -0.0008277978728910424], 0.0009412205530519308, 0.9115978303669473,
+      -0.5660931576651237),
+     ("A", [-0.0007755869253736766, -0.0006428732524536175], 0.0005256420461572174, 2.8841358691108114,
+      -1.4470658743008094),
+     ("A", [-0.0010487330198430092, 0.0002728089380571592], 0.0005230873180781921, -0.8550775703664073,
+      1.0148740069643687)),
+    (("L", [-0.0007358330671418629, 0.00021728646955917314], [-0.0010459568503895672, 0.00011451083717262231]),
+     ("L", [-0.0010459568503895672, 0.00011451083717262231], [-0.001148732482776118, 0.00042463462042032667]),
+     ("L", [-0.001148732482776118, 0.00042463462042032667], [-0.0008386086995284137, 0.0005274102528068775]),
+     ("L", [-0.0008386086995284137, 0.0005274102528068775], [-0.0007358330671418629, 0.00021728646955917314])))
+
+
+def test_a_cut_to_the_hole_is_no_new_block():
+    """(Fixed: step 1 tries cuts from a concave corner to the hole; such a
+    cut makes no new block, yet the second one's block, the holed block's
+    region with a slit, had a centroid 2e-8 of the diagonal off the holed
+    block's, which rounded to another key: it was taken for a new block,
+    balanced, and chosen, and the face was refused in step 2's checks. Step
+    1 now knows a cut that joins two parts of the graph makes no block and
+    takes its first option: the face decomposes and meshes.)"""
+    from medial_cad.core import decompose as dec
+
+    shape = Shape("face_5360", _loop(FACE_5360[0]), (_loop(FACE_5360[1]),))
+    outcome = run_face(shape)
+    assert outcome.kind == "valid", outcome.label
+    sing = outcome.result.singularities
+    b = sing.medial_axis.boundary
+    splits = []
+    dec._concave_splits(sing, splits)
+    first = splits[0]
+    assert b.curve_loop[first.start[0]] != b.curve_loop[first.end[0]]  # the corner's cut joins the loops
