@@ -14,14 +14,6 @@ from medial_cad.core.geometry import Arc, Curve, Nurbs, Reversed
 pytest.importorskip("numba")
 
 
-@pytest.fixture
-def kernels_on():
-    was = jit.enabled()
-    jit.enabled(True)
-    yield jit.kernels()
-    jit.enabled(was)
-
-
 def _slow(fn, *args):
     """``fn(*args)`` with the kernels off (numpy's code), then on again."""
     jit.enabled(False)
@@ -58,7 +50,7 @@ def _unwrap_turns(angle):
     return turn
 
 
-def test_turns_are_numpys_unwrap(kernels_on):
+def test_turns_are_numpys_unwrap(kernels):
     from medial_cad.core._kernels_blocks import _turns
 
     rng = np.random.default_rng(5)
@@ -76,7 +68,7 @@ def test_turns_are_numpys_unwrap(kernels_on):
         assert _turns(angle).tobytes() == want.tobytes()
 
 
-def test_breaks_are_nurbs_breaks(kernels_on):
+def test_breaks_are_nurbs_breaks(kernels):
     from medial_cad.core._kernels_blocks import _breaks
 
     rng = np.random.default_rng(9)
@@ -95,7 +87,7 @@ def test_breaks_are_nurbs_breaks(kernels_on):
                     assert ta == tb
 
 
-def test_nurbs_samples_are_numpys(kernels_on):
+def test_nurbs_samples_are_numpys(kernels):
     if block_pieces._trig_kernels() is None:
         pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
     rng = np.random.default_rng(31)
@@ -107,7 +99,7 @@ def test_nurbs_samples_are_numpys(kernels_on):
             assert np.array_equal(fast, _slow(block_pieces._sample_piece, fake, 0, t0, t1))
 
 
-def test_wrapping_arc_samples_are_numpys(kernels_on):
+def test_wrapping_arc_samples_are_numpys(kernels):
     if block_pieces._trig_kernels() is None:
         pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
     rng = np.random.default_rng(37)
@@ -127,7 +119,7 @@ def test_wrapping_arc_samples_are_numpys(kernels_on):
     assert wrapped > 20
 
 
-def test_nurbs_green_is_curve_green(kernels_on):
+def test_nurbs_green_is_curve_green(kernels):
     rng = np.random.default_rng(41)
     _, curves = _nurbs_curves()
     for crv in curves:
@@ -146,7 +138,7 @@ def _reference_ring(pieces, tol):
     return pts
 
 
-def test_ring_and_lowest_are_numpys(kernels_on):
+def test_ring_and_lowest_are_numpys(kernels):
     from medial_cad.core import block_outline
     from medial_cad.core.blocks import Piece
 
@@ -176,7 +168,7 @@ def test_ring_and_lowest_are_numpys(kernels_on):
         assert slow[0].tobytes() == ring.tobytes() and slow[1].tobytes() == low.tobytes()
 
 
-def test_nurbs_points_and_tangents_are_the_curves(kernels_on):
+def test_nurbs_points_and_tangents_are_the_curves(kernels):
     rng = np.random.default_rng(47)
     b, curves = _nurbs_curves()
     for crv in curves:
@@ -194,7 +186,7 @@ def test_nurbs_points_and_tangents_are_the_curves(kernels_on):
     assert block_pieces._point(line, 0, 0.25).tobytes() == line.curves[0].evaluate(0.25)[0].tobytes()
 
 
-def test_nurbs_end_tangents_are_the_curves(kernels_on):
+def test_nurbs_end_tangents_are_the_curves(kernels):
     b = [s for s in shapes.paper_set() if s.name == "two_element_aerofoil"][0].boundary()
     rng = np.random.default_rng(53)
     for c, crv in enumerate(b.curves):
@@ -222,7 +214,7 @@ def test_line_sample_counts_are_length_betweens():
                 assert block_pieces._sample_piece(fake, 0, np.float64(t0), t1).tobytes() == want.tobytes()
 
 
-def test_arc_points_are_arc_evaluate(kernels_on):
+def test_arc_points_are_arc_evaluate(kernels):
     if block_pieces._trig_kernels() is None:
         pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
     rng = np.random.default_rng(67)
@@ -230,11 +222,11 @@ def test_arc_points_are_arc_evaluate(kernels_on):
             Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
     for crv in arcs:
         t = np.concatenate([rng.uniform(-0.2, 1.2, 500), [0.0, 1.0, 0.5, -0.0]])
-        got = kernels_on.arc_points(t, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist())
+        got = kernels.arc_points(t, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist())
         assert got.tobytes() == crv.evaluate(t).tobytes()
 
 
-def test_arc_wrap_guess_mostly_right(kernels_on):
+def test_arc_wrap_guess_mostly_right(kernels):
     """block_pieces._wraps only picks the kernel tried first; its guess
     agrees with arc_weights' own finding on all but a few pieces."""
     rng = np.random.default_rng(71)
@@ -244,13 +236,13 @@ def test_arc_wrap_guess_mostly_right(kernels_on):
     for crv in arcs:
         for t0, t1 in _pieces(rng, crv, 40):
             grid = np.linspace(t0, t1, 513)
-            _, ok = kernels_on.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist(), 1.0)
+            _, ok = kernels.arc_weights(grid, crv.start_angle, crv.sweep, crv.radius, *crv.centre.tolist(), 1.0)
             agree += block_pieces._wraps(crv, t0, t1) == (not ok)
             total += 1
     assert agree >= 0.95 * total
 
 
-def test_arc_ends_and_tangents_are_the_curves(kernels_on):
+def test_arc_ends_and_tangents_are_the_curves(kernels):
     if block_pieces._trig_kernels() is None:
         pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
     rng = np.random.default_rng(73)
@@ -258,7 +250,7 @@ def test_arc_ends_and_tangents_are_the_curves(kernels_on):
             Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
     for crv in arcs:
         t = np.concatenate([rng.uniform(-0.2, 1.2, 300), [0.0, 1.0, 0.5]])
-        got = kernels_on.arc_tangents(t, crv.start_angle, crv.sweep, crv.radius)
+        got = kernels.arc_tangents(t, crv.start_angle, crv.sweep, crv.radius)
         assert got.tobytes() == crv.tangent(t).tobytes()
         fake = type("B", (), {"curves": [crv]})()
         for x in t[:60].tolist():

@@ -24,14 +24,6 @@ def _paper(name):
     return next(s for s in shapes.paper_set() if s.name == name)
 
 
-@pytest.fixture
-def kernels():
-    before = jit.kernels() is not None
-    jit.enabled(True)
-    yield jit.kernels()
-    jit.enabled(before)
-
-
 def _crowded_reference(b, rows, reach, thick):
     """sampling._crowded_fallback before the kernel: the KD-tree's NEIGHBOURS nearest."""
     k = min(len(b.points), sampling.NEIGHBOURS)

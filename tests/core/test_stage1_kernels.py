@@ -46,14 +46,6 @@ def _nurbs_faces():
     return [_paper("two_element_aerofoil").boundary(), Boundary.from_loops(outer, holes)]
 
 
-@pytest.fixture
-def kernels():
-    before = jit.kernels() is not None
-    jit.enabled(True)
-    yield jit.kernels()
-    jit.enabled(before)
-
-
 def _band_reference(K, b, reach):
     top = reach.max()
     band = np.minimum(np.floor(np.log2(top / np.maximum(reach, top * 1e-300)) / 2), 600).astype(np.int64)
