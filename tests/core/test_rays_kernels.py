@@ -166,7 +166,9 @@ def test_ray_roots_are_root_of_side_of(kernels):
                     assert np.float64(t) == want and np.array([px, py]).tobytes() == p.tobytes()
                     assert dist == float((p - origin) @ d)
                     checked[kinds[ci]] += 1
-    assert min(checked.values()) > 100, checked  # lines, arcs and NURBS curves
+    # lines, arcs (where the kernels' cos and sin are numpy's, else arcs take numpy) and NURBS curves
+    kinds = (0, 1, 2) if rays._arc_trig_is_numpys() else (0, 2)
+    assert min(checked[k] for k in kinds) > 100, checked
 
 
 def test_boundary_hit_fallbacks(kernels, monkeypatch):
