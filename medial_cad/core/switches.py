@@ -342,6 +342,10 @@ def _crossing(target, lo, hi, tol):
     step, the bracket becoming the first sign change from ``lo``."""
     if lo[1] == 0.0:
         return lo[2]
+    if hi[1] == 0.0:
+        # the sign test below takes 0 for negative, so with lo negative no
+        # bracket would ever shrink towards hi: every round to _MAX_ROUNDS
+        return hi[2]
     samples = [lo, hi]
     hit = True
     for _ in range(_MAX_ROUNDS):

@@ -205,3 +205,23 @@ def test_half_way_corners_take_the_flatter_pattern_whatever_the_noise():
         assert corner_pattern(noisy).tolist() == [n] * 3
     sing = _sing(shapes.regular_polygon(8, rotation=0.3), Options(strict=True))
     assert len(set(sing.medial_axis.boundary.corners.n_c.tolist())) == 1
+
+
+def test_a_crossing_exactly_at_the_far_end_is_taken_at_once():
+    """D − target exactly 0 at the bracket's far end (a sliver ending on a
+    concave corner's fixed cross): that end is the crossing, with no
+    evaluation asked for, as for the near end. (The bracket search takes 0
+    for negative, so with the near end negative it never closed in on the
+    far end: 80 rounds of 11 evaluations each, 70 ms of the pinched
+    rectangle's stage 3 on a machine whose arithmetic gave the exact 0.)"""
+    from medial_cad.core.switches import _crossing
+
+    for lo_val, hi_val in ((-0.17, 0.0), (0.0, 0.3), (0.2, 0.0), (-0.0, 0.4)):
+        gen = _crossing(0.5, (0.0, lo_val, "near"), (1.0, hi_val, "far"), 1e-7)
+        with pytest.raises(StopIteration) as stop:
+            next(gen)
+        assert stop.value.value == ("near" if lo_val == 0.0 else "far")
+    # a proper bracket is searched: the generator asks for fractions inside it
+    gen = _crossing(0.5, (0.0, -0.17, "near"), (1.0, 0.2, "far"), 1e-7)
+    xs = next(gen)
+    assert xs and all(0.0 < x < 1.0 for x in xs)
