@@ -10,7 +10,7 @@ out: the rotation's product (numpy's matmul, which BLAS may compute with
 fused multiply-adds) is reproduced exactly only where the rotation matrix
 holds nothing but 0 and ±1 (every product is then exact, in any order);
 and numba's ``math.cos``/``math.sin`` must be numpy's ``np.cos``/``np.sin``
-bit for bit, which a probe checks once a process (numpy may use its own
+bit for bit, which a probe checks once a process (:func:`cos_sin_match_numpy`) (numpy may use its own
 SIMD routines on some CPUs).
 """
 
@@ -22,7 +22,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["closest", "usable", "trig_matches_numpy"]
+__all__ = ["closest", "usable", "trig_matches_numpy", "cos_sin_match_numpy"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
@@ -41,10 +41,12 @@ def _trig(t, y, x):
 
 
 @functools.lru_cache(maxsize=None)
-def trig_matches_numpy() -> bool:
-    """Whether numba's cos, sin and atan2 equal numpy's cos, sin and
-    arctan2 on a spread of arguments (the kernels that call them stand in
-    for numpy code only where they do)."""
+def _trig_probe() -> tuple:
+    """(cos and sin, atan2): whether numba's equal numpy's ``np.cos`` and
+    ``np.sin``, and its ``np.arctan2``, on a spread of arguments. (They can
+    differ apart: on an AVX-512 AMD EPYC numpy's SIMD arctan2 differs from
+    the C library's in the last bit for 1.7 % of the probe's arguments,
+    while its cos and sin are the C library's.)"""
     rng = np.random.default_rng(17)
     t = np.concatenate([rng.uniform(-7.0, 7.0, 20000), rng.uniform(-1e-4, 1e-4, 2000),
                         rng.uniform(-1e4, 1e4, 2000), np.linspace(0.0, 2 * math.pi, 4097),
@@ -52,14 +54,28 @@ def trig_matches_numpy() -> bool:
     y = np.concatenate([rng.normal(size=20000) * 10 ** rng.uniform(-6, 3, 20000), [0.0, -0.0, 1.0, -1.0, 0.0]])
     x = np.concatenate([rng.normal(size=20000) * 10 ** rng.uniform(-6, 3, 20000), [1.0, -1.0, 0.0, 0.0, -0.0]])
     c, s, a = _trig(t, y, x)
-    return bool(np.array_equal(c, np.cos(t)) and np.array_equal(s, np.sin(t))
-                and np.array_equal(a, np.arctan2(y, x)))
+    return (bool(np.array_equal(c, np.cos(t)) and np.array_equal(s, np.sin(t))),
+            bool(np.array_equal(a, np.arctan2(y, x))))
+
+
+def cos_sin_match_numpy() -> bool:
+    """Whether numba's cos and sin equal numpy's (:func:`_trig_probe`): the
+    kernels that call those two but not atan2 stand in for numpy code only
+    where they do."""
+    return _trig_probe()[0]
+
+
+def trig_matches_numpy() -> bool:
+    """Whether numba's cos, sin and atan2 equal numpy's cos, sin and
+    arctan2 (:func:`_trig_probe`; the kernels that call atan2 too stand in
+    for numpy code only where they do)."""
+    return all(_trig_probe())
 
 
 def usable(rot) -> bool:
     """Whether the kernel gives numpy's numbers for an arc of rotation
     matrix ``rot`` (see the module docstring)."""
-    return bool(np.all((rot == 0.0) | (np.abs(rot) == 1.0))) and trig_matches_numpy()
+    return bool(np.all((rot == 0.0) | (np.abs(rot) == 1.0))) and cos_sin_match_numpy()
 
 
 @_jit

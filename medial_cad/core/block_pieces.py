@@ -98,7 +98,7 @@ def _tangent_at(b: Boundary, curve: int, param: float) -> np.ndarray:
     if key not in memo:
         crv = b.curves[curve]
         nurbs = _nurbs_args(crv)
-        trig = _trig_kernels() if type(crv) is Arc else None
+        trig = _cos_sin_kernels() if type(crv) is Arc else None
         if nurbs is not None:  # Curve.tangent in one kernel
             tangent = nurbs[0].nurbs_tangents(np.array([param], dtype=float), *nurbs[1:])[0]
         elif trig is not None:
@@ -143,6 +143,14 @@ def _trig_kernels():
     return k if k is not None and _trig_is_numpys() else None
 
 
+def _cos_sin_kernels():
+    """:func:`_trig_kernels` for the kernels that call cos and sin but not
+    atan2 (an arc's points and tangents): where numba's cos and sin alone
+    are numpy's."""
+    k = jit.kernels(513)
+    return k if k is not None and _cos_sin_are_numpys() else None
+
+
 def _arc_kernel():
     """The compiled arc weights (:func:`._kernels_pieces.arc_weights`) where
     :func:`_trig_kernels` are there; else None."""
@@ -184,6 +192,14 @@ def _nurbs_form(curve):
     if type(curve) is Reversed and type(curve.base) is Nurbs:
         return True, curve.t0 + curve.t1, curve.base
     return None
+
+
+@functools.lru_cache(maxsize=None)
+def _cos_sin_are_numpys() -> bool:
+    """:func:`._kernels_ellipse.cos_sin_match_numpy` (imported once numba is in)."""
+    from ._kernels_ellipse import cos_sin_match_numpy
+
+    return cos_sin_match_numpy()
 
 
 @functools.lru_cache(maxsize=None)
@@ -352,12 +368,12 @@ def _knots(crv) -> np.ndarray:
 
 def _point(b: Boundary, curve: int, param: float) -> np.ndarray:
     """``b.curves[curve].evaluate(param)[0]``, a NURBS's or an arc's in one
-    kernel (an arc's where :func:`_trig_kernels` are there)."""
+    kernel (an arc's where :func:`_cos_sin_kernels` are there)."""
     crv = b.curves[curve]
     nurbs = _nurbs_args(crv)
     if nurbs is not None:
         return nurbs[0].nurbs_points(np.array([param], dtype=float), *nurbs[1:])[0]
-    trig = _trig_kernels() if type(crv) is Arc else None
+    trig = _cos_sin_kernels() if type(crv) is Arc else None
     if trig is not None:
         (cx, cy) = crv.centre.tolist()
         return trig.arc_points(np.array([param], dtype=float), crv.start_angle, crv.sweep, crv.radius, cx, cy)[0]

@@ -122,12 +122,13 @@ def _ray_curves(boundary):
 @functools.lru_cache(maxsize=None)
 def _arc_trig_is_numpys() -> bool:
     """Whether numba's cos and sin are numpy's on one-point arrays here
-    (:func:`._kernels_ellipse.trig_matches_numpy`, and numpy's the same on
-    one point as on many): an arc's side in the ray kernel needs both."""
-    from ._kernels_ellipse import trig_matches_numpy
+    (:func:`._kernels_ellipse.cos_sin_match_numpy`, and numpy's the same on
+    one point as on many): an arc's side in the ray kernel needs both (and
+    no atan2)."""
+    from ._kernels_ellipse import cos_sin_match_numpy
     from .closest_rows import _ufuncs_row_independent
 
-    return trig_matches_numpy() and _ufuncs_row_independent()
+    return cos_sin_match_numpy() and _ufuncs_row_independent()
 
 
 def _boundary_hit(boundary, origin, direction):

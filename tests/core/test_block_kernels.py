@@ -215,8 +215,8 @@ def test_line_sample_counts_are_length_betweens():
 
 
 def test_arc_points_are_arc_evaluate(kernels):
-    if block_pieces._trig_kernels() is None:
-        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    if block_pieces._cos_sin_kernels() is None:
+        pytest.skip("numba's cos and sin differ from numpy's here: the kernels are not used")
     rng = np.random.default_rng(67)
     arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0),
             Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
@@ -243,8 +243,8 @@ def test_arc_wrap_guess_mostly_right(kernels):
 
 
 def test_arc_ends_and_tangents_are_the_curves(kernels):
-    if block_pieces._trig_kernels() is None:
-        pytest.skip("numba's trigonometry differs from numpy's here: the kernel is not used")
+    if block_pieces._cos_sin_kernels() is None:
+        pytest.skip("numba's cos and sin differ from numpy's here: the kernels are not used")
     rng = np.random.default_rng(73)
     arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0),
             Arc(np.array([1e4, -2e4]), 5e3, 0.1, 1e-6), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]

@@ -153,7 +153,7 @@ def test_ellipse_closest_kernel_matches_numpy():
                 pts = arc.evaluate(rng.uniform(t0, t1, k)) + rng.normal(0, 1e-3, (k, 2))
             hint = rng.uniform(t0 - 1, t1 + 1, k) if trial % 5 else rng.uniform(t0, t1, 1)
             jit.enabled(True)
-            assert arc._kernel(k) is (_kernels_ellipse if _kernels_ellipse.trig_matches_numpy() else None)
+            assert arc._kernel(k) is (_kernels_ellipse if _kernels_ellipse.cos_sin_match_numpy() else None)
             got = arc.closest(pts, hint)
             jit.enabled(False)
             np.testing.assert_array_equal(got, arc.closest(pts, hint))
@@ -167,7 +167,7 @@ def test_ellipse_kernel_only_for_exact_rotations():
     assert not _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, 0.3)._rot)
     assert not _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, math.pi / 2)._rot)  # cos is 6e-17
     assert _kernels_ellipse.usable(EllipticArc([0.0, 0.0], 3.0, 1.0, 0.0)._rot) == \
-        _kernels_ellipse.trig_matches_numpy()
+        _kernels_ellipse.cos_sin_match_numpy()  # (the kernel calls cos and sin, no atan2)
 
 
 def test_ellipse_paper_face_same_with_and_without_kernels():
@@ -227,6 +227,10 @@ def test_trig_probe_agrees_with_a_direct_check():
         np.array_equal(a, np.arctan2(np.sin(t), np.cos(t)))
     if _kernels_ellipse.trig_matches_numpy():  # (where it fails, this grid may still agree)
         assert same
+    if _kernels_ellipse.cos_sin_match_numpy():
+        assert np.array_equal(c, np.cos(t)) and np.array_equal(s, np.sin(t))
+    assert _kernels_ellipse.trig_matches_numpy() == (_kernels_ellipse.cos_sin_match_numpy()
+                                                     and _kernels_ellipse._trig_probe()[1])
 
 
 def test_side_on_other_curves_only_is_plus_one_as_the_full_test_gives():
