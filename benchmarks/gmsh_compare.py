@@ -17,7 +17,9 @@ The faces reach gmsh through its OpenCASCADE kernel: lines as lines, whole
 circles as circles, every other curve as an interpolating spline through
 points of the exact curve (closed curves in two halves). gmsh's time is geometry construction plus
 ``mesh.generate(2)``, best of ``--repeat`` runs, as ours is (wall time, or
-process time with ``--cpu``). Each of our runs meshes a new copy of the
+process time with ``--cpu``); the methods take turns, one run each per
+round, so that on a machine whose speed drifts all bests come from the
+same stretch of time. Each of our runs meshes a new copy of the
 face (new curve objects, made before the clock starts): nothing an earlier
 run remembered carries over, as for a face read afresh from CAD. Ours runs
 with the optional numba kernels loaded before timing (``--numpy``: without
@@ -167,20 +169,33 @@ def run(names=None, repeat=3) -> list:
             continue
         boundary = shape.boundary()
         h = boundary.diagonal / 40.0
-        entries = {}
-        mesh_stage = math.nan
-        try:
-            # every run on new curve objects: a run must not find what an earlier one remembered
-            t, mesh = _best(lambda s: ours(s, h), repeat, functools.partial(fresh_shape, shape))
-            entries["medial_cad"] = (t, mesh, 0)
-            mesh_stage = _best(lambda d: medial_cad.mesh(d, size=h), repeat,
-                               lambda: medial_cad.partition(fresh_shape(shape)).decompose(strict=False))[0]
-        except medial_cad.MedialCadError as exc:
-            entries["medial_cad"] = (math.nan, None, str(exc))
-        t, m = _best(functools.partial(gmsh_mesh, shape, 2 * h, 11, False), repeat)
-        entries["gmsh QS"] = (t, m, m.triangles)
-        t, m = _best(functools.partial(gmsh_mesh, shape, h, 8, True), repeat)
-        entries["gmsh FDQ"] = (t, m, m.triangles)
+        # the methods take turns, one run each per round: on a machine whose
+        # speed drifts (a shared host), every method's best comes from the
+        # same stretch of time
+        jobs = {"medial_cad": (lambda s: ours(s, h), functools.partial(fresh_shape, shape)),
+                "mesh stage": (lambda d: medial_cad.mesh(d, size=h),
+                               lambda: medial_cad.partition(fresh_shape(shape)).decompose(strict=False)),
+                "gmsh QS": (functools.partial(gmsh_mesh, shape, 2 * h, 11, False), None),
+                "gmsh FDQ": (functools.partial(gmsh_mesh, shape, h, 8, True), None)}
+        best = {name: (math.inf, None) for name in jobs}
+        failed = None
+        for _ in range(repeat):
+            for name, (fn, prepare) in jobs.items():
+                if failed is not None and name in ("medial_cad", "mesh stage"):
+                    continue
+                try:
+                    t, out = _best(fn, 1, prepare)
+                except medial_cad.MedialCadError as exc:
+                    failed = str(exc)
+                    continue
+                if t < best[name][0]:
+                    best[name] = (t, out)
+        entries = {"medial_cad": (best["medial_cad"][0], best["medial_cad"][1], 0) if failed is None
+                   else (math.nan, None, failed)}
+        mesh_stage = best["mesh stage"][0] if failed is None else math.nan
+        for method in ("gmsh QS", "gmsh FDQ"):
+            t, m = best[method]
+            entries[method] = (t, m, m.triangles)
         for method, (t, mesh, extra) in entries.items():
             row = {"face": shape.name, "method": method, "size": h, "time_s": t,
                    "mesh_stage_s": mesh_stage if method == "medial_cad" else math.nan}
