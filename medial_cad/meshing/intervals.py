@@ -1,7 +1,10 @@
 """Interval assignment: integer division numbers for every edge (stage 5).
 
-A small integer program solved by :func:`scipy.optimize.milp` (HiGHS), after
-Mitchell's interval assignment (min-max of relative deviation from goals):
+A small integer program solved by :func:`scipy.optimize.milp` (HiGHS; its
+solves go through :func:`._highs.milp`, the same model and options handed
+to the same HiGHS binding with less of scipy's per-call work, the same
+answers), after Mitchell's interval assignment (min-max of relative
+deviation from goals):
 
 * one integer x_e >= 1 per edge of the :class:`~.sides.EdgeGraph` (a block
   side is a chain of edges; a side shared by two blocks is the same edges,
@@ -107,7 +110,9 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
     IntervalAssignmentError
         when the fixed counts cannot all hold, naming the curves in conflict.
     """
-    from scipy.optimize import Bounds, LinearConstraint, milp
+    from scipy.optimize import Bounds, LinearConstraint
+
+    from ._highs import milp
 
     if not (np.isfinite(size) and size > 0):
         raise MeshingError(f"the target size must be a positive finite length, got {size!r}")
@@ -297,7 +302,9 @@ def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n
     the optima are the same set); otherwise the next guess, and at last the
     unboxed problem. The box lets HiGHS's presolve and branching finish in
     a few milliseconds."""
-    from scipy.optimize import Bounds, milp
+    from scipy.optimize import Bounds
+
+    from ._highs import milp
 
     constraints = problem(fixed)
     if len(unknown):

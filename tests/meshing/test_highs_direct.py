@@ -1,0 +1,113 @@
+"""meshing._highs.milp gives scipy.optimize.milp's answers: on every problem
+the interval assignment poses for the paper's faces and generated ones
+(fixed counts and infeasible requests among them), the same status, the
+same solution bit for bit and the same objective."""
+
+import warnings
+
+import numpy as np
+import pytest
+from scipy.optimize import Bounds, LinearConstraint
+from scipy.optimize import milp as scipy_milp
+
+import medial_cad
+from medial_cad.meshing import MeshingError, _highs
+from medial_cad.meshing import intervals as intervals_module
+
+from .conftest import FACES, decomposed
+
+pytestmark = pytest.mark.skipif(_highs._binding() is None, reason="scipy without the HiGHS binding milp uses")
+
+
+_DIRECT = _highs.milp
+
+
+def _problems(monkeypatch, run):
+    """The (args, kwargs) of every milp call the interval assignment makes in ``run()``."""
+    seen = []
+
+    def recording(*args, **kwargs):
+        seen.append((args, kwargs))
+        return _DIRECT(*args, **kwargs)
+
+    monkeypatch.setattr(_highs, "milp", recording)
+    try:
+        run()
+    except MeshingError:
+        pass
+    monkeypatch.setattr(_highs, "milp", _DIRECT)
+    return seen
+
+
+def _same(args, kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # the option milp passes to HiGHS verbatim
+        want = scipy_milp(*args, **kwargs)
+    got = _DIRECT(*args, **kwargs)
+    assert got.status == want.status
+    if want.x is None:
+        assert got.x is None
+    else:
+        assert got.x.tobytes() == want.x.tobytes() and got.fun == want.fun
+    return want.status
+
+
+def _mesh(name, **kwargs):
+    _, dec = decomposed(name)
+    return lambda: medial_cad.mesh(dec, **kwargs)
+
+
+@pytest.mark.parametrize("name", sorted(FACES))
+def test_the_paper_faces_problems_are_milps(monkeypatch, name):
+    problems = _problems(monkeypatch, _mesh(name))
+    assert len(problems) >= 2  # the LP relaxation, then the boxed MILP
+    for args, kwargs in problems:
+        _same(args, kwargs)
+
+
+def test_fixed_and_infeasible_counts_are_milps(monkeypatch):
+    problems = _problems(monkeypatch, _mesh("rectangle", counts={0: 17, 1: 3}))
+    problems += _problems(monkeypatch, _mesh("rectangle", counts={0: 17, 2: 9}))  # opposite sides differ
+    problems += _problems(monkeypatch, _mesh("l_shape", counts={0: 5, 3: 40}))
+    statuses = {_same(args, kwargs) for args, kwargs in problems}
+    assert {0, 2} <= statuses  # solved ones and infeasible ones
+
+
+def test_generated_faces_problems_are_milps(monkeypatch):
+    from benchmarks.robustness import make_face
+
+    problems = []
+    for i in range(0, 48, 3):
+        _, shape, *_ = make_face(i)
+        try:
+            dec = medial_cad.partition(shape).decompose(strict=False)
+        except medial_cad.MedialCadError:
+            continue
+        if dec.problems:
+            continue
+        problems += _problems(monkeypatch, lambda d=dec: medial_cad.mesh(d))
+    assert len(problems) >= 20
+    for args, kwargs in problems:
+        _same(args, kwargs)
+
+
+def test_small_problems_of_each_kind():
+    a = LinearConstraint(np.array([[1.0, 1.0, 0.0], [0.0, 1.0, -1.0]]), [2.0, 0.0], [np.inf, 0.0])
+    statuses = set()
+    for integrality in (None, np.array([1, 1, 0]), np.array([1, 1, 1])):
+        for c in (np.array([1.0, 2.0, 0.5]), np.array([-1.0, 0.0, 0.0])):  # the second unbounded
+            statuses.add(_same((c,), {"integrality": integrality, "bounds": Bounds(0.0, np.inf), "constraints": a}))
+            statuses.add(_same((c,), {"integrality": integrality, "bounds": Bounds(0.0, 0.5), "constraints": a}))
+            statuses.add(_same((c,), {"integrality": integrality, "bounds": Bounds(0.0, 5.0), "constraints": a,
+                                      "options": dict(intervals_module._highs_options())}))
+    assert {0, 2} <= statuses
+
+
+def test_without_the_binding_it_is_scipys_milp(monkeypatch):
+    monkeypatch.setattr(_highs, "_binding", lambda: None)
+    _, dec = decomposed("disc")
+    with_scipy = medial_cad.mesh(dec)
+    monkeypatch.undo()
+    direct = medial_cad.mesh(dec)
+    assert with_scipy.points.tobytes() == direct.points.tobytes()
+    assert np.array_equal(with_scipy.intervals.edges, direct.intervals.edges)
