@@ -12,7 +12,11 @@ kernels are in use, when its numpy code evaluates NURBS with
   :func:`._kernels_pieces.arc_weights` leaves to numpy), and
   :func:`arc_points` and :func:`arc_tangents`, Arc.evaluate and
   Curve.tangent of an arc (for the samples, the ends and the end
-  tangents), under the same condition;
+  tangents), where numba's cos and sin are numpy's
+  (:func:`._kernels_ellipse.cos_sin_match_numpy`; the first under the
+  condition above);
+* :func:`arc_weights_given`, an arc piece's sampling weights from numpy's
+  cosines, sines and tangent directions, where only atan2 differs;
 * :func:`nurbs_green_terms`, the break points, half widths and Gauss-node
   integrand x·y' − y·x' of :func:`.block_pieces._green_of` on a NURBS curve
   (plain arithmetic: no probe); the weighted sum stays numpy's;
@@ -41,7 +45,7 @@ import numpy as np
 
 from ._kernels_nurbs import _clamp, _horner, _span
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "arc_points", "arc_tangents", "nurbs_green_terms",
+__all__ = ["nurbs_weights", "arc_turn_weights", "arc_weights_given", "arc_points", "arc_tangents", "nurbs_green_terms",
            "ring_and_lowest", "nurbs_points", "nurbs_tangents"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -144,6 +148,25 @@ def nurbs_weights(grid, flip, t01, t0, t1, inner, origin, value, first, rational
     for k in range(n - 1):
         cx, cy = p[k + 1, 0] - p[k, 0], p[k + 1, 1] - p[k, 1]
         length[k] = math.sqrt(cx * cx + cy * cy)
+    return _weights(length, _turns(angle), spacing)
+
+
+@_jit
+def arc_weights_given(cos, sin, angle, radius, cx, cy, spacing):
+    """The cumulative sampling weight (n,) of an arc from numpy's cosines,
+    sines and tangent directions at the grid (``np.cos``, ``np.sin``,
+    ``np.arctan2``, as :func:`.block_pieces._sample_piece`'s numpy code makes
+    them, for machines where only numba's atan2 differs from numpy's): the
+    points, the chords' lengths, the turns (unwrapped where one reaches π),
+    the steps and their running sum, as that code goes on."""
+    n = len(cos)
+    x, y = np.empty(n), np.empty(n)
+    for k in range(n):
+        x[k], y[k] = cx + radius * cos[k], cy + radius * sin[k]
+    length = np.empty(max(n - 1, 0))
+    for k in range(n - 1):
+        dx, dy = x[k + 1] - x[k], y[k + 1] - y[k]
+        length[k] = math.sqrt(dx * dx + dy * dy)
     return _weights(length, _turns(angle), spacing)
 
 

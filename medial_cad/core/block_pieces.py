@@ -243,6 +243,12 @@ def _sample_piece(b: Boundary, curve: int, t0: float, t1: float) -> np.ndarray:
         cos, sin = np.cos(a), np.sin(a)
         rs = crv.radius * crv.sweep
         angle = np.arctan2(rs * cos, rs * -sin)
+        ks = _cos_sin_kernels()
+        if ks is not None:  # only numba's atan2 differs from numpy's: the rest of this compiled
+            (cx, cy) = crv.centre.tolist()
+            weight = ks.arc_weights_given(cos, sin, angle, crv.radius, cx, cy, float(b.spacing))
+            t = np.interp(linspace(0.0, weight[-1], _count(weight[-1])), weight, grid)
+            return ks.arc_points(t, crv.start_angle, crv.sweep, crv.radius, cx, cy)  # Arc.evaluate
         cx, cy = crv.centre
         x, y = cx + crv.radius * cos, cy + crv.radius * sin
         dx, dy = _diff(x), _diff(y)

@@ -119,6 +119,30 @@ def test_wrapping_arc_samples_are_numpys(kernels):
     assert wrapped > 20
 
 
+def test_arc_samples_from_numpys_angles_are_numpys(kernels, monkeypatch):
+    """Where only numba's atan2 differs (the arc weights kernel off), the
+    pieces' weights from numpy's cosines, sines and directions, compiled
+    (arc_weights_given), then arc_points: numpy's samples, wrapping pieces
+    (np.unwrap's case) among them."""
+    if block_pieces._cos_sin_kernels() is None:
+        pytest.skip("numba's cos and sin differ from numpy's here: the kernels are not used")
+    monkeypatch.setattr(block_pieces, "_trig_kernels", lambda: None)
+    rng = np.random.default_rng(39)
+    b = shapes.paper_set()[0].boundary()
+    arcs = [Arc(np.array([50.0, 50.0]), 20.0, 0.0, -2 * math.pi), Arc(np.array([0.5, -0.25]), 2.0, 3.0, 2 * math.pi),
+            Arc(np.array([-3.0, 1e3]), 1e-3, -1.0, 5.0), Arc(np.array([0.0, 0.0]), 1.0, math.pi / 2, -math.pi)]
+    cases = [(type("B", (), {"curves": [crv], "spacing": b.spacing})(), t0, t1)
+             for crv in arcs for t0, t1 in _pieces(rng, crv, 30)]
+    calls = []
+    given = kernels.arc_weights_given
+    monkeypatch.setattr(kernels, "arc_weights_given", lambda *a: calls.append(1) or given(*a))
+    fast = [block_pieces._sample_piece(fake, 0, t0, t1) for fake, t0, t1 in cases]
+    assert len(calls) == len(cases)  # every piece went through the kernel
+    for (fake, t0, t1), got in zip(cases, fast):
+        assert got.tobytes() == _slow(block_pieces._sample_piece, fake, 0, t0, t1).tobytes()
+    assert sum(block_pieces._wraps(fake.curves[0], t0, t1) for fake, t0, t1 in cases) > 20
+
+
 def test_nurbs_green_is_curve_green(kernels):
     rng = np.random.default_rng(41)
     _, curves = _nurbs_curves()
