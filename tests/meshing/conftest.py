@@ -27,3 +27,15 @@ def meshed(name, smoothing=30):
     if not dec.valid:
         pytest.skip(f"{name}: decomposition not valid yet ({'; '.join(dec.problems)})")
     return result, dec, medial_cad.mesh(dec, smoothing=smoothing)
+
+
+def meshable(shape):
+    """The decomposition of a (generated) face when it has no problems, else
+    None (also where an earlier stage refuses the face)."""
+    import medial_cad
+
+    try:
+        dec = partition(shape).decompose(strict=False)
+    except medial_cad.MedialCadError:
+        return None
+    return None if dec.problems else dec

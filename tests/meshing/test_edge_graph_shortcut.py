@@ -13,7 +13,7 @@ from medial_cad.meshing import _arrays, sides
 from medial_cad.meshing.templates import choose_templates, place_spoke_ends
 
 from . import reference_sides
-from .conftest import FACES, decomposed
+from .conftest import FACES, decomposed, meshable
 
 
 def _same_array(a, b):
@@ -85,12 +85,8 @@ def test_edge_graph_is_the_reference_on_generated_faces():
     checked = with_cuts = 0
     for i in range(40):
         family = sorted(S.FAMILIES)[i % len(S.FAMILIES)]
-        shape = S.generate(family, S.RandomSource(1000 + i))
-        try:
-            dec = medial_cad.partition(shape).decompose(strict=False)
-        except medial_cad.MedialCadError:
-            continue
-        if dec.problems:
+        dec = meshable(S.generate(family, S.RandomSource(1000 + i)))
+        if dec is None:
             continue
         try:
             with_cuts += _check(dec) > 0

@@ -14,7 +14,7 @@ import medial_cad
 from medial_cad.meshing import MeshingError, _highs
 from medial_cad.meshing import intervals as intervals_module
 
-from .conftest import FACES, decomposed
+from .conftest import FACES, decomposed, meshable
 
 pytestmark = pytest.mark.skipif(_highs._binding() is None, reason="scipy without the HiGHS binding milp uses")
 
@@ -78,12 +78,8 @@ def test_generated_faces_problems_are_milps(monkeypatch):
 
     problems = []
     for i in range(0, 48, 3):
-        _, shape, *_ = make_face(i)
-        try:
-            dec = medial_cad.partition(shape).decompose(strict=False)
-        except medial_cad.MedialCadError:
-            continue
-        if dec.problems:
+        dec = meshable(make_face(i)[1])
+        if dec is None:
             continue
         problems += _problems(monkeypatch, lambda d=dec: medial_cad.mesh(d))
     assert len(problems) >= 20
