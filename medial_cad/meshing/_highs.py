@@ -24,9 +24,14 @@ import numpy as np
 __all__ = ["milp"]
 
 
+_BROKEN: list = []  # set once the binding failed in a call: scipy's milp from then on
+
+
 @functools.lru_cache(maxsize=None)
 def _binding():
     """scipy's HiGHS binding where it has everything :func:`milp` uses, else None."""
+    if _BROKEN:  # pragma: no cover
+        return None
     try:
         from scipy.optimize._highspy import _core
     except ImportError:  # pragma: no cover - scipy before 1.15
@@ -49,10 +54,19 @@ def milp(c, *, integrality=None, bounds=None, constraints=None, options=None):
     infeasible, 3 unbounded, 4 other), ``x`` (None without an optimum) and
     ``fun``."""
     h = _binding()
-    if h is None or constraints is None or bounds is None:  # pragma: no cover - scipy's own
-        from scipy.optimize import milp as scipy_milp
+    if h is not None and constraints is not None and bounds is not None:
+        try:
+            return _direct(h, c, integrality, bounds, constraints, options)
+        except (AttributeError, TypeError):  # pragma: no cover - a binding that changed its ways
+            _binding.cache_clear()
+            _BROKEN.append(True)
+    from scipy.optimize import milp as scipy_milp
 
-        return scipy_milp(c, integrality=integrality, bounds=bounds, constraints=constraints, options=options)
+    return scipy_milp(c, integrality=integrality, bounds=bounds, constraints=constraints, options=options)
+
+
+def _direct(h, c, integrality, bounds, constraints, options):
+    """:func:`milp` through the binding ``h``."""
     from scipy.sparse import csc_array
 
     # milp's _milp_iv: the same conversions

@@ -107,3 +107,18 @@ def test_without_the_binding_it_is_scipys_milp(monkeypatch):
     direct = medial_cad.mesh(dec)
     assert with_scipy.points.tobytes() == direct.points.tobytes()
     assert np.array_equal(with_scipy.intervals.edges, direct.intervals.edges)
+
+
+def test_a_binding_that_fails_in_a_call_gives_way_to_scipys_milp(monkeypatch):
+    def broken(*args):
+        raise AttributeError("HighsLp has no attribute 'num_col_'")
+
+    monkeypatch.setattr(_highs, "_direct", broken)
+    monkeypatch.setattr(_highs, "_BROKEN", [])
+    a = LinearConstraint(np.array([[1.0, 1.0]]), [2.5], [np.inf])
+    got = _highs.milp(np.array([1.0, 2.0]), integrality=np.array([1, 1]), bounds=Bounds(0.0, 9.0), constraints=a)
+    assert got.status == 0 and got.x.tolist() == [3.0, 0.0]
+    assert _highs._BROKEN and _highs._binding() is None  # and scipy's from then on
+    monkeypatch.undo()
+    _highs._binding.cache_clear()
+    assert _highs._binding() is not None
