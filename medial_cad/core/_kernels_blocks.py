@@ -45,8 +45,8 @@ import numpy as np
 
 from ._kernels_nurbs import _clamp, _horner, _span
 
-__all__ = ["nurbs_weights", "arc_turn_weights", "arc_weights_given", "arc_points", "arc_tangents", "nurbs_green_terms",
-           "ring_and_lowest", "nurbs_points", "nurbs_tangents"]
+__all__ = ["nurbs_weights", "arc_turn_weights", "arc_weights_given", "arc_points", "arc_tangents",
+           "nurbs_green_terms", "ring_and_lowest", "nurbs_points", "nurbs_tangents"]
 
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 _inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")

@@ -10,8 +10,9 @@ out: the rotation's product (numpy's matmul, which BLAS may compute with
 fused multiply-adds) is reproduced exactly only where the rotation matrix
 holds nothing but 0 and ±1 (every product is then exact, in any order);
 and numba's ``math.cos``/``math.sin`` must be numpy's ``np.cos``/``np.sin``
-bit for bit, which a probe checks once a process (:func:`cos_sin_match_numpy`) (numpy may use its own
-SIMD routines on some CPUs).
+bit for bit, which a probe checks once a process
+(:func:`cos_sin_match_numpy`; numpy may use its own SIMD routines on some
+CPUs).
 """
 
 from __future__ import annotations
