@@ -9,7 +9,10 @@ to 1 ms a call, a third to a half of the whole call, twice a mesh. :func:`milp`
 here passes the same model with the same options to the same binding
 (what ``milp`` and its ``_highs_wrapper`` do, step for step, in the same
 order) and reads back the status, the solution and the objective only, so
-HiGHS solves the same problem and returns the same optimum. Where that
+HiGHS solves the same problem and returns the same optimum. It also makes
+the options object once per set of options, and keeps one solver per
+thread, cleared before each problem, where milp makes both anew (~120 µs a
+call). Where that
 binding is not there in the expected form (another scipy), it is
 ``scipy.optimize.milp`` itself.
 """
@@ -17,6 +20,7 @@ binding is not there in the expected form (another scipy), it is
 from __future__ import annotations
 
 import functools
+import threading
 import types
 
 import numpy as np
@@ -25,6 +29,8 @@ __all__ = ["milp"]
 
 
 _BROKEN: list = []  # set once the binding failed in a call: scipy's milp from then on
+
+_LOCAL = threading.local()  # each thread's solver object (see _solver)
 
 
 @functools.lru_cache(maxsize=None)
@@ -94,12 +100,14 @@ def _direct(h, c, integrality, bounds, constraints, options):
     lp.a_matrix_.start_ = a.indptr
     lp.a_matrix_.index_ = a.indices
     lp.a_matrix_.value_ = a.data.astype(np.float64)
-    lp.integrality_ = [h.HighsVarType(i) for i in integrality]
-    highs = h._Highs()
-    highs_options = h.HighsOptions()
-    for key, val in settings.items():
-        if val is not None:  # (as the wrapper leaves out unset ones)
-            setattr(highs_options, key, val)
+    kinds = _var_types(h)
+    lp.integrality_ = [kinds[i] if i < len(kinds) else h.HighsVarType(i) for i in integrality.tolist()]
+    highs = _solver(h)
+    settings = tuple(settings.items())
+    try:
+        highs_options = _options(h, settings)
+    except TypeError:  # an unhashable option value: made for this call alone
+        highs_options = _options.__wrapped__(h, settings)
     done = types.SimpleNamespace(status=4, x=None, fun=None)
     if highs.passOptions(highs_options) == h.HighsStatus.kError:  # pragma: no cover - options are ours
         return done
@@ -118,3 +126,39 @@ def _direct(h, c, integrality, bounds, constraints, options):
         done.x = np.array(highs.getSolution().col_value)
         done.fun = info.objective_function_value
     return done
+
+
+@functools.lru_cache(maxsize=None)
+def _var_types(h) -> tuple:
+    """``h.HighsVarType(i)`` for i = 0 … 3 (continuous, integer, semi-continuous,
+    semi-integer: milp's integrality codes), made once: a list of them per
+    call cost ~0.5 µs a column."""
+    return tuple(h.HighsVarType(i) for i in range(4))
+
+
+@functools.lru_cache(maxsize=64)
+def _options(h, settings: tuple):
+    """The ``h.HighsOptions`` with ``settings`` ((name, value) pairs, in
+    order; None values left out, as the wrapper does), made once per
+    settings: ``passOptions`` copies them into the solver, and making one
+    costs ~50 µs."""
+    highs_options = h.HighsOptions()
+    for key, val in settings:
+        if val is not None:
+            setattr(highs_options, key, val)
+    return highs_options
+
+
+def _solver(h):
+    """This thread's ``h._Highs()``, cleared (model, solver state and
+    options: as a new one; making one costs ~70 µs, clearing one ~1 µs).
+    The same answers as a new solver's, bit for bit: the fingerprint of the
+    paper set and 200 generated faces, and the test against milp."""
+    highs = getattr(_LOCAL, "highs", None)
+    if highs is None or getattr(_LOCAL, "binding", None) is not h:
+        highs = _LOCAL.highs = h._Highs()
+        _LOCAL.binding = h
+    else:
+        highs.clear()
+    return highs
+

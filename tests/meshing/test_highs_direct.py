@@ -122,3 +122,38 @@ def test_a_binding_that_fails_in_a_call_gives_way_to_scipys_milp(monkeypatch):
     monkeypatch.undo()
     _highs._binding.cache_clear()
     assert _highs._binding() is not None
+
+
+def test_the_reused_solver_answers_as_a_new_one(monkeypatch):
+    """Each thread keeps one HiGHS solver and clears it between problems: a
+    problem solved after others gives what a new solver gives it, bit for
+    bit, whatever came before (an LP, a MILP, an infeasible one)."""
+    problems = _problems(monkeypatch, _mesh("annulus")) + _problems(monkeypatch, _mesh("plate_with_holes"))
+    problems += _problems(monkeypatch, _mesh("rectangle", counts={0: 17, 2: 9}))  # infeasible ones
+
+    def solve(args, kwargs):
+        r = _DIRECT(*args, **kwargs)
+        return r.status, None if r.x is None else r.x.tobytes(), r.fun
+
+    reused = [solve(args, kwargs) for args, kwargs in problems]
+    again = [solve(args, kwargs) for args, kwargs in reversed(problems)][::-1]
+    fresh = []
+    for args, kwargs in problems:
+        monkeypatch.setattr(_highs._LOCAL, "highs", None)  # a new solver for each problem
+        fresh.append(solve(args, kwargs))
+    assert reused == again == fresh
+    assert {s for s, _, _ in fresh} == {0, 2}
+
+
+def test_an_option_value_that_cannot_be_hashed_is_passed_on(monkeypatch):
+    monkeypatch.setattr(_highs, "_BROKEN", [])
+    a = LinearConstraint(np.array([[1.0, 1.0]]), [2.5], [np.inf])
+    args = (np.array([1.0, 2.0]),)
+    kwargs = {"integrality": np.array([1, 1]), "bounds": Bounds(0.0, 9.0), "constraints": a}
+    got = _highs.milp(*args, **kwargs, options={"log_file": bytearray(b"")})  # a str option's value, as bytes
+    assert got.status == 0 and got.x.tolist() == [3.0, 0.0]
+    assert not _highs._BROKEN  # the binding still in use
+    kwargs["options"] = {"mip_rel_gap": 0.0}  # hashable: one options object, made once
+    assert _highs.milp(*args, **kwargs).x.tolist() == [3.0, 0.0]
+    assert _highs.milp(*args, **kwargs).x.tolist() == [3.0, 0.0]
+    assert _highs._options.cache_info().hits >= 1
