@@ -170,10 +170,17 @@ def crosses_any(splits, points) -> bool:
     """Whether a polyline meets an earlier split anywhere but at its own ends."""
     import shapely
 
+    if not splits:
+        return False
     line = shapely.LineString(points)
+    # only the splits the polyline meets at all can meet it beyond its ends
+    # (the exact predicate, on the remembered LineStrings, all at once)
+    meets = np.nonzero(shapely.intersects(split_shapes(splits)[1], line))[0]
+    if not len(meets):
+        return False
     ends = shapely.MultiPoint([points[0], points[-1]]).buffer(1e-9 * max(line.length, 1e-300))
-    return any(not shapely.LineString(sp.points).intersection(line).difference(ends).is_empty
-               for sp in splits)
+    return any(not shapely.LineString(splits[i].points).intersection(line).difference(ends).is_empty
+               for i in meets.tolist())
 
 
 def clear_of(splits, e, i, margin=0.5) -> bool:
