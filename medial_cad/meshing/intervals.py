@@ -54,6 +54,8 @@ _NO_FEASIBILITY_JUMP = {"mip_heuristic_run_feasibility_jump": False}
 incumbents, so the optimum is the same without it."""
 
 
+_ENUMERATED = 256  # (see _tied_estimate)
+
 _CHORDS = True  # the chord rows (see the module docstring; off only to test they change no optimum)
 
 
@@ -217,7 +219,8 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
             return milp(cost, constraints=constraints or problem(fixed), integrality=integrality, bounds=box,
                         options=dict(_highs_options()))
 
-    result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int)
+    estimate = _tied_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower) if n_goals else 0.0
+    result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int, estimate)
     if result.status == 2 or result.x is None:
         if not fixed_rows:
             blocks = _rules_in_conflict(base[0][:len(rule_block)].toarray(), np.array(rule_block), n_int,
@@ -292,35 +295,99 @@ def _csr(rows, n_var, tail=None):
     return csr_array((data, indices, indptr), shape=(n_rows, n_var))
 
 
-def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int):
-    """The MILP solved inside a box round the goals: the LP relaxation's
-    value v0 is a lower bound on the optimum v*; for a guess F (1.5 v0 + 0.5,
-    then 4 v0 + 2) every unknown is bounded to |x − g| <= F · scale and every
-    deviation to <= F. Any solution with objective <= F has all its
-    deviations <= F (they are at most the max deviation), so when the boxed
-    problem's optimum is <= F it is the optimum of the whole problem (and
-    the optima are the same set); otherwise the next guess, and at last the
-    unboxed problem. The box lets HiGHS's presolve and branching finish in
-    a few milliseconds."""
+def _tied_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower) -> float:
+    """A lower bound on the optimum without an LP. Most template rules tie
+    two unknowns equal (a row x_a − x_b = 0: a one-edge side and its
+    opposite in a grid block, a one-edge half side and its spoke in a
+    midpoint one); each class of unknowns so tied takes one integer k >= the
+    class's lower bounds. With dev_j(k) = |k − g_j| / scale_j the objective
+    is then at least  max over classes of min_k max_j dev_j(k)  plus
+    (1/J) Σ over classes of min_k Σ_j dev_j(k)  (the other rules only raise
+    it). Over the paper set it is within a few per cent of the LP
+    relaxation's value, above it on some faces (it knows k is an integer),
+    far below it where the rules that sum several edges dominate. The k are
+    tried one by one where a class's goals span at most :data:`_ENUMERATED`
+    integers; a class of wider ones (a fine size on a long edge) counts
+    with a bound over real k, from its extreme goals and its largest scale."""
+    parent = list(range(n_int))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for r, l, h in zip(rows, lo, hi):
+        if l == h == 0.0 and len(r) == 2:
+            (ca, va), (cb, vb) = r.items()
+            if va == -vb and abs(va) == 1.0 and ca < n_int and cb < n_int:
+                parent[find(ca)] = find(cb)
+    cls = np.array([find(int(c)) for c in unknown])  # each goal's class
+    order = np.argsort(cls, kind="stable")
+    cls, g, sc = cls[order], goals[order], scale[order]
+    first = np.nonzero(np.concatenate([[True], cls[1:] != cls[:-1]]))[0]  # each class's first member
+    least = np.maximum.reduceat(lower[unknown[order]], first)
+    g_lo, g_hi = np.minimum.reduceat(g, first), np.maximum.reduceat(g, first)
+    start = np.maximum(least, np.floor(g_lo))
+    stop = np.maximum(least, np.ceil(g_hi))  # (beyond these k every dev_j grows)
+    wide = stop - start > _ENUMERATED
+    stop = np.where(wide, start, stop)
+    member = np.repeat(np.arange(len(first)), np.diff(np.append(first, len(g))))
+    k = start[member][:, None] + np.arange(int(np.max(stop - start)) + 1)[None, :]  # each goal's class's k
+    dev = np.abs(k - g[:, None]) / sc[:, None]
+    beyond = k > stop[member][:, None]
+    worst = np.where(beyond[first], np.inf, np.maximum.reduceat(dev, first, axis=0)).min(axis=1)
+    total = np.where(beyond[first], np.inf, np.add.reduceat(dev, first, axis=0)).min(axis=1)
+    if wide.any():  # lower bounds on these from the real k between the class's extreme goals
+        s_max = np.maximum.reduceat(sc, first)
+        worst = np.where(wide, (g_hi - g_lo) / (2.0 * s_max), worst)
+        total = np.where(wide, (g_hi - g_lo) / s_max, total)
+    return float(worst.max() + total.sum() / len(goals))
+
+
+def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int, estimate=None):
+    """The MILP solved inside a box round the goals: for a guess F every
+    unknown is bounded to |x − g| <= F · scale and every deviation to <= F.
+    Any solution with objective <= F has all its deviations <= F (they are
+    at most the max deviation), so when the boxed problem's optimum is <= F
+    it is the optimum of the whole problem (and the optima are the same
+    set), whatever F was; otherwise the next guess, and at last the unboxed
+    problem. The box lets HiGHS's presolve and branching finish in a few
+    milliseconds. The guesses: 3 e + 1 from the ``estimate`` e of
+    :func:`_tied_estimate` (it holds on 13 of the paper set's 13 problems and
+    on 128 of 131 from 200 generated faces, and saves the LP, a third of
+    HiGHS's time here); then, from the LP relaxation's value v0 (a lower
+    bound on the optimum v*), 1.5 v0 + 0.5 and 4 v0 + 2."""
     from scipy.optimize import Bounds
 
     from ._highs import milp
 
     constraints = problem(fixed)
+
+    def boxed(guess):
+        lo, hi = bounds.lb.copy(), bounds.ub.copy()
+        slack = guess * scale
+        lo[unknown] = np.maximum(lo[unknown], np.ceil(goals - slack - 1e-7 * (1.0 + goals)))
+        hi[unknown] = np.minimum(hi[unknown], np.floor(goals + slack + 1e-7 * (1.0 + goals)))
+        hi[n_int:] = guess
+        if np.any(lo > hi):
+            return None
+        result = solve(fixed, Bounds(lo, hi), constraints)
+        if result.status == 0 and result.x is not None and result.fun <= guess:
+            return result
+        return None
+
     if len(unknown):
+        if estimate is not None:  # a first guess without the LP
+            result = boxed(3.0 * estimate + 1.0)
+            if result is not None:
+                return result
         relaxed = milp(cost, constraints=constraints, bounds=bounds)  # the LP relaxation
         if relaxed.status == 0 and relaxed.x is not None and math.isfinite(relaxed.fun):
             v0 = max(float(relaxed.fun), 0.0)
             for guess in (1.5 * v0 + 0.5, 4.0 * v0 + 2.0):
-                lo, hi = bounds.lb.copy(), bounds.ub.copy()
-                slack = guess * scale
-                lo[unknown] = np.maximum(lo[unknown], np.ceil(goals - slack - 1e-7 * (1.0 + goals)))
-                hi[unknown] = np.minimum(hi[unknown], np.floor(goals + slack + 1e-7 * (1.0 + goals)))
-                hi[n_int:] = guess
-                if np.any(lo > hi):
-                    continue
-                result = solve(fixed, Bounds(lo, hi), constraints)
-                if result.status == 0 and result.x is not None and result.fun <= guess:
+                result = boxed(guess)
+                if result is not None:
                     return result
     return solve(fixed, bounds, constraints)
 

@@ -60,7 +60,7 @@ def _mesh(name, **kwargs):
 @pytest.mark.parametrize("name", sorted(FACES))
 def test_the_paper_faces_problems_are_milps(monkeypatch, name):
     problems = _problems(monkeypatch, _mesh(name))
-    assert len(problems) >= 2  # the LP relaxation, then the boxed MILP
+    assert len(problems) >= 1  # the boxed MILP (and, where its box fails, the LP relaxation and more)
     for args, kwargs in problems:
         _same(args, kwargs)
 
@@ -77,7 +77,7 @@ def test_generated_faces_problems_are_milps(monkeypatch):
     from benchmarks.robustness import make_face
 
     problems = []
-    for i in range(0, 48, 3):
+    for i in range(0, 96, 3):
         dec = meshable(make_face(i)[1])
         if dec is None:
             continue
