@@ -5,7 +5,7 @@ less of scipy's per-call work.
 own binding (``scipy.optimize._highspy``) after checking and converting its
 arguments, and reads back duals, slacks and bound multipliers besides the
 solution. On the assignment's problems (10 to 400 columns) that costs 0.3
-to 1 ms a call, a third to a half of the whole call, twice a mesh. :func:`milp`
+to 1 ms a call, a third to a half of the whole call, once or more a mesh. :func:`milp`
 here passes the same model with the same options to the same binding
 (what ``milp`` and its ``_highs_wrapper`` do, step for step, in the same
 order) and reads back the status, the solution and the objective only, so
