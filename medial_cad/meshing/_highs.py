@@ -161,4 +161,3 @@ def _solver(h):
     else:
         highs.clear()
     return highs
-
