@@ -32,6 +32,14 @@ tighter, and HiGHS closes the gap at its root in about half the time (the
 aerofoil's solve 14 → 6 ms; over the paper set and 200 generated faces 1.14
 → 0.71 s). Where several assignments reach the optimum, which one HiGHS
 returns may differ from the formulation without the chords.
+
+Most rules tie two unknowns equal; :func:`_tied_classes` groups the
+unknowns so tied. Where every rule is such a tie and no count is fixed
+(the rectangle, the hexagon, the triangle; 7 of 135 problems from 200
+generated faces) the classes are free of each other but for the objective,
+and :func:`_separable_optimum` finds the optimum from their tables without
+HiGHS (0.3 ms against HiGHS's 0.8–2.5; the same counts on all ten). Else
+the classes give HiGHS its first box (:func:`_solve_bounded`).
 """
 
 from __future__ import annotations
@@ -54,7 +62,9 @@ _NO_FEASIBILITY_JUMP = {"mip_heuristic_run_feasibility_jump": False}
 incumbents, so the optimum is the same without it."""
 
 
-_ENUMERATED = 256  # (see _tied_estimate)
+_ENUMERATED = 256  # (see _tied_classes)
+
+_SEPARABLE = True  # the exact optimum of separable problems (off only to test it against HiGHS's)
 
 _CHORDS = True  # the chord rows (see the module docstring; off only to test they change no optimum)
 
@@ -219,8 +229,15 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
             return milp(cost, constraints=constraints or problem(fixed), integrality=integrality, bounds=box,
                         options=dict(_highs_options()))
 
-    estimate = _tied_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower) if n_goals else 0.0
-    result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int, estimate)
+    result = None
+    if n_goals:
+        tied = _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower)
+        if not fixed_rows and _SEPARABLE:
+            result = _separable_optimum(tied, unknown, goals, scale, n_int, n_var)
+    if result is None:
+        estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
+        result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int,
+                                estimate)
     if result.status == 2 or result.x is None:
         if not fixed_rows:
             blocks = _rules_in_conflict(base[0][:len(rule_block)].toarray(), np.array(rule_block), n_int,
@@ -295,20 +312,17 @@ def _csr(rows, n_var, tail=None):
     return csr_array((data, indices, indptr), shape=(n_rows, n_var))
 
 
-def _tied_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower) -> float:
-    """A lower bound on the optimum without an LP. Most template rules tie
-    two unknowns equal (a row x_a − x_b = 0: a one-edge side and its
-    opposite in a grid block, a one-edge half side and its spoke in a
-    midpoint one); each class of unknowns so tied takes one integer k >= the
-    class's lower bounds. With dev_j(k) = |k − g_j| / scale_j the objective
-    is then at least  max over classes of min_k max_j dev_j(k)  plus
-    (1/J) Σ over classes of min_k Σ_j dev_j(k)  (the other rules only raise
-    it). Over the paper set it is within a few per cent of the LP
-    relaxation's value, above it on some faces (it knows k is an integer),
-    far below it where the rules that sum several edges dominate. The k are
-    tried one by one where a class's goals span at most :data:`_ENUMERATED`
-    integers; a class of wider ones (a fine size on a long edge) counts
-    with a bound over real k, from its extreme goals and its largest scale."""
+def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
+    """The classes of unknowns that rules x_a − x_b = 0 tie equal (most
+    template rules: a one-edge side and its opposite in a grid block, a
+    one-edge half side and its spoke in a midpoint one), each taking one
+    integer k >= its members' lower bounds, and their deviations
+    dev_j(k) = |k − g_j| / scale_j. Returns (every rule is such a tie, each
+    goal's class number (J,), k (C, K), the worst member's dev (C, K), the
+    sum of the members' dev (C, K), the classes whose goals span more than
+    :data:`_ENUMERATED` integers (C,)): for each class the k from its
+    lowest allowed integer up to where every dev_j grows (the largest goal's
+    ceiling), dev inf beyond that; a wide class's table holds one k only."""
     parent = list(range(n_int))
 
     def find(i):
@@ -317,32 +331,83 @@ def _tied_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower) -> float:
             i = parent[i]
         return i
 
+    every = True
     for r, l, h in zip(rows, lo, hi):
         if l == h == 0.0 and len(r) == 2:
             (ca, va), (cb, vb) = r.items()
             if va == -vb and abs(va) == 1.0 and ca < n_int and cb < n_int:
                 parent[find(ca)] = find(cb)
-    cls = np.array([find(int(c)) for c in unknown])  # each goal's class
-    order = np.argsort(cls, kind="stable")
-    cls, g, sc = cls[order], goals[order], scale[order]
-    first = np.nonzero(np.concatenate([[True], cls[1:] != cls[:-1]]))[0]  # each class's first member
+                continue
+        every = False
+    roots = np.array([find(int(c)) for c in unknown])
+    order = np.argsort(roots, kind="stable")
+    roots, g, sc = roots[order], goals[order], scale[order]
+    first = np.nonzero(np.concatenate([[True], roots[1:] != roots[:-1]]))[0]  # each class's first member
+    member = np.repeat(np.arange(len(first)), np.diff(np.append(first, len(g))))
     least = np.maximum.reduceat(lower[unknown[order]], first)
     g_lo, g_hi = np.minimum.reduceat(g, first), np.maximum.reduceat(g, first)
     start = np.maximum(least, np.floor(g_lo))
     stop = np.maximum(least, np.ceil(g_hi))  # (beyond these k every dev_j grows)
     wide = stop - start > _ENUMERATED
     stop = np.where(wide, start, stop)
-    member = np.repeat(np.arange(len(first)), np.diff(np.append(first, len(g))))
-    k = start[member][:, None] + np.arange(int(np.max(stop - start)) + 1)[None, :]  # each goal's class's k
-    dev = np.abs(k - g[:, None]) / sc[:, None]
-    beyond = k > stop[member][:, None]
-    worst = np.where(beyond[first], np.inf, np.maximum.reduceat(dev, first, axis=0)).min(axis=1)
-    total = np.where(beyond[first], np.inf, np.add.reduceat(dev, first, axis=0)).min(axis=1)
+    k = start[:, None] + np.arange(int(np.max(stop - start)) + 1)[None, :]
+    dev = np.abs(k[member] - g[:, None]) / sc[:, None]
+    beyond = k > stop[:, None]
+    worst = np.where(beyond, np.inf, np.maximum.reduceat(dev, first, axis=0))
+    total = np.where(beyond, np.inf, np.add.reduceat(dev, first, axis=0))
+    cls = np.empty(len(g), dtype=np.int64)
+    cls[order] = member
+    return every, cls, k, worst, total, wide, (g_lo, g_hi, np.maximum.reduceat(sc, first))
+
+
+def _tied_estimate(tied, n_goals) -> float:
+    """A lower bound on the optimum without an LP, from :func:`_tied_classes`'
+    table: the objective is at least  max over classes of min_k max_j
+    dev_j(k)  plus (1/J) Σ over classes of min_k Σ_j dev_j(k)  (the other
+    rules only raise it). Over the paper set it is within a few per cent of
+    the LP relaxation's value, above it on some faces (it knows k is an
+    integer), far below it where the rules that sum several edges dominate.
+    A wide class counts with a bound over real k, from its extreme goals
+    and its largest scale."""
+    _, _, _, worst, total, wide, (g_lo, g_hi, s_max) = tied
+    worst, total = worst.min(axis=1), total.min(axis=1)
     if wide.any():  # lower bounds on these from the real k between the class's extreme goals
-        s_max = np.maximum.reduceat(sc, first)
         worst = np.where(wide, (g_hi - g_lo) / (2.0 * s_max), worst)
         total = np.where(wide, (g_hi - g_lo) / s_max, total)
-    return float(worst.max() + total.sum() / len(goals))
+    return float(worst.max() + total.sum() / n_goals)
+
+
+def _separable_optimum(tied, unknown, goals, scale, n_int, n_var):
+    """The assignment's optimum where every rule ties two unknowns equal (and
+    no count is fixed): the classes are then free of each other but for the
+    objective, max_C M_C(k_C) + (1/J) Σ_C S_C(k_C) (M, S: a class's worst and
+    summed deviation). Its max is some M_C(k); for each such value T every
+    class takes, among its k with M_C(k) <= T, the one of least S_C (the
+    smallest of equal ones), and the best T gives the optimum, exactly
+    (HiGHS's, to its relative gap of 1e-4; which of equal optima may
+    differ). A namespace like milp's result, or None where the table is too
+    big (a wide class, or more than 200 000 threshold × class × k entries)."""
+    import types
+
+    every, cls, k, worst, total, wide, _ = tied
+    if not every or wide.any():
+        return None
+    thresholds = np.unique(worst[np.isfinite(worst)])
+    if thresholds.size * worst.size > 200_000:
+        return None
+    allowed = worst[None, :, :] <= thresholds[:, None, None]  # (T, C, K)
+    summed = np.where(allowed, total[None, :, :], np.inf)
+    pick = np.argmin(summed, axis=2)  # (T, C): the first least sum
+    best_sum = np.take_along_axis(summed, pick[:, :, None], axis=2)[:, :, 0]
+    best_max = np.take_along_axis(np.broadcast_to(worst, summed.shape), pick[:, :, None], axis=2)[:, :, 0]
+    value = best_max.max(axis=1) + best_sum.sum(axis=1) / len(goals)  # inf where a class has no k
+    t = int(np.argmin(value))
+    x = np.zeros(n_var)
+    x[unknown] = k[cls, pick[t][cls]]
+    d = np.abs(x[unknown] - goals) / scale
+    x[n_int:n_int + len(goals)] = d
+    x[-1] = d.max()
+    return types.SimpleNamespace(status=0, x=x, fun=float(x[-1] + d.sum() / len(goals)))
 
 
 def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int, estimate=None):

@@ -31,11 +31,13 @@ def _problems(monkeypatch, run):
         return _DIRECT(*args, **kwargs)
 
     monkeypatch.setattr(_highs, "milp", recording)
+    monkeypatch.setattr(intervals_module, "_SEPARABLE", False)  # (separable problems are solved without HiGHS)
     try:
         run()
     except MeshingError:
         pass
     monkeypatch.setattr(_highs, "milp", _DIRECT)
+    monkeypatch.setattr(intervals_module, "_SEPARABLE", True)
     return seen
 
 

@@ -136,6 +136,7 @@ def test_chord_rows_keep_the_optimum(name, monkeypatch):
     from medial_cad.meshing import intervals
 
     _, dec = decomposed(name)
+    monkeypatch.setattr(intervals, "_SEPARABLE", False)  # HiGHS's formulation on the triangle too
     solve = intervals._solve_bounded
     found = {}
     for chords in (True, False):

@@ -1,8 +1,11 @@
-"""The interval assignment's first box comes from _tied_estimate, a lower
-bound on the optimum made without the LP relaxation: it is one (checked
-against the unboxed MILP's optimum and against a plain computation of its
-definition), and the assignment it leads to is the optimum the LP's boxes
-and the unboxed problem give, where its guess holds and where it does not."""
+"""The interval assignment's classes of unknowns tied equal (_tied_classes):
+its first box comes from _tied_estimate, a lower bound on the optimum made
+without the LP relaxation: it is one (checked against the unboxed MILP's
+optimum and against a plain computation of its definition), and the
+assignment it leads to is the optimum the LP's boxes and the unboxed
+problem give, where its guess holds and where it does not. Where every rule
+is such a tie, _separable_optimum solves the problem without HiGHS: HiGHS's
+optimum, and a feasible one."""
 
 import numpy as np
 import pytest
@@ -47,21 +50,28 @@ def _plain_estimate(rows, lo, hi, n_int, unknown, goals, scale, lower):
     return worst + total / len(goals)
 
 
-def _estimate_args(monkeypatch, run):
+def _estimate(*args):
+    """_tied_estimate of the problem (rows, lo, hi, n_int, unknown, goals, scale, lower)."""
+    return intervals._tied_estimate(intervals._tied_classes(*args), len(args[5]))
+
+
+def _class_args(monkeypatch, run):
+    """The arguments of every _tied_classes call in ``run()``."""
     got = []
-    real = intervals._tied_estimate
-    monkeypatch.setattr(intervals, "_tied_estimate", lambda *a: got.append(a) or real(*a))
+    real = intervals._tied_classes
+    monkeypatch.setattr(intervals, "_tied_classes", lambda *a: got.append(a) or real(*a))
     run()
-    monkeypatch.setattr(intervals, "_tied_estimate", real)
+    monkeypatch.setattr(intervals, "_tied_classes", real)
     return got
 
 
 @pytest.mark.parametrize("name", sorted(FACES))
 def test_the_estimate_is_its_definition_and_a_lower_bound(monkeypatch, name):
     _, dec = decomposed(name)
+    monkeypatch.setattr(intervals, "_SEPARABLE", False)  # HiGHS on every face, separable or not
     seen = _spy(monkeypatch)
-    (args,) = _estimate_args(monkeypatch, lambda: medial_cad.mesh(dec))
-    estimate = intervals._tied_estimate(*args)
+    (args,) = _class_args(monkeypatch, lambda: medial_cad.mesh(dec))
+    estimate = _estimate(*args)
     assert estimate == pytest.approx(_plain_estimate(*args), rel=1e-12, abs=1e-15)
     (call, result), = seen
     assert estimate == call[-1] and estimate <= result.fun * (1 + 1e-9)
@@ -77,6 +87,7 @@ def test_the_estimates_box_gives_the_lp_boxes_optimum(monkeypatch, name):
     _, dec = decomposed(name)
     found = {}
     for use in (True, False):
+        monkeypatch.setattr(intervals, "_SEPARABLE", False)
         seen = _spy(monkeypatch)
         if not use:
             monkeypatch.setattr(intervals, "_tied_estimate", lambda *a: None)
@@ -120,10 +131,128 @@ def test_a_class_of_widely_spread_goals_is_bounded_not_enumerated(monkeypatch):
     goals = np.array([3.0, 20.0, 9000.0, 7.5])
     scale = np.maximum(goals, 1.0)
     args = ([dict(r) for r in rows], [0.0, 0.0], [0.0, 0.0], 4, np.arange(4), goals, scale, np.ones(4))
-    estimate = intervals._tied_estimate(*args)
+    estimate = _estimate(*args)
     plain = _plain_estimate(*args)
     assert 0.0 < estimate <= plain
     # the class's worst deviation over real k between 3 and 9000, with the largest scale 9000
     assert estimate == pytest.approx((9000 - 3) / (2 * 9000) + ((9000 - 3) / 9000 + 0.5 / 7.5) / 4)
     monkeypatch.setattr(intervals, "_ENUMERATED", 10_000)  # tried one by one: the definition itself
-    assert intervals._tied_estimate(*args) == pytest.approx(plain)
+    assert _estimate(*args) == pytest.approx(plain)
+
+
+def _check_separable(args, result, n_var):
+    """The separable optimum's x: integers on the unknowns, at least their
+    lower bounds, every tie kept, its deviations and objective its own."""
+    rows, lo, hi, n_int, unknown, goals, scale, lower = args
+    x = result.x
+    assert x.shape == (n_var,) and np.array_equal(x[:n_int], np.rint(x[:n_int])) and np.all(x[:n_int] >= lower)
+    for r in rows:
+        assert sum(v * x[c] for c, v in r.items()) == 0
+    d = np.abs(x[unknown] - goals) / scale
+    assert np.array_equal(x[n_int:n_int + len(goals)], d) and x[-1] == d.max()
+    assert result.fun == pytest.approx(d.max() + d.mean(), rel=1e-12)
+
+
+def _mesh_or_none(dec):
+    """The mesh, or None where meshing refuses the decomposition (after its assignment)."""
+    from medial_cad.meshing import MeshingError
+
+    try:
+        return medial_cad.mesh(dec)
+    except MeshingError:
+        return None
+
+
+def _both_ways(monkeypatch, run):
+    """(the separable optimum and its problem's arguments, HiGHS's optimum)
+    of the one assignment ``run()`` makes; None where it is not separable."""
+    got = []
+    real = intervals._separable_optimum
+    monkeypatch.setattr(intervals, "_separable_optimum", lambda *a: got.append(a) or real(*a))
+    args = _class_args(monkeypatch, run)
+    monkeypatch.undo()
+    exact = real(*got[0]) if got else None
+    if exact is None:
+        return None
+    monkeypatch.setattr(intervals, "_SEPARABLE", False)
+    seen = _spy(monkeypatch)
+    run()
+    monkeypatch.undo()
+    (_, highs), = seen
+    return exact, args[0], got[0][-1], highs
+
+
+def test_the_separable_paper_faces_get_highs_optimum(monkeypatch):
+    """The rectangle, the hexagon and the triangle: every rule ties two
+    unknowns; the optimum without HiGHS is HiGHS's, the same counts."""
+    separable = []
+    for name in sorted(FACES):
+        _, dec = decomposed(name)
+        both = _both_ways(monkeypatch, lambda dec=dec: medial_cad.mesh(dec))
+        if both is None:
+            continue
+        exact, args, n_var, highs = both
+        separable.append(name)
+        _check_separable(args, exact, n_var)
+        assert exact.fun <= highs.fun * (1 + 1e-12) and highs.fun <= exact.fun * (1 + 2e-4)
+        n_int = args[3]
+        assert np.array_equal(exact.x[:n_int], np.rint(highs.x[:n_int]))
+    assert {"rectangle", "regular_6_gon", "regular_3_gon"} <= set(separable)
+
+
+def test_separable_generated_faces_and_fixed_counts(monkeypatch):
+    """Generated faces whose rules are all ties: HiGHS's optimum (to its gap).
+    With a count fixed the problem goes to HiGHS."""
+    from benchmarks.robustness import make_face
+
+    seen = 0
+    for index in range(0, 120):
+        dec = meshable(make_face(index)[1])
+        if dec is None:
+            continue
+        both = _both_ways(monkeypatch, lambda dec=dec: _mesh_or_none(dec))
+        if both is None:
+            continue
+        exact, args, n_var, highs = both
+        _check_separable(args, exact, n_var)
+        assert exact.fun <= highs.fun * (1 + 1e-12) and highs.fun <= exact.fun * (1 + 2e-4)
+        seen += 1
+    assert seen >= 3
+    _, dec = decomposed("rectangle")
+    calls = []
+    real = intervals._separable_optimum
+    monkeypatch.setattr(intervals, "_separable_optimum", lambda *a: calls.append(1) or real(*a))
+    mesh = medial_cad.mesh(dec, counts={0: 17})
+    assert not calls and 17 in mesh.intervals.edges.tolist()
+
+
+def test_random_separable_problems_get_highs_optimum():
+    """Random ties among 3 to 12 unknowns with random goals and lower
+    bounds: the table's optimum against HiGHS on the same MILP (the rows of
+    assign_intervals: deviations, their chords, the max)."""
+    from scipy.optimize import Bounds, LinearConstraint
+
+    rng = np.random.default_rng(9)
+    for _ in range(60):
+        n = int(rng.integers(3, 13))
+        rows = [{int(a): 1.0, int(b): -1.0} for a, b in (sorted(rng.choice(n, 2, replace=False))
+                                                          for _ in range(rng.integers(0, n)))]
+        goals = rng.uniform(0.3, 30.0, n)
+        scale = np.maximum(goals, 1.0)
+        lower = np.where(rng.random(n) < 0.2, rng.integers(1, 12, n), 1).astype(float)
+        unknown = np.arange(n)
+        n_var = 2 * n + 1
+        args = (rows, [0.0] * len(rows), [0.0] * len(rows), n, unknown, goals, scale, lower)
+        exact = intervals._separable_optimum(intervals._tied_classes(*args), unknown, goals, scale, n, n_var)
+        _check_separable(args, exact, n_var)
+        cols, vals, low = intervals._goal_rows(unknown, goals, scale, n, n_var)
+        a = intervals._csr(rows, n_var, (cols, vals)).toarray()
+        lo = np.concatenate([np.zeros(len(rows)), low])
+        cost = np.concatenate([np.zeros(n), np.full(n, 1.0 / n), [1.0]])
+        res = _highs.milp(cost, constraints=LinearConstraint(a, lo, np.concatenate([np.zeros(len(rows)),
+                                                                                       np.full(len(low), np.inf)])),
+                          integrality=np.concatenate([np.ones(n), np.zeros(n + 1)]),
+                          bounds=Bounds(np.concatenate([lower, np.zeros(n + 1)]), np.inf),
+                          options={"mip_rel_gap": 0.0})
+        assert res.status == 0
+        assert exact.fun == pytest.approx(res.fun, rel=1e-9, abs=1e-12)
