@@ -320,7 +320,8 @@ def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
     dev_j(k) = |k − g_j| / scale_j. Returns (every rule is such a tie, each
     goal's class number (J,), k (C, K), the worst member's dev (C, K), the
     sum of the members' dev (C, K), the classes whose goals span more than
-    :data:`_ENUMERATED` integers (C,)): for each class the k from its
+    :data:`_ENUMERATED` integers (C,), and each class's lowest goal, highest
+    goal and largest scale (three (C,) arrays)): for each class the k from its
     lowest allowed integer up to where every dev_j grows (the largest goal's
     ceiling), dev inf beyond that; a wide class's table holds one k only."""
     parent = list(range(n_int))
