@@ -175,12 +175,12 @@ def crosses_any(splits, points) -> bool:
     line = shapely.LineString(points)
     # only the splits the polyline meets at all can meet it beyond its ends
     # (the exact predicate, on the remembered LineStrings, all at once)
-    meets = np.nonzero(shapely.intersects(split_shapes(splits)[1], line))[0]
+    shapes = split_shapes(splits)[1]
+    meets = np.nonzero(shapely.intersects(shapes, line))[0]
     if not len(meets):
         return False
     ends = shapely.MultiPoint([points[0], points[-1]]).buffer(1e-9 * max(line.length, 1e-300))
-    return any(not shapely.LineString(splits[i].points).intersection(line).difference(ends).is_empty
-               for i in meets.tolist())
+    return any(not shapes[i].intersection(line).difference(ends).is_empty for i in meets.tolist())
 
 
 def clear_of(splits, e, i, margin=0.5) -> bool:

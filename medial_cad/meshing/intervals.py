@@ -47,6 +47,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import types
 import warnings
 
 import numpy as np
@@ -388,8 +389,6 @@ def _separable_optimum(tied, unknown, goals, scale, n_int, n_var):
     (HiGHS's, to its relative gap of 1e-4; which of equal optima may
     differ). A namespace like milp's result, or None where the table is too
     big (a wide class, or more than 200 000 threshold × class × k entries)."""
-    import types
-
     every, cls, k, worst, total, wide, _ = tied
     if not every or wide.any():
         return None
