@@ -38,8 +38,12 @@ unknowns so tied. Where every rule is such a tie and no count is fixed
 (the rectangle, the hexagon, the triangle; 7 of 135 problems from 200
 generated faces) the classes are free of each other but for the objective,
 and :func:`_separable_optimum` finds the optimum from their tables without
-HiGHS (0.3 ms against HiGHS's 0.8–2.5; the same counts on all ten). Else
-the classes give HiGHS its first box (:func:`_solve_bounded`).
+HiGHS (0.3 ms against HiGHS's 0.8–2.5; the same counts on all ten). Where
+a few rules sum several unknowns, :func:`.tied_groups.grouped_optimum`
+enumerates the classes they join inside a box round the goals, exactly,
+when those groups are small (the plate with holes, the annulus, the disc,
+the L-shape). Else the classes give HiGHS its first box
+(:func:`_solve_bounded`).
 """
 
 from __future__ import annotations
@@ -54,6 +58,7 @@ import numpy as np
 
 from .errors import IntervalAssignmentError, MeshingError
 from .templates import TemplateKind, side_halves
+from .tied_groups import grouped_optimum
 
 __all__ = ["IntervalAssignment", "assign_intervals"]
 
@@ -66,6 +71,8 @@ incumbents, so the optimum is the same without it."""
 _ENUMERATED = 256  # (see _tied_classes)
 
 _SEPARABLE = True  # the exact optimum of separable problems (off only to test it against HiGHS's)
+
+_GROUPED = True  # the exact optimum of ties plus a few sum rules (off only to test it against HiGHS's)
 
 _CHORDS = True  # the chord rows (see the module docstring; off only to test they change no optimum)
 
@@ -235,8 +242,10 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
         tied = _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower)
         if not fixed_rows and _SEPARABLE:
             result = _separable_optimum(tied, unknown, goals, scale, n_int, n_var)
+    estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
+    if result is None and n_goals and not fixed_rows and not tied[0] and _GROUPED:
+        result = grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, tied, estimate)
     if result is None:
-        estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
         result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int,
                                 estimate)
     if result.status == 2 or result.x is None:

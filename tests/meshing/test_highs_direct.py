@@ -31,13 +31,15 @@ def _problems(monkeypatch, run):
         return _DIRECT(*args, **kwargs)
 
     monkeypatch.setattr(_highs, "milp", recording)
-    monkeypatch.setattr(intervals_module, "_SEPARABLE", False)  # (separable problems are solved without HiGHS)
+    monkeypatch.setattr(intervals_module, "_SEPARABLE", False)  # (separable problems are solved without HiGHS,
+    monkeypatch.setattr(intervals_module, "_GROUPED", False)  # and so are those with a few small groups)
     try:
         run()
     except MeshingError:
         pass
     monkeypatch.setattr(_highs, "milp", _DIRECT)
     monkeypatch.setattr(intervals_module, "_SEPARABLE", True)
+    monkeypatch.setattr(intervals_module, "_GROUPED", True)
     return seen
 
 

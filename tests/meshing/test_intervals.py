@@ -137,6 +137,7 @@ def test_chord_rows_keep_the_optimum(name, monkeypatch):
 
     _, dec = decomposed(name)
     monkeypatch.setattr(intervals, "_SEPARABLE", False)  # HiGHS's formulation on the triangle too
+    monkeypatch.setattr(intervals, "_GROUPED", False)
     solve = intervals._solve_bounded
     found = {}
     for chords in (True, False):
