@@ -242,9 +242,10 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
         tied = _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower)
         if not fixed_rows and _SEPARABLE:
             result = _separable_optimum(tied, unknown, goals, scale, n_int, n_var)
-    estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
-    if result is None and n_goals and not fixed_rows and not tied[0] and _GROUPED:
-        result = grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, tied, estimate)
+    if result is None:
+        estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
+        if n_goals and not fixed_rows and not tied[0] and _GROUPED:
+            result = grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, tied, estimate)
     if result is None:
         result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int,
                                 estimate)
@@ -330,8 +331,9 @@ def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
     dev_j(k) = |k − g_j| / scale_j. Returns (every rule is such a tie, each
     goal's class number (J,), k (C, K), the worst member's dev (C, K), the
     sum of the members' dev (C, K), the classes whose goals span more than
-    :data:`_ENUMERATED` integers (C,), and each class's lowest goal, highest
-    goal and largest scale (three (C,) arrays)): for each class the k from its
+    :data:`_ENUMERATED` integers (C,), each class's lowest goal, highest
+    goal and largest scale (three (C,) arrays), and the indices of the rules
+    that are not such ties): for each class the k from its
     lowest allowed integer up to where every dev_j grows (the largest goal's
     ceiling), dev inf beyond that; a wide class's table holds one k only."""
     parent = list(range(n_int))
@@ -343,13 +345,15 @@ def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
         return i
 
     every = True
-    for r, l, h in zip(rows, lo, hi):
+    others = []  # the rules that are not such ties
+    for i, (r, l, h) in enumerate(zip(rows, lo, hi)):
         if l == h == 0.0 and len(r) == 2:
             (ca, va), (cb, vb) = r.items()
             if va == -vb and abs(va) == 1.0 and ca < n_int and cb < n_int:
                 parent[find(ca)] = find(cb)
                 continue
         every = False
+        others.append(i)
     roots = np.array([find(int(c)) for c in unknown])
     order = np.argsort(roots, kind="stable")
     roots, g, sc = roots[order], goals[order], scale[order]
@@ -368,7 +372,7 @@ def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
     total = np.where(beyond, np.inf, np.add.reduceat(dev, first, axis=0))
     cls = np.empty(len(g), dtype=np.int64)
     cls[order] = member
-    return every, cls, k, worst, total, wide, (g_lo, g_hi, np.maximum.reduceat(sc, first))
+    return every, cls, k, worst, total, wide, (g_lo, g_hi, np.maximum.reduceat(sc, first)), others
 
 
 def _tied_estimate(tied, n_goals) -> float:
@@ -380,7 +384,7 @@ def _tied_estimate(tied, n_goals) -> float:
     integer), far below it where the rules that sum several edges dominate.
     A wide class counts with a bound over real k, from its extreme goals
     and its largest scale."""
-    _, _, _, worst, total, wide, (g_lo, g_hi, s_max) = tied
+    _, _, _, worst, total, wide, (g_lo, g_hi, s_max), _ = tied
     worst, total = worst.min(axis=1), total.min(axis=1)
     if wide.any():  # lower bounds on these from the real k between the class's extreme goals
         worst = np.where(wide, (g_hi - g_lo) / (2.0 * s_max), worst)
@@ -398,7 +402,7 @@ def _separable_optimum(tied, unknown, goals, scale, n_int, n_var):
     (HiGHS's, to its relative gap of 1e-4; which of equal optima may
     differ). A namespace like milp's result, or None where the table is too
     big (a wide class, or more than 200 000 threshold × class × k entries)."""
-    every, cls, k, worst, total, wide, _ = tied
+    every, cls, k, worst, total, wide, _, _ = tied
     if not every or wide.any():
         return None
     thresholds = np.unique(worst[np.isfinite(worst)])

@@ -182,14 +182,15 @@ def grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, ti
     """The optimum (a namespace like milp's result) or None (see the module
     docstring). ``tied``: :func:`.intervals._tied_classes`' result for these
     rows; ``estimate``: its :func:`.intervals._tied_estimate`."""
-    _, cls, _, worst, total, wide, _ = tied
+    _, cls, _, worst, total, wide, _, others = tied
     if wide.any() or len(unknown) != n_int:
         return None
     var_class = np.full(n_int, -1, dtype=np.int64)
     var_class[unknown] = cls
     if (var_class < 0).any():
         return None
-    sums = class_rows(rows, lo, hi, n_int, var_class)
+    sums = class_rows([rows[i] for i in others], [lo[i] for i in others], [hi[i] for i in others], n_int,
+                      var_class)
     if sums is None:
         return None
     n_cls = worst.shape[0]
