@@ -234,18 +234,29 @@ def _hole_cuts(sing, splits):
     points are on the hole and on another loop, away from earlier splits."""
     axis = sing.medial_axis
     b = axis.boundary
+    # with no splits before, and while each cut joins a loop no split touches
+    # to the outer loop's part of the graph, there is one block and its holes
+    # are the untouched loops in order (the free loops of blocks_from_splits):
+    # the first of them is the hole to cut, with no blocks built
+    joined = {0} if not splits else None
     for _ in range(b.n_loops):
-        blocks = blocks_from_splits(b, splits, sing)  # with the singularities: the blocks step 2 starts from
-        holed = [blk for blk in blocks if not blk.is_disc]
-        if not holed:
-            return
-        blk = holed[0]
-        # the hole's loop, from a piece of it on the face's boundary (a hole
-        # cycle can also hold pieces of splits, which have no curve)
-        curves = [pc.intervals[0][0] for hole in blk.holes for pc in hole if pc.intervals]
-        if not curves:
-            raise DecompositionError("a block's hole has no piece of the face's boundary")
-        hole_loop = int(b.curve_loop[curves[0]])
+        if joined is not None:
+            free = [lp for lp in range(1, b.n_loops) if lp not in joined]
+            if not free:
+                return
+            hole_loop = free[0]
+        else:
+            blocks = blocks_from_splits(b, splits, sing)  # with the singularities: the blocks step 2 starts from
+            holed = [blk for blk in blocks if not blk.is_disc]
+            if not holed:
+                return
+            blk = holed[0]
+            # the hole's loop, from a piece of it on the face's boundary (a hole
+            # cycle can also hold pieces of splits, which have no curve)
+            curves = [pc.intervals[0][0] for hole in blk.holes for pc in hole if pc.intervals]
+            if not curves:
+                raise DecompositionError("a block's hole has no piece of the face's boundary")
+            hole_loop = int(b.curve_loop[curves[0]])
         best = _straightest_clear(axis, b, splits, hole_loop)
         if best is None:
             raise DecompositionError(f"no medial radii join loop {hole_loop} to the rest of the face")
@@ -253,6 +264,13 @@ def _hole_cuts(sing, splits):
         splits.append(Split(np.array([e.left.points[i], e.points[i], e.right.points[i]]),
                             (int(e.left.curve[i]), float(e.left.param[i])),
                             (int(e.right.curve[i]), float(e.right.param[i])), "disc"))
+        if joined is not None:
+            ends = {int(b.curve_loop[e.left.curve[i]]), int(b.curve_loop[e.right.curve[i]])}
+            other = ends - {hole_loop}
+            if hole_loop in ends and len(other) == 1 and other <= joined:
+                joined.add(hole_loop)
+            else:  # a cut to another hole, or back to its own loop: the blocks say what is left
+                joined = None
 
 
 def _straightest_clear(axis, b, splits, hole_loop):
