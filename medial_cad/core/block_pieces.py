@@ -300,7 +300,8 @@ def face_area(b: Boundary) -> float:
 def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
     """``curve.green(ta, tb)`` with the same arithmetic, its break points
     made without a ``np.linspace`` call per knot span on a NURBS
-    (:func:`_nurbs_breaks`); other curves ask :meth:`Curve.green` itself."""
+    (:func:`_nurbs_breaks`); other curves ask their own ``green`` (lines and
+    arcs: in closed form)."""
     if type(curve).green is not Curve.green:
         return curve.green(ta, tb, pieces)
     nurbs = _nurbs_args(curve) if Nurbs._breaks is _NURBS_BREAKS and Reversed._breaks is _REVERSED_BREAKS else None
@@ -316,27 +317,14 @@ def _green_of(curve, ta: float, tb: float, pieces: int = 64) -> float:
             and Nurbs._breaks is _NURBS_BREAKS:
         flip = curve._flip
         grid = flip(_nurbs_breaks(curve.base, float(flip(ta)[0]), float(flip(tb)[0]), pieces))
-    elif type(curve) in (Line, Arc) and type(curve)._breaks is Curve._breaks:
-        grid = linspace(ta, tb, pieces + 1)  # Curve._breaks
     else:
         return curve.green(ta, tb, pieces)
     # the rest as Curve.green
     a, b = grid[:-1], grid[1:]
     half, mid = 0.5 * (b - a), 0.5 * (a + b)
     t = (mid[:, None] + half[:, None] * _GAUSS_X[None, :]).ravel()
-    if type(curve) is Line:  # Line.evaluate and .derivative column by column: the same products and sums
-        (x0, y0), (dx, dy) = curve.p0, curve.p1 - curve.p0
-        integrand = (x0 + t * dx) * dy - (y0 + t * dy) * dx
-    elif type(curve) is Arc:  # Arc.evaluate and .derivative so, one cosine and sine between them
-        angle = curve._angle(t)
-        cos, sin = np.cos(angle), np.sin(angle)
-        (cx, cy), r = curve.centre, curve.radius
-        rs = r * curve.sweep
-        integrand = (cx + r * cos) * (rs * cos) - (cy + r * sin) * (rs * -sin)
-    else:
-        p, d = curve.evaluate(t), curve.derivative(t)
-        integrand = p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]
-    integrand = integrand.reshape(len(a), len(_GAUSS_X))
+    p, d = curve.evaluate(t), curve.derivative(t)
+    integrand = (p[:, 0] * d[:, 1] - p[:, 1] * d[:, 0]).reshape(len(a), len(_GAUSS_X))
     return 0.5 * float(np.sum(half * (integrand @ _GAUSS_W)))
 
 

@@ -309,6 +309,12 @@ class Line(_KeptEnds):
     def reversed(self):
         return Line(self.p1, self.p0)
 
+    def green(self, ta: float, tb: float, pieces: int = 64) -> float:
+        """:meth:`Curve.green` in closed form: on a line x·y′ − y·x′ is the
+        constant x0·Δy − y0·Δx (``pieces`` is not needed)."""
+        (x0, y0), (x1, y1) = self.p0.tolist(), self.p1.tolist()
+        return 0.5 * (x0 * (y1 - y0) - y0 * (x1 - x0)) * (float(tb) - float(ta))
+
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class Arc(_KeptEnds):
@@ -344,6 +350,19 @@ class Arc(_KeptEnds):
     def second_derivative(self, t):
         a = self._angle(t)
         return -self.radius * self.sweep**2 * _cols(np.cos(a), np.sin(a))
+
+    def green(self, ta: float, tb: float, pieces: int = 64) -> float:
+        """:meth:`Curve.green` in closed form: x·y′ − y·x′ = r·s·(cx·cos a +
+        cy·sin a + r) with a = start + s·t, so the integral is ½·r·(cx·Δsin a
+        − cy·Δcos a + r·Δa), the differences as products of half-angle sines
+        (no cancellation on a short piece; ``pieces`` is not needed)."""
+        (cx, cy), r = self.centre.tolist(), self.radius
+        a0 = self.start_angle + self.sweep * float(ta)
+        a1 = self.start_angle + self.sweep * float(tb)
+        half = 0.5 * self.sweep * (float(tb) - float(ta))
+        mid = 0.5 * (a0 + a1)
+        s = 2.0 * math.sin(half)  # sin a1 − sin a0 = s·cos mid, cos a1 − cos a0 = −s·sin mid
+        return 0.5 * r * (s * (cx * math.cos(mid) + cy * math.sin(mid)) + r * 2.0 * half)
 
     def curvature(self, t):
         return np.full(len(_as_t(t)), math.copysign(1.0 / self.radius, self.sweep))

@@ -131,3 +131,31 @@ def test_memo_is_per_boundary_and_goes_with_it():
     gc.collect()
     assert len(block_pieces._MEMO) == n - 1  # the last-asked reference is weak
     assert block_pieces._LAST == [None, None]  # and its memo went with it
+
+
+def test_line_and_arc_green_in_closed_form():
+    """Line.green and Arc.green (closed forms) against Curve.green's 64-piece
+    Gauss-Legendre quadrature, exact on both to rounding, and against areas
+    known by formula: a circle's π r², a triangle's half cross product."""
+    import math
+
+    from medial_cad.core.geometry import Arc, Curve, Line
+
+    rng = np.random.default_rng(5)
+    for _ in range(400):
+        scale = 10.0 ** rng.uniform(-3, 4)
+        arc = Arc(rng.normal(size=2) * scale, scale * rng.uniform(0.01, 2.0), rng.uniform(-7, 7),
+                  rng.uniform(-2 * math.pi, 2 * math.pi))
+        line = Line(rng.normal(size=2) * scale, rng.normal(size=2) * scale)
+        for ta, tb in [(0.0, 1.0), (1.0, 0.0), (0.3, 0.3), tuple(rng.uniform(0, 1, 2)), (0.5, 0.5 + 1e-9)]:
+            for c in (arc, line):
+                assert abs(c.green(ta, tb) - Curve.green(c, ta, tb)) <= 1e-13 * scale * scale
+    for centre, r in (((0.0, 0.0), 1.0), ((1e3, -2e3), 0.5), ((-3.0, 4.0), 250.0)):
+        full = Arc(np.array(centre), r, 0.3, 2 * math.pi)
+        assert math.isclose(full.green(0.0, 1.0), math.pi * r * r, rel_tol=1e-12)
+        halves = full.green(0.0, 0.5) + full.green(0.5, 1.0)
+        assert math.isclose(halves, math.pi * r * r, rel_tol=1e-12)
+    p = [np.array(v) for v in ((1.0, 2.0), (4.0, 3.0), (2.0, 7.0))]
+    triangle = sum(Line(p[k], p[(k + 1) % 3]).green(0.0, 1.0) for k in range(3))
+    cross = (p[1] - p[0])[0] * (p[2] - p[0])[1] - (p[1] - p[0])[1] * (p[2] - p[0])[0]
+    assert math.isclose(triangle, 0.5 * cross, rel_tol=1e-14)
