@@ -33,12 +33,13 @@ aerofoil's solve 14 → 6 ms; over the paper set and 200 generated faces 1.14
 → 0.71 s). Where several assignments reach the optimum, which one HiGHS
 returns may differ from the formulation without the chords.
 
-Most rules tie two unknowns equal; :func:`_tied_classes` groups the
-unknowns so tied. Where every rule is such a tie and no count is fixed
-(the rectangle, the hexagon, the triangle; 7 of 135 problems from 200
+Most rules tie two unknowns equal; :func:`.tied_classes._tied_classes`
+groups the unknowns so tied. Where every rule is such a tie and no count is
+fixed (the rectangle, the hexagon, the triangle; 7 of 135 problems from 200
 generated faces) the classes are free of each other but for the objective,
-and :func:`_separable_optimum` finds the optimum from their tables without
-HiGHS (0.3 ms against HiGHS's 0.8–2.5; the same counts on all ten). Where
+and :func:`.tied_classes._separable_optimum` finds the optimum from their
+tables without HiGHS (0.3 ms against HiGHS's 0.8–2.5; the same counts on
+all ten). Where
 a few rules sum several unknowns, :func:`.tied_groups.grouped_optimum`
 enumerates the classes they join inside a box round the goals, exactly,
 when those groups are small (the plate with holes, the annulus, the disc,
@@ -51,13 +52,13 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import types
 import warnings
 
 import numpy as np
 
 from .errors import IntervalAssignmentError, MeshingError
 from .templates import TemplateKind, side_halves
+from .tied_classes import _separable_optimum, _tied_classes, _tied_estimate
 from .tied_groups import grouped_optimum
 
 __all__ = ["IntervalAssignment", "assign_intervals"]
@@ -67,8 +68,6 @@ _NO_FEASIBILITY_JUMP = {"mip_heuristic_run_feasibility_jump": False}
 9-variable problem, where its branch and bound needs ~1 ms; it only finds
 incumbents, so the optimum is the same without it."""
 
-
-_ENUMERATED = 256  # (see _tied_classes)
 
 _SEPARABLE = True  # the exact optimum of separable problems (off only to test it against HiGHS's)
 
@@ -244,8 +243,8 @@ def assign_intervals(boundary, graph, templates, size: float, counts: dict | Non
             result = _separable_optimum(tied, unknown, goals, scale, n_int, n_var)
     if result is None:
         estimate = _tied_estimate(tied, n_goals) if n_goals else 0.0
-        if n_goals and not fixed_rows and not tied[0] and _GROUPED:
-            result = grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, tied, estimate)
+        if n_goals and not fixed_rows and not tied.every and _GROUPED:
+            result = grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, n_var, tied, estimate)
     if result is None:
         result = _solve_bounded(list(fixed_rows), problem, solve, cost, bounds, unknown, goals, scale, n_int,
                                 estimate)
@@ -323,106 +322,6 @@ def _csr(rows, n_var, tail=None):
     return csr_array((data, indices, indptr), shape=(n_rows, n_var))
 
 
-def _tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower) -> tuple:
-    """The classes of unknowns that rules x_a − x_b = 0 tie equal (most
-    template rules: a one-edge side and its opposite in a grid block, a
-    one-edge half side and its spoke in a midpoint one), each taking one
-    integer k >= its members' lower bounds, and their deviations
-    dev_j(k) = |k − g_j| / scale_j. Returns (every rule is such a tie, each
-    goal's class number (J,), k (C, K), the worst member's dev (C, K), the
-    sum of the members' dev (C, K), the classes whose goals span more than
-    :data:`_ENUMERATED` integers (C,), each class's lowest goal, highest
-    goal and largest scale (three (C,) arrays), and the indices of the rules
-    that are not such ties): for each class the k from its
-    lowest allowed integer up to where every dev_j grows (the largest goal's
-    ceiling), dev inf beyond that; a wide class's table holds one k only."""
-    parent = list(range(n_int))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    every = True
-    others = []  # the rules that are not such ties
-    for i, (r, l, h) in enumerate(zip(rows, lo, hi)):
-        if l == h == 0.0 and len(r) == 2:
-            (ca, va), (cb, vb) = r.items()
-            if va == -vb and abs(va) == 1.0 and ca < n_int and cb < n_int:
-                parent[find(ca)] = find(cb)
-                continue
-        every = False
-        others.append(i)
-    roots = np.array([find(int(c)) for c in unknown])
-    order = np.argsort(roots, kind="stable")
-    roots, g, sc = roots[order], goals[order], scale[order]
-    first = np.nonzero(np.concatenate([[True], roots[1:] != roots[:-1]]))[0]  # each class's first member
-    member = np.repeat(np.arange(len(first)), np.diff(np.append(first, len(g))))
-    least = np.maximum.reduceat(lower[unknown[order]], first)
-    g_lo, g_hi = np.minimum.reduceat(g, first), np.maximum.reduceat(g, first)
-    start = np.maximum(least, np.floor(g_lo))
-    stop = np.maximum(least, np.ceil(g_hi))  # (beyond these k every dev_j grows)
-    wide = stop - start > _ENUMERATED
-    stop = np.where(wide, start, stop)
-    k = start[:, None] + np.arange(int(np.max(stop - start)) + 1)[None, :]
-    dev = np.abs(k[member] - g[:, None]) / sc[:, None]
-    beyond = k > stop[:, None]
-    worst = np.where(beyond, np.inf, np.maximum.reduceat(dev, first, axis=0))
-    total = np.where(beyond, np.inf, np.add.reduceat(dev, first, axis=0))
-    cls = np.empty(len(g), dtype=np.int64)
-    cls[order] = member
-    return every, cls, k, worst, total, wide, (g_lo, g_hi, np.maximum.reduceat(sc, first)), others
-
-
-def _tied_estimate(tied, n_goals) -> float:
-    """A lower bound on the optimum without an LP, from :func:`_tied_classes`'
-    table: the objective is at least  max over classes of min_k max_j
-    dev_j(k)  plus (1/J) Σ over classes of min_k Σ_j dev_j(k)  (the other
-    rules only raise it). Over the paper set it is within a few per cent of
-    the LP relaxation's value, above it on some faces (it knows k is an
-    integer), far below it where the rules that sum several edges dominate.
-    A wide class counts with a bound over real k, from its extreme goals
-    and its largest scale."""
-    _, _, _, worst, total, wide, (g_lo, g_hi, s_max), _ = tied
-    worst, total = worst.min(axis=1), total.min(axis=1)
-    if wide.any():  # lower bounds on these from the real k between the class's extreme goals
-        worst = np.where(wide, (g_hi - g_lo) / (2.0 * s_max), worst)
-        total = np.where(wide, (g_hi - g_lo) / s_max, total)
-    return float(worst.max() + total.sum() / n_goals)
-
-
-def _separable_optimum(tied, unknown, goals, scale, n_int, n_var):
-    """The assignment's optimum where every rule ties two unknowns equal (and
-    no count is fixed): the classes are then free of each other but for the
-    objective, max_C M_C(k_C) + (1/J) Σ_C S_C(k_C) (M, S: a class's worst and
-    summed deviation). Its max is some M_C(k); for each such value T every
-    class takes, among its k with M_C(k) <= T, the one of least S_C (the
-    smallest of equal ones), and the best T gives the optimum, exactly
-    (HiGHS's, to its relative gap of 1e-4; which of equal optima may
-    differ). A namespace like milp's result, or None where the table is too
-    big (a wide class, or more than 200 000 threshold × class × k entries)."""
-    every, cls, k, worst, total, wide, _, _ = tied
-    if not every or wide.any():
-        return None
-    thresholds = np.unique(worst[np.isfinite(worst)])
-    if thresholds.size * worst.size > 200_000:
-        return None
-    allowed = worst[None, :, :] <= thresholds[:, None, None]  # (T, C, K)
-    summed = np.where(allowed, total[None, :, :], np.inf)
-    pick = np.argmin(summed, axis=2)  # (T, C): the first least sum
-    best_sum = np.take_along_axis(summed, pick[:, :, None], axis=2)[:, :, 0]
-    best_max = np.take_along_axis(np.broadcast_to(worst, summed.shape), pick[:, :, None], axis=2)[:, :, 0]
-    value = best_max.max(axis=1) + best_sum.sum(axis=1) / len(goals)  # inf where a class has no k
-    t = int(np.argmin(value))
-    x = np.zeros(n_var)
-    x[unknown] = k[cls, pick[t][cls]]
-    d = np.abs(x[unknown] - goals) / scale
-    x[n_int:n_int + len(goals)] = d
-    x[-1] = d.max()
-    return types.SimpleNamespace(status=0, x=x, fun=float(x[-1] + d.sum() / len(goals)))
-
-
 def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n_int, estimate=None):
     """The MILP solved inside a box round the goals: for a guess F every
     unknown is bounded to |x − g| <= F · scale and every deviation to <= F.
@@ -432,8 +331,8 @@ def _solve_bounded(fixed, problem, solve, cost, bounds, unknown, goals, scale, n
     set), whatever F was; otherwise the next guess, and at last the unboxed
     problem. The box lets HiGHS's presolve and branching finish in a few
     milliseconds. The guesses: 3 e + 1 from the ``estimate`` e of
-    :func:`_tied_estimate` (it holds on 13 of the paper set's 13 problems and
-    on 128 of 131 from 200 generated faces, and saves the LP, a third of
+    :func:`.tied_classes._tied_estimate` (it holds on 13 of the paper set's
+    13 problems and on 128 of 131 from 200 generated faces, and saves the LP, a third of
     HiGHS's time here); then, from the LP relaxation's value v0 (a lower
     bound on the optimum v*), 1.5 v0 + 0.5 and 4 v0 + 2."""
     from scipy.optimize import Bounds

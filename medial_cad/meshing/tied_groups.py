@@ -1,7 +1,7 @@
 """The interval assignment's exact optimum where the tie classes are joined
 by a few sum rules, without HiGHS (see :mod:`.intervals`).
 
-Most template rules tie two unknowns equal, and :func:`.intervals._tied_classes`
+Most template rules tie two unknowns equal, and :func:`.tied_classes._tied_classes`
 groups the unknowns so tied into classes, each taking one integer k. The
 other rules (a side of two edges against a side of one, a half side of
 several edges against its spoke) become rows Σ a_C k_C = 0 over the
@@ -20,13 +20,13 @@ solution of objective <= V has
 and both sets of k are intervals (M and S are convex in k). Inside them a
 group's solutions are enumerated (whole arrays, one class at a time, each
 row solved for its last unknown), and a group becomes one more class with
-a table of (M, S) options. Then, as in :func:`.intervals._separable_optimum`,
+a table of (M, S) options. Then, as in :func:`.tied_classes._separable_optimum`,
 for each value T the max can take every class takes its option of least S
 among those with M <= T, and the best T gives the optimum over the box.
 Where that optimum is <= V it is the optimum of the whole problem (every
 solution of objective <= V is inside the box); where it is above V it is a
 new bound V, and the search over the box of that bound is exact. The first
-V is a little above :func:`.intervals._tied_estimate`'s lower bound.
+V is a little above :func:`.tied_classes._tied_estimate`'s lower bound.
 
 Gives up (None, and HiGHS solves the problem) where a rule is not an
 equality of integer unknowns, a class spans too many integers, a group
@@ -38,9 +38,9 @@ more than :data:`_LIMIT` partial solutions, or no box up to the last of
 
 from __future__ import annotations
 
-import types
-
 import numpy as np
+
+from .tied_classes import as_result, roots, tie
 
 __all__ = ["grouped_optimum"]
 
@@ -65,10 +65,8 @@ def class_rows(rows, lo, hi, n_int, var_class):
     is not an equality over integer unknowns with integer coefficients."""
     out = []
     for r, low, high in zip(rows, lo, hi):
-        if low == high == 0.0 and len(r) == 2:
-            (ca, va), (cb, vb) = r.items()
-            if va == -vb and abs(va) == 1.0 and ca < n_int and cb < n_int:
-                continue  # a tie: inside a class
+        if tie(r, low, high, n_int) is not None:
+            continue  # inside a class
         if low != high or any(c >= n_int for c in r):
             return None
         acc = {}
@@ -88,21 +86,14 @@ def class_rows(rows, lo, hi, n_int, var_class):
 
 def _groups(sums, n_cls):
     """The classes the rows join, as groups: (sorted classes, their rows) each."""
-    parent = list(range(n_cls))
-
-    def find(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
+    pairs = []
     for r, _ in sums:
-        cs = list(r)
-        for c in cs[1:]:
-            parent[find(c)] = find(cs[0])
+        lead, *rest = r
+        pairs += [(c, lead) for c in rest]
+    root = roots(n_cls, pairs)
     by_root = {}
     for r, rhs in sums:
-        entry = by_root.setdefault(find(next(iter(r))), (set(), []))
+        entry = by_root.setdefault(root[next(iter(r))], (set(), []))
         entry[0].update(r)
         entry[1].append((r, rhs))
     return [(sorted(cs), rws) for cs, rws in by_root.values()]
@@ -178,12 +169,12 @@ def _front(m, s):
     return order[keep]
 
 
-def grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, tied, estimate):
+def grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, n_var, tied, estimate):
     """The optimum (a namespace like milp's result) or None (see the module
-    docstring). ``tied``: :func:`.intervals._tied_classes`' result for these
-    rows; ``estimate``: its :func:`.intervals._tied_estimate`."""
-    _, cls, _, worst, total, wide, _, others = tied
-    if wide.any() or len(unknown) != n_int:
+    docstring). ``tied``: :func:`.tied_classes._tied_classes`' result for these
+    rows; ``estimate``: its :func:`.tied_classes._tied_estimate`."""
+    cls, worst, total, others = tied.cls, tied.worst, tied.total, tied.others
+    if tied.wide.any() or len(unknown) != n_int:
         return None
     var_class = np.full(n_int, -1, dtype=np.int64)
     var_class[unknown] = cls
@@ -198,10 +189,8 @@ def grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, ti
     free = [len(cs) - len(rws) for cs, rws in groups]
     if not groups or max(free) > _FREE[0] or sum(free) > _FREE[1]:
         return None  # HiGHS does better: see _FREE
-    order = np.argsort(cls, kind="stable")
-    member, g, s = cls[order], goals[order], scale[order]
-    start = np.nonzero(np.concatenate([[True], member[1:] != member[:-1]]))[0]
-    least = np.maximum.reduceat(lower[unknown[order]], start)
+    member, start, least = tied.member, tied.first, tied.least
+    g, s = goals[tied.order], scale[tied.order]
     min_m, min_s = worst.min(axis=1), total.min(axis=1)  # each class's own best (k >= its least)
     n_goals = len(goals)
     floor_max, floor_sum = float(min_m.max()), float(min_s.sum())
@@ -304,9 +293,4 @@ def grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, n_var, ti
         tries -= 1
         if not tries:  # far above the lower bound: HiGHS's branch and bound does better
             return None
-    x = np.zeros(n_var)
-    x[unknown] = k_of[cls]
-    d = np.abs(x[unknown] - goals) / scale
-    x[n_int:n_int + n_goals] = d
-    x[-1] = d.max()
-    return types.SimpleNamespace(status=0, x=x, fun=float(x[-1] + d.sum() / n_goals))
+    return as_result(k_of[cls], unknown, goals, scale, n_int, n_var)

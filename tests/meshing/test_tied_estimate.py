@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import medial_cad
-from medial_cad.meshing import _highs, intervals
+from medial_cad.meshing import _highs, intervals, tied_classes
 
 from .conftest import FACES, decomposed, meshable
 
@@ -148,7 +148,7 @@ def test_a_class_of_widely_spread_goals_is_bounded_not_enumerated(monkeypatch):
     assert estimate == pytest.approx((9000 - 3) / (2 * 9000) + ((9000 - 3) / 9000 + 0.5 / 7.5) / 4)
     # every rule a tie, but a class too wide to tabulate: HiGHS's problem
     assert intervals._separable_optimum(intervals._tied_classes(*args), np.arange(4), goals, scale, 4, 9) is None
-    monkeypatch.setattr(intervals, "_ENUMERATED", 10_000)  # tried one by one: the definition itself
+    monkeypatch.setattr(tied_classes, "_ENUMERATED", 10_000)  # tried one by one: the definition itself
     assert _estimate(*args) == pytest.approx(plain)
     # tabulated now, but 9 000 thresholds × 2 classes × 9 000 k are too many: HiGHS's still
     assert intervals._separable_optimum(intervals._tied_classes(*args), np.arange(4), goals, scale, 4, 9) is None

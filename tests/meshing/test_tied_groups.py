@@ -43,8 +43,7 @@ def _grouped(rows, lo, hi, n_int, goals, scale, lower):
     unknown = np.arange(n_int)
     tied = intervals._tied_classes(rows, lo, hi, n_int, unknown, goals, scale, lower)
     estimate = intervals._tied_estimate(tied, n_int)
-    return tied_groups.grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, lower, 2 * n_int + 1, tied,
-                                       estimate)
+    return tied_groups.grouped_optimum(rows, lo, hi, n_int, unknown, goals, scale, 2 * n_int + 1, tied, estimate)
 
 
 def _meets(rows, lo, hi, x):
@@ -181,14 +180,16 @@ def test_the_paper_faces_it_solves_get_highs_optimum(monkeypatch, name):
     """The faces whose sum rules form small groups: solved here, with the
     optimum HiGHS finds and counts that meet every rule; the mesh holds."""
     _, dec = decomposed(name)
-    got = []
-    real = intervals.grouped_optimum
+    got, classes = [], []
+    real, real_classes = intervals.grouped_optimum, intervals._tied_classes
     monkeypatch.setattr(intervals, "grouped_optimum", lambda *a: got.append((a, real(*a))) or got[-1][1])
+    monkeypatch.setattr(intervals, "_tied_classes", lambda *a: classes.append(a) or real_classes(*a))
     mesh = medial_cad.mesh(dec)
     (args, exact), = got
     assert exact is not None
     rows, lo, hi, n_int = args[:4]
-    goals, scale, lower = args[5:8]
+    goals, scale = args[5:7]
+    lower = classes[-1][7]  # the counts' lower bounds, as the tied classes took them
     x = exact.x[:n_int]
     assert _meets(rows, lo, hi, x) and (x >= lower).all()
     highs = _highs_optimum(rows, lo, hi, n_int, goals, scale, lower)
